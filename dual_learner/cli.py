@@ -1,0 +1,124 @@
+"""`dual-learner`: one subcommand per experiment of the paper, each reading an experiment file."""
+import argparse
+import json
+import os
+import sys
+import time
+
+from . import config as config_mod
+from .config import ConfigError
+
+PRESETS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config")
+
+
+def preset_path(name):
+    """A preset by name from the source tree or the installed share folder, or a path as given."""
+    if os.path.exists(name):
+        return name
+    candidates = [os.path.join(PRESETS_DIR, f"{name}.yaml"),
+                  os.path.join(sys.prefix, "share", "dual_learner", "config", f"{name}.yaml")]
+    for c in candidates:
+        if os.path.exists(c):
+            return c
+    raise ConfigError(f"{name}: no such file or preset (looked in {', '.join(candidates)})")
+
+
+def _positive(v):
+    i = int(v)
+    if i < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    return i
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="dual-learner", description=__doc__)
+    sub = p.add_subparsers(dest="cmd", required=True)
+
+    def common(sp, out):
+        sp.add_argument("--config", default="paper", help="experiment YAML file or preset name (default: paper)")
+        sp.add_argument("--out", default=out, help=f"output folder (default: {out})")
+        sp.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
+        sp.add_argument("--max-trials", type=_positive, default=None, help="override cartpole_sim.max_trials")
+
+    s = sub.add_parser("fig6", help="success-rate maps over the (theta, x) grid and their areas")
+    common(s, "results/fig6")
+    s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(25, 49))
+    s.add_argument("--runs", type=_positive, default=25)
+    s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
+                   default=("combined", "actor_critic", "ico"))
+    s = sub.add_parser("fig7", help="success rate against trials at (1.0 m, -1 deg) and (-1.8 m, -5 deg)")
+    common(s, "results/fig7")
+    s.add_argument("--runs", type=_positive, default=25)
+    s = sub.add_parser("fig8", help="weights against time at (2.1 m, 11 deg)")
+    common(s, "results/fig8")
+    s.add_argument("--run", type=int, default=0, help="run index (noise stream)")
+    s = sub.add_parser("fig9", help="the fixed-weight runs of Figs. 9-11")
+    common(s, "results/fig9_11")
+    s = sub.add_parser("fig12", help="one learner switched on 100 trials after the other")
+    common(s, "results/fig12")
+    s.add_argument("--run", type=int, default=0)
+    s.add_argument("--delay", type=_positive, default=100)
+    s = sub.add_parser("demo", help="a reduced Fig. 6 map and the Fig. 7 comparison (a few minutes)")
+    common(s, "results/demo")
+    s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(9, 13))
+    s.add_argument("--runs", type=_positive, default=5)
+    return p
+
+
+def _print_summary(name, summary):
+    print(f"== {name}")
+    if name in ("fig6", "demo-fig6"):
+        for ln, s in summary["learners"].items():
+            a = s["areas_percent"]
+            print(f"  {ln:13s} mean rate {a['mean_rate']:5.1f} %  any success {a['any_success']:5.1f} %  "
+                  f">=50 % {a['majority']:5.1f} %  (paper {summary['paper_areas_percent'][ln]:.0f} %)  "
+                  f"mean trials {s['mean_trials_to_success']}  {s['wall_time_s']} s")
+    elif name in ("fig7", "demo-fig7"):
+        for key, p in summary["points"].items():
+            print(f"  {key} (x = {p['x_m']} m, theta = {p['theta_deg']} deg)")
+            for ln, s in p["learners"].items():
+                mt = s["mean_trials_to_success"]
+                print(f"    {ln:13s} success {100 * s['success_rate']:5.1f} %  mean trials "
+                      f"{'-' if mt is None else f'{mt:.1f}'}")
+    else:
+        print(json.dumps(summary, indent=1)[:3000])
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        cfg = config_mod.load(preset_path(args.config))
+        if args.max_trials:
+            cfg = cfg.with_overrides({"cartpole_sim.max_trials": args.max_trials})
+        if args.cmd in ("fig6", "demo"):
+            from .experiments import grid_axes
+            grid_axes(*args.grid)
+        from .engine.pack import pack
+        pack(cfg)
+    except (ConfigError, ValueError) as exc:
+        print(f"dual-learner: error: {exc}", file=sys.stderr)
+        return 2
+    from . import experiments as ex
+    t0 = time.monotonic()
+    out = args.out
+    if args.cmd == "fig6":
+        _print_summary("fig6", ex.fig6(cfg, out, *args.grid, runs=args.runs, threads=args.threads,
+                                       learners=tuple(args.learners)))
+    elif args.cmd == "fig7":
+        _print_summary("fig7", ex.fig7(cfg, out, runs=args.runs, threads=args.threads))
+    elif args.cmd == "fig8":
+        _print_summary("fig8", ex.fig8(cfg, out, run=args.run))
+    elif args.cmd == "fig9":
+        _print_summary("fig9", ex.fig9_11(cfg, out))
+    elif args.cmd == "fig12":
+        _print_summary("fig12", ex.fig12(cfg, out, delay=args.delay, run=args.run))
+    elif args.cmd == "demo":
+        _print_summary("demo-fig6", ex.fig6(cfg, os.path.join(out, "fig6"), *args.grid, runs=args.runs,
+                                            threads=args.threads))
+        _print_summary("demo-fig7", ex.fig7(cfg, os.path.join(out, "fig7"), runs=25, threads=args.threads))
+    print(f"wrote {out} in {time.monotonic() - t0:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,284 @@
+"""Experiment files: ROS 2 parameter YAML (`node: ros__parameters: {...}`), read by the nodes and
+by the batch engine alike. One schema names every parameter, its type, range and meaning; the
+nodes declare their ROS parameters from it, and `load` refuses a bad file before any work starts.
+"""
+import math
+from dataclasses import dataclass, field
+
+import yaml
+
+WILDCARD = "/**"
+
+# Centres of the boxes of Barto, Sutton & Anderson (1983) in SI units: x boxes split at +-0.8 m,
+# x_dot at +-0.5 m/s (outer boxes closed at +-1.5), theta at 0, +-1, +-6 deg, theta_dot at
+# +-50 deg/s (outer boxes closed at +-150 deg/s); each centre is its box's midpoint.
+BOXES_CENTRES = [-1.6, 0.0, 1.6, -1.0, 0.0, 1.0, -0.157079632679, -0.06108652382, -0.00872664626, 0.00872664626, 0.06108652382, 0.157079632679, -1.745329251994, 0.0, 1.745329251994]
+
+
+class ConfigError(ValueError):
+    """A bad experiment file; the message names the file and the key."""
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    kind: str  # float, int, bool, str, float_array, int_array
+    default: object
+    description: str
+    lo: float = None
+    hi: float = None
+    lo_open: bool = False
+    choices: tuple = ()
+    length: int = None  # exact length for arrays, if fixed
+
+
+def _p(*a, **k):
+    return Param(*a, **k)
+
+
+COMMON = [
+    _p("use_sim_time", "bool", True, "Nodes take their time from /clock (the simulator's)."),
+    _p("seed", "int", 1, "Seed of the counter-based noise (exploration and initial state).", lo=0),
+    _p("run", "int", 0, "Index of the learning run; with seed it selects the noise streams.", lo=0),
+]
+
+SCHEMA = {
+    "cartpole_sim": [
+        _p("dt", "float", 0.01, "Integration step [s] (RK4).", lo=0.0, hi=1.0, lo_open=True),
+        _p("gravity", "float", 9.8, "g [m/s^2].", lo=0.0, hi=100.0, lo_open=True),
+        _p("cart_mass", "float", 1.0, "M [kg].", lo=0.0, hi=1e3, lo_open=True),
+        _p("pole_mass", "float", 0.1, "m [kg].", lo=0.0, hi=1e3, lo_open=True),
+        _p("half_length", "float", 0.5, "l, half the pole length [m].", lo=0.0, hi=100.0, lo_open=True),
+        _p("mu_c", "float", 5e-4, "Cart friction coefficient.", lo=0.0, hi=10.0),
+        _p("mu_p", "float", 2e-6, "Pole friction coefficient.", lo=0.0, hi=10.0),
+        _p("friction", "bool", True, "Use the friction terms of Eq. 11-12."),
+        _p("force_gain", "float", 10.0, "F = force_gain * O_COM [N].", lo=0.0, hi=1e4, lo_open=True),
+        _p("x_limit", "float", 2.4, "Failure at |x| > x_limit [m].", lo=0.0, hi=100.0, lo_open=True),
+        _p("theta_limit_deg", "float", 12.0, "Failure at |theta| > theta_limit [deg].", lo=0.0, hi=90.0, lo_open=True),
+        _p("reflex_x", "float", 2.35, "Reflex x0 = +-1 beyond |x| > reflex_x [m].", lo=0.0, hi=100.0, lo_open=True),
+        _p("reflex_theta_deg", "float", 11.5, "Reflex x0 = +-1 beyond |theta| > reflex_theta [deg].", lo=0.0, hi=90.0, lo_open=True),
+        _p("input_range", "float_array", [2.4, 3.5, 0.20943951023931956, 2.0],
+           "Half ranges (x [m], x_dot [m/s], theta [rad], theta_dot [rad/s]) mapped onto [-1, 1].",
+           lo=0.0, lo_open=True, length=4),
+        _p("input_clip", "bool", True, "Clip the scaled inputs to [-1, 1]."),
+        _p("init_x", "float", 2.1, "Initial cart position [m].", lo=-100.0, hi=100.0),
+        _p("init_theta_deg", "float", 11.0, "Initial pole angle [deg].", lo=-90.0, hi=90.0),
+        _p("init_noise", "str", "gaussian", "Distribution of the initial x_dot and theta_dot.",
+           choices=("gaussian", "uniform")),
+        _p("init_noise_xdot", "float", 0.007, "Std (gaussian) or half width (uniform) of the initial x_dot [m/s].", lo=0.0, hi=10.0),
+        _p("init_noise_thetadot", "float", 0.004, "Std or half width of the initial theta_dot [rad/s].", lo=0.0, hi=10.0),
+        _p("init_noise_per_trial", "bool", False, "Draw the initial velocities anew every trial "
+           "(false: once per run, so every trial restarts from the same state)."),
+        _p("max_trial_steps", "int", 50000, "A trial that lasts this many steps is a success.", lo=1),
+        _p("max_trials", "int", 1000, "Trials per learning run at most.", lo=1),
+        _p("success_rule", "str", "single", "single: one trial of max_trial_steps; two_trial: then a second one "
+           "with exploration and ICO learning off (the authors' code).", choices=("single", "two_trial")),
+    ],
+    "ico_learner": [
+        _p("enabled", "bool", True, "Run the ICO learner (off: O_ICO is absent from the mix)."),
+        _p("n_inputs", "int", 4, "Number of predictive inputs x_k.", lo=1, hi=64),
+        _p("inputs", "str", "scaled", "Which observation the ICO learner reads.", choices=("scaled", "raw")),
+        _p("rho0", "float_array", [1.0], "Fixed reflex weights, one per reflex.", lo=0.0),
+        _p("mu", "float", 0.1, "Learning rate mu of Eq. 2.", lo=0.0, hi=1.0),
+        _p("rule", "str", "onset", "Update rule: literal (dx0 > thr), onset (|x0| rising, signed), "
+           "authors (|x0| rising, mu |dx0| |x_k|).", choices=("literal", "onset", "authors")),
+        _p("threshold", "float", 0.0, "The reflex change must exceed this for an update.", lo=0.0, hi=1e3),
+        _p("train_mask", "int_array", [], "Row-major n_reflexes x n_inputs 0/1 mask of the inputs each "
+           "reflex trains; empty: every reflex trains every input.", lo=0, hi=1),
+        _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
+    ],
+    "actor_critic": [
+        _p("enabled", "bool", True, "Run the actor-critic learner (off: O_RL is absent from the mix)."),
+        _p("n_inputs", "int", 4, "Number of actor inputs x_k.", lo=1, hi=64),
+        _p("actor_inputs", "str", "raw", "Which observation the actor reads.", choices=("scaled", "raw")),
+        _p("critic_inputs", "str", "raw", "Which observation the critic reads.", choices=("scaled", "raw")),
+        _p("alpha", "float", 0.5, "Actor learning rate alpha of Eq. 5.", lo=0.0, hi=1.0),
+        _p("lam", "float", 0.5, "Critic learning rate lambda of Eq. 8.", lo=0.0, hi=1.0),
+        _p("tau", "float", 0.2, "Time constant tau of Eq. 9 [s]; gamma = 1 - dt / tau.", lo=0.0, hi=1e4, lo_open=True),
+        _p("xi", "float", 5.0, "Exploration scale xi of Eq. 4 (the learned sigma's maximum).", lo=0.0, hi=1e3),
+        _p("v_max", "float", 0.0, "V_max of Eq. 4.", lo=-1e6, hi=1e6),
+        _p("v_min", "float", -1.0, "V_min of Eq. 4.", lo=-1e6, hi=1e6),
+        _p("exploration", "str", "doya", "doya: Eq. 4; learned_sigma: the authors' Gullapalli-style sigma.",
+           choices=("doya", "learned_sigma")),
+        _p("sigma_rate", "float", 0.5, "Learning rate of the learned sigma's parameter s.", lo=0.0, hi=10.0),
+        _p("noise_filter", "float", 1.0, "Low-pass factor beta of e <- (1-beta) e + beta n; 1: white noise.",
+           lo=0.0, hi=1.0, lo_open=True),
+        _p("noise_decay", "float", 0.0, "Exploration scaled by exp(-arrivals / noise_decay); 0: no decay.",
+           lo=0.0, hi=1e9),
+        _p("critic_counts", "int_array", [3, 3, 6, 3], "Bases per critic input dimension.", lo=1, hi=1000),
+        _p("critic_centres", "float_array", BOXES_CENTRES,
+           "Centres, dimension after dimension (sum of critic_counts values), in critic input units."),
+        _p("critic_widths", "float_array", [], "Widths sigma of exp(-((u-c)/sigma)^2), like the centres; "
+           "empty: twice the distance to the nearest neighbouring centre.", lo=0.0, lo_open=True),
+        _p("prune", "float", 0.0, "Normalized activations below this are set to 0.", lo=0.0, hi=1.0),
+        _p("td_terminal", "str", "terminal", "TD error at failure: terminal (R - V) or bootstrap (Eq. 9).",
+           choices=("terminal", "bootstrap")),
+        _p("td_clip", "float", 0.0, "Clip delta to +-td_clip; 0: no clipping.", lo=0.0, hi=1e6),
+        _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
+    ],
+    "mixer": [
+        _p("zeta", "float", 0.5, "Scale factor zeta of Eq. 10.", lo=0.0, hi=1e3, lo_open=True),
+        _p("zeta_alone", "bool", True, "zeta also scales the output when only one learner runs."),
+    ],
+}
+SECTIONS = tuple(SCHEMA)
+
+
+def params_of(section):
+    return {p.name: p for p in COMMON + SCHEMA[section]}
+
+
+def _check_number(v, p, where, integral):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ConfigError(f"{where}: expected {'an integer' if integral else 'a number'}, got {v!r}")
+    if integral and not isinstance(v, int):
+        raise ConfigError(f"{where}: expected an integer, got {v!r}")
+    if not math.isfinite(v):
+        raise ConfigError(f"{where}: must be finite, got {v!r}")
+    if p.lo is not None and (v < p.lo or (p.lo_open and v == p.lo)):
+        raise ConfigError(f"{where}: {v!r} is out of range ({'>' if p.lo_open else '>='} {p.lo})")
+    if p.hi is not None and v > p.hi:
+        raise ConfigError(f"{where}: {v!r} is out of range (<= {p.hi})")
+    return v if integral else float(v)
+
+
+def check_value(p, v, where):
+    """The value v of parameter p, converted, or ConfigError naming `where`."""
+    if p.kind == "bool":
+        if not isinstance(v, bool):
+            raise ConfigError(f"{where}: expected true or false, got {v!r}")
+        return v
+    if p.kind == "str":
+        if not isinstance(v, str):
+            raise ConfigError(f"{where}: expected a string, got {v!r}")
+        if p.choices and v not in p.choices:
+            raise ConfigError(f"{where}: {v!r} is not one of {', '.join(p.choices)}")
+        return v
+    if p.kind in ("float", "int"):
+        return _check_number(v, p, where, p.kind == "int")
+    if not isinstance(v, (list, tuple)):
+        raise ConfigError(f"{where}: expected a list, got {v!r}")
+    if p.length is not None and len(v) != p.length:
+        raise ConfigError(f"{where}: expected {p.length} values, got {len(v)}")
+    integral = p.kind == "int_array"
+    return [_check_number(x, p, f"{where}[{i}]", integral) for i, x in enumerate(v)]
+
+
+@dataclass
+class Config:
+    """Parameters by section, every default filled in."""
+    sections: dict
+    source: str = "<defaults>"
+    given: dict = field(default_factory=dict)
+
+    def __getitem__(self, section):
+        return self.sections[section]
+
+    def with_overrides(self, overrides):
+        """A copy with {"section.name": value} overrides, each checked like a file entry."""
+        sections = {s: dict(v) for s, v in self.sections.items()}
+        for key, value in overrides.items():
+            section, _, name = key.partition(".")
+            if section not in SCHEMA or name not in params_of(section):
+                raise ConfigError(f"override {key}: unknown parameter")
+            sections[section][name] = check_value(params_of(section)[name], value, f"override {key}")
+        cfg = Config(sections, self.source, self.given)
+        cross_check(cfg)
+        return cfg
+
+
+def defaults():
+    cfg = Config({s: {p.name: p.default for p in COMMON + SCHEMA[s]} for s in SCHEMA})
+    cross_check(cfg)
+    return cfg
+
+
+def load(path):
+    """Read and check an experiment file; raises ConfigError naming the file and key."""
+    try:
+        with open(path) as f:
+            doc = yaml.safe_load(f)
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+    return from_dict(doc, str(path))
+
+
+def from_dict(doc, source="<dict>"):
+    if not isinstance(doc, dict):
+        raise ConfigError(f"{source}: expected a mapping of node names to ros__parameters")
+    sections = {s: {p.name: p.default for p in COMMON + SCHEMA[s]} for s in SCHEMA}
+    given = {}
+    # The wildcard section applies first, so a node's own section wins over it.
+    for section in sorted(doc, key=lambda s: s != WILDCARD):
+        body = doc[section]
+        name = section.lstrip("/")
+        if section != WILDCARD and name not in SCHEMA:
+            raise ConfigError(f"{source}: unknown section {section!r} (known: {', '.join(SECTIONS)}, {WILDCARD})")
+        if not isinstance(body, dict) or set(body) != {"ros__parameters"} or not isinstance(
+                body["ros__parameters"], dict):
+            raise ConfigError(f"{source}: section {section!r} must hold exactly one mapping 'ros__parameters'")
+        targets = list(SCHEMA) if section == WILDCARD else [name]
+        for key, value in body["ros__parameters"].items():
+            where = f"{source}: {section}.{key}"
+            known = [t for t in targets if key in params_of(t)]
+            if not known:
+                raise ConfigError(f"{where}: unknown parameter")
+            for t in known:
+                sections[t][key] = check_value(params_of(t)[key], value, where)
+                given.setdefault(t, set()).add(key)
+    cfg = Config(sections, source, given)
+    cross_check(cfg)
+    return cfg
+
+
+def cross_check(cfg):
+    """Checks that involve more than one parameter."""
+    src = cfg.source
+    ico, ac, sim = cfg["ico_learner"], cfg["actor_critic"], cfg["cartpole_sim"]
+    n_ref = len(ico["rho0"])
+    if n_ref == 0:
+        raise ConfigError(f"{src}: ico_learner.rho0: at least one reflex weight is needed")
+    if ico["train_mask"] and len(ico["train_mask"]) != n_ref * ico["n_inputs"]:
+        raise ConfigError(f"{src}: ico_learner.train_mask: expected {n_ref} x {ico['n_inputs']} values, "
+                          f"got {len(ico['train_mask'])}")
+    if not ac["v_max"] > ac["v_min"]:
+        raise ConfigError(f"{src}: actor_critic.v_max: must be greater than v_min")
+    counts = ac["critic_counts"]
+    if not counts or any(c < 1 for c in counts):
+        raise ConfigError(f"{src}: actor_critic.critic_counts: the critic grid is empty")
+    if len(ac["critic_centres"]) != sum(counts):
+        raise ConfigError(f"{src}: actor_critic.critic_centres: expected {sum(counts)} values "
+                          f"(sum of critic_counts), got {len(ac['critic_centres'])}")
+    if ac["critic_widths"] and len(ac["critic_widths"]) != sum(counts):
+        raise ConfigError(f"{src}: actor_critic.critic_widths: expected {sum(counts)} values, "
+                          f"got {len(ac['critic_widths'])}")
+    if not (ico["enabled"] or ac["enabled"]):
+        raise ConfigError(f"{src}: ico_learner.enabled / actor_critic.enabled: at least one learner must run")
+    if sim["reflex_x"] > sim["x_limit"] or sim["reflex_theta_deg"] > sim["theta_limit_deg"]:
+        raise ConfigError(f"{src}: cartpole_sim.reflex_x / reflex_theta_deg: the reflex must fire "
+                          "inside the failure limits")
+    try:
+        critic_grid(cfg)
+    except ValueError as exc:
+        raise ConfigError(f"{src}: actor_critic.critic_centres: {exc}") from None
+
+
+def critic_grid(cfg):
+    from .core.critic import Grid
+    ac = cfg["actor_critic"]
+    counts = ac["critic_counts"]
+    edges = [0] + list(_cumsum(counts))
+    centres = [ac["critic_centres"][a:b] for a, b in zip(edges[:-1], edges[1:])]
+    widths = None
+    if ac["critic_widths"]:
+        widths = [ac["critic_widths"][a:b] for a, b in zip(edges[:-1], edges[1:])]
+    return Grid(centres, widths)
+
+
+def _cumsum(xs):
+    s = 0
+    for x in xs:
+        s += x
+        yield s

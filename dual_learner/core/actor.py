@@ -1,0 +1,70 @@
+"""Actor of Eq. 3 and 5 with the exploration of Eq. 4 or the authors' learned sigma."""
+import math
+
+from numba import njit
+
+EXPLORATION_DOYA = 0     # Eq. 4: eps = xi n clip((Vmax - V)/(Vmax - Vmin), 0, 1)
+EXPLORATION_LEARNED = 1  # authors' code: eps = sigma n, sigma = xi / (1 + e^-s), s learned
+EXPLORATIONS = {"doya": EXPLORATION_DOYA, "learned_sigma": EXPLORATION_LEARNED}
+
+
+@njit(cache=True, inline="always")
+def doya_factor(V, v_max, v_min):
+    f = (v_max - V) / (v_max - v_min)
+    if f < 0.0:
+        return 0.0
+    if f > 1.0:
+        return 1.0
+    return f
+
+
+@njit(cache=True, inline="always")
+def doya_exploration(n, V, xi, v_max, v_min):
+    """Eq. 4 for one standard-normal draw n."""
+    return xi * n * doya_factor(V, v_max, v_min)
+
+
+@njit(cache=True, inline="always")
+def lowpass(e_prev, n, beta):
+    """e <- (1 - beta) e + beta n; beta = 1 is unfiltered noise."""
+    return (1.0 - beta) * e_prev + beta * n
+
+
+@njit(cache=True, inline="always")
+def learned_sigma(s, sigma_max):
+    return sigma_max / (1.0 + math.exp(-s))
+
+
+@njit(cache=True, inline="always")
+def clip1(v):
+    if v > 1.0:
+        return 1.0
+    if v < -1.0:
+        return -1.0
+    return v
+
+
+@njit(cache=True, inline="always")
+def actor_output(eps, w, x):
+    """O_RL = eps + sum_k w_k x_k (Eq. 3)."""
+    o = eps
+    for k in range(x.shape[0]):
+        o += w[k] * x[k]
+    return o
+
+
+@njit(cache=True, inline="always")
+def actor_update(w, x, alpha, delta, eps):
+    """Eq. 5: w_k += alpha delta x_k eps."""
+    g = alpha * delta * eps
+    for k in range(x.shape[0]):
+        w[k] += g * x[k]
+
+
+@njit(cache=True, inline="always")
+def learned_sigma_update(w, x, s, n, sigma, alpha, sigma_rate, sigma_max, delta):
+    """The authors' Gullapalli-style step; returns the new s."""
+    g = alpha * delta * clip1(n / (sigma * sigma))
+    for k in range(x.shape[0]):
+        w[k] += g * x[k]
+    return s + sigma_rate * delta * clip1((n * n - sigma * sigma) * (1.0 - sigma / sigma_max) / (sigma * sigma))

@@ -1,0 +1,81 @@
+"""Cart-pole of Sec. 5.1: Eq. 11-12, RK4, reflex, reward, failure, input scaling."""
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def sgn(v):
+    return (v > 0.0) - (v < 0.0)
+
+
+@njit(cache=True, inline="always")
+def accelerations(xd, th, thd, F, g, M, m, l, mu_c, mu_p):
+    """(x_dd, th_dd) of Eq. 11-12; theta > 0 leans towards +x, F > 0 pushes to +x."""
+    s = math.sin(th)
+    c = math.cos(th)
+    Mm = M + m
+    fc = mu_c * sgn(xd)
+    th_dd = (g * s + c * ((-F - m * l * thd * thd * s + fc) / Mm) - mu_p * thd / (m * l)) / (
+        l * (4.0 / 3.0 - m * c * c / Mm))
+    x_dd = (F + m * l * (thd * thd * s - th_dd * c) - fc) / Mm
+    return x_dd, th_dd
+
+
+@njit(cache=True, inline="always")
+def rk4(x, xd, th, thd, F, dt, g, M, m, l, mu_c, mu_p):
+    """One RK4 step of the cart-pole with the force held over the step."""
+    a1, b1 = accelerations(xd, th, thd, F, g, M, m, l, mu_c, mu_p)
+    h = 0.5 * dt
+    xd2 = xd + h * a1
+    thd2 = thd + h * b1
+    a2, b2 = accelerations(xd2, th + h * thd, thd2, F, g, M, m, l, mu_c, mu_p)
+    xd3 = xd + h * a2
+    thd3 = thd + h * b2
+    a3, b3 = accelerations(xd3, th + h * thd2, thd3, F, g, M, m, l, mu_c, mu_p)
+    xd4 = xd + dt * a3
+    thd4 = thd + dt * b3
+    a4, b4 = accelerations(xd4, th + dt * thd3, thd4, F, g, M, m, l, mu_c, mu_p)
+    d6 = dt / 6.0
+    return (x + d6 * (xd + 2.0 * xd2 + 2.0 * xd3 + xd4),
+            xd + d6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+            th + d6 * (thd + 2.0 * thd2 + 2.0 * thd3 + thd4),
+            thd + d6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4))
+
+
+@njit(cache=True, inline="always")
+def reflex(x, th, reflex_x, reflex_th):
+    """x0 of Sec. 5.1: +1 if x < -2.35 or th > 11.5 deg, -1 if x > 2.35 or th < -11.5 deg."""
+    if x < -reflex_x or th > reflex_th:
+        return 1.0
+    if x > reflex_x or th < -reflex_th:
+        return -1.0
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def failed(x, th, x_limit, th_limit):
+    return abs(x) > x_limit or abs(th) > th_limit
+
+
+@njit(cache=True, inline="always")
+def scale(v, half_range, clip):
+    """Linear map of [-half_range, half_range] onto [-1, 1], optionally clipped."""
+    z = v / half_range
+    if clip:
+        if z > 1.0:
+            return 1.0
+        if z < -1.0:
+            return -1.0
+    return z
+
+
+def energy(state, g=9.8, M=1.0, m=0.1, l=0.5):
+    """Total mechanical energy of the cart and a uniform rod of half length l (for tests)."""
+    x, xd, th, thd = state
+    # Rod centre at (x + l sin th, l cos th); inertia about centre m (2l)^2 / 12.
+    vx = xd + l * thd * np.cos(th)
+    vy = -l * thd * np.sin(th)
+    kin = 0.5 * M * xd ** 2 + 0.5 * m * (vx ** 2 + vy ** 2) + 0.5 * (m * (2 * l) ** 2 / 12.0) * thd ** 2
+    return kin + m * g * l * np.cos(th)

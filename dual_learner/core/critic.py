@@ -1,0 +1,236 @@
+"""Critic of Eq. 6-8: a normalized Gaussian RBF network on a grid.
+
+a_j = exp(-sum_d ((u_d - c_{j,d}) / sigma_{j,d})^2). On a grid, c_{j,d} and sigma_{j,d} depend only
+on the index of j along d, so a_j is a product of per-dimension factors: sum_d n_d exponentials and
+~M products replace M * D exponentials, and sum_j a_j = prod_d sum_i e_{d,i}.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+
+class Grid:
+    """Per-dimension centres and widths, flattened for the compiled kernels."""
+
+    def __init__(self, centres, widths=None):
+        centres = [np.asarray(c, dtype=float) for c in centres]
+        if not centres or any(c.size == 0 for c in centres):
+            raise ValueError("critic grid needs at least one centre in every dimension")
+        if widths is None:
+            widths = [nearest_widths(c) for c in centres]
+        widths = [np.asarray(s, dtype=float) for s in widths]
+        if [c.size for c in centres] != [s.size for s in widths]:
+            raise ValueError("critic grid: one width per centre is needed")
+        if any((s <= 0).any() or not np.isfinite(s).all() for s in widths):
+            raise ValueError("critic grid: widths must be finite and positive")
+        self.counts = np.array([c.size for c in centres], dtype=np.int64)
+        self.offsets = np.concatenate([[0], np.cumsum(self.counts)[:-1]]).astype(np.int64)
+        self.centres = np.concatenate(centres)
+        self.widths = np.concatenate(widths)
+        self.inv_widths = 1.0 / self.widths
+        self.M = int(np.prod(self.counts))
+        self.D = len(centres)
+
+    def dense(self):
+        """(M, D) centre and width matrices in the kernel's row-major basis order."""
+        idx = np.array(np.unravel_index(np.arange(self.M), tuple(self.counts))).T
+        C = np.empty((self.M, self.D))
+        S = np.empty((self.M, self.D))
+        for d in range(self.D):
+            C[:, d] = self.centres[self.offsets[d] + idx[:, d]]
+            S[:, d] = self.widths[self.offsets[d] + idx[:, d]]
+        return C, S
+
+
+def nearest_widths(c):
+    """Width = 2 x the distance to the nearest neighbouring centre along the dimension
+    (the paper's rule, read per dimension: the units of the dimensions differ)."""
+    c = np.asarray(c, dtype=float)
+    if c.size == 1:
+        return np.ones(1)
+    order = np.sort(c)
+    gaps = np.diff(order)
+    if (gaps <= 0).any():
+        raise ValueError("critic grid: centres along a dimension must be distinct")
+    near = np.empty(c.size)
+    near[0] = gaps[0]
+    near[-1] = gaps[-1]
+    near[1:-1] = np.minimum(gaps[:-1], gaps[1:])
+    out = np.empty(c.size)
+    out[np.argsort(c)] = 2.0 * near
+    return out
+
+
+@njit(cache=True, inline="always")
+def exponentials(u, centres, inv_widths, offsets, counts, e):
+    """e_{d,i} = exp(-((u_d - c_{d,i}) / sigma_{d,i})^2); returns 1 / Z, Z = prod_d sum_i e_{d,i}
+    = sum_j a_j. Far outside the grid every exponential underflows and 1/Z is taken as 0: no
+    basis speaks for such a state."""
+    Z = 1.0
+    for d in range(counts.shape[0]):
+        s = 0.0
+        o = offsets[d]
+        for i in range(counts[d]):
+            q = (u[d] - centres[o + i]) * inv_widths[o + i]
+            v = math.exp(-q * q)
+            e[o + i] = v
+            s += v
+        Z *= s
+    return 1.0 / Z if Z > 0.0 else 0.0
+
+
+@njit(cache=True, inline="always")
+def outer_dims(e, scale, offsets, counts, d0, d1, out, base):
+    """out[base + j] = scale * prod_{d0 <= d < d1} e_{d, i_d(j)}, row-major over dims d0..d1-1.
+    Returns the number of entries."""
+    L = 1
+    out[base] = scale
+    for d in range(d0, d1):
+        n = counts[d]
+        o = offsets[d]
+        # Backwards, so that no entry is overwritten before it is read.
+        for i in range(L - 1, -1, -1):
+            val = out[base + i]
+            for k in range(n - 1, -1, -1):
+                out[base + i * n + k] = val * e[o + k]
+        L *= n
+    return L
+
+
+@njit(cache=True, inline="always")
+def split(counts):
+    """The basis index j = a * B + b: b runs over the last two dimensions (a block long enough for
+    a fast inner loop), a over the others."""
+    D = counts.shape[0]
+    return D - 2 if D >= 2 else 0
+
+
+@njit(cache=True, inline="always")
+def factors(e, inv_z, offsets, counts, f):
+    """f[:A] = outer factors (times 1/Z), f[A:A+B] = inner factors; returns (A, B)."""
+    D = counts.shape[0]
+    s = split(counts)
+    A = outer_dims(e, inv_z, offsets, counts, 0, s, f, 0)
+    B = outer_dims(e, 1.0, offsets, counts, s, D, f, A)
+    return A, B
+
+
+def scratch_size(counts):
+    """Length of the scratch arrays `value_of` and `update_value_of` take."""
+    counts = [int(c) for c in counts]
+    s = len(counts) - 2 if len(counts) >= 2 else 0
+    return int(np.prod(counts[:s])) + int(np.prod(counts[s:]))
+
+
+@njit(cache=True)
+def outer(e, inv_z, offsets, counts, prune, y):
+    """y_j = a_j / Z (Eq. 7) from the per-dimension factors, row-major basis order (last
+    dimension fastest); y_j below `prune` set to 0 (the authors' code uses 0.001)."""
+    L = outer_dims(e, inv_z, offsets, counts, 0, counts.shape[0], y, 0)
+    if prune > 0.0:
+        for j in range(L):
+            if y[j] < prune:
+                y[j] = 0.0
+
+
+@njit(cache=True)
+def features(u, centres, inv_widths, offsets, counts, prune, y, e):
+    """Normalized activations y_j (Eq. 7) of the critic inputs u, written into y."""
+    outer(e, exponentials(u, centres, inv_widths, offsets, counts, e), offsets, counts, prune, y)
+
+
+@njit(cache=True, inline="always")
+def value_of(v, e, inv_z, offsets, counts, prune, f):
+    """V = sum_j v_j y_j (Eq. 6) for the factors e, 1/Z of a state, without forming y:
+    y_{aB+b} = f_a f_{A+b}. f is scratch of scratch_size(counts)."""
+    A, B = factors(e, inv_z, offsets, counts, f)
+    V = 0.0
+    for a in range(A):
+        fa = f[a]
+        base = a * B
+        s0 = s1 = 0.0
+        b = 0
+        if prune > 0.0:
+            for b in range(B):
+                y = fa * f[A + b]
+                if y >= prune:
+                    s0 += v[base + b] * y
+            V += s0
+            continue
+        while b + 2 <= B:
+            s0 += v[base + b] * f[A + b]
+            s1 += v[base + b + 1] * f[A + b + 1]
+            b += 2
+        if b < B:
+            s0 += v[base + b] * f[A + b]
+        V += fa * (s0 + s1)
+    return V
+
+
+@njit(cache=True, inline="always")
+def update_value_of(v, e_old, inv_z_old, g, e_new, inv_z_new, offsets, counts, prune, f_old, f_new):
+    """v_j += g y_j(x) (Eq. 8 with g = lambda delta), then V(x') = sum_j v_j y_j(x') with the
+    updated v, in one pass; the same sums as value_of. f_old, f_new are scratch."""
+    A, B = factors(e_old, inv_z_old, offsets, counts, f_old)
+    factors(e_new, inv_z_new, offsets, counts, f_new)
+    V = 0.0
+    for a in range(A):
+        go = g * f_old[a]
+        fa = f_new[a]
+        base = a * B
+        s0 = s1 = 0.0
+        if prune > 0.0:
+            for b in range(B):
+                if f_old[a] * f_old[A + b] >= prune:
+                    v[base + b] += go * f_old[A + b]
+                y = fa * f_new[A + b]
+                if y >= prune:
+                    s0 += v[base + b] * y
+            V += s0
+            continue
+        b = 0
+        while b + 2 <= B:
+            v[base + b] += go * f_old[A + b]
+            v[base + b + 1] += go * f_old[A + b + 1]
+            s0 += v[base + b] * f_new[A + b]
+            s1 += v[base + b + 1] * f_new[A + b + 1]
+            b += 2
+        if b < B:
+            v[base + b] += go * f_old[A + b]
+            s0 += v[base + b] * f_new[A + b]
+        V += fa * (s0 + s1)
+    return V
+
+
+def features_direct(u, C, S):
+    """Eq. 7 term by term (M exponentials), the reference for the separable form."""
+    a = np.exp(-np.sum(((np.asarray(u) - C) / S) ** 2, axis=1))
+    return a / a.sum()
+
+
+@njit(cache=True, inline="always")
+def value(v, y):
+    """V = sum_j v_j y_j (Eq. 6). Four partial sums in a fixed order: deterministic, and they
+    break the chain of dependent additions that would otherwise set the speed."""
+    n = v.shape[0]
+    s0 = s1 = s2 = s3 = 0.0
+    j = 0
+    while j + 4 <= n:
+        s0 += v[j] * y[j]
+        s1 += v[j + 1] * y[j + 1]
+        s2 += v[j + 2] * y[j + 2]
+        s3 += v[j + 3] * y[j + 3]
+        j += 4
+    while j < n:
+        s0 += v[j] * y[j]
+        j += 1
+    return (s0 + s1) + (s2 + s3)
+
+
+@njit(cache=True, inline="always")
+def critic_update(v, y, lam, delta):
+    """Eq. 8: v_j += lam delta y_j."""
+    g = lam * delta
+    for j in range(v.shape[0]):
+        v[j] += g * y[j]

@@ -1,0 +1,66 @@
+"""One learner step each, composed from the equations; the batch kernels and the nodes both call
+these, so the graph and the engine perform the same floating-point operations in the same order."""
+import math
+
+from numba import njit
+
+from .actor import (EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma,
+                    learned_sigma_update, lowpass)
+from .critic import exponentials, update_value_of, value_of
+from .ico import ico_update
+from .noise import normal
+from .td import td_error
+
+
+@njit(cache=True, inline="always")
+def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, beta, scale):
+    """Exploration (Eq. 4 or learned sigma) and O_RL (Eq. 3).
+
+    Returns (o_rl, eps, n, e_filt, sigma): n is the draw used (after the low-pass filter),
+    scale multiplies the exploration (0 switches it off, the robot's decay lowers it)."""
+    n = normal(key, counter)
+    if beta < 1.0:
+        e_filt = lowpass(e_filt, n, beta)
+        n = e_filt
+    if exploration == EXPLORATION_DOYA:
+        sigma = xi * doya_factor(V, v_max, v_min)
+    else:
+        sigma = learned_sigma(s, xi)
+    eps = scale * sigma * n
+    return actor_output(eps, w, ua), eps, n, e_filt, sigma
+
+
+@njit(cache=True, inline="always")
+def ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y):
+    """Critic factors of a state into e; returns (1/Z, V)."""
+    inv_z = exponentials(uc, centres, inv_widths, offsets, counts, e)
+    return inv_z, value_of(v, e, inv_z, offsets, counts, prune, y)
+
+
+@njit(cache=True, inline="always")
+def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_widths, offsets,
+             counts, prune, ua, R, terminal, V, eps, n, sigma, s, exploration,
+             alpha, lam, gamma, terminal_rule, td_clip, sigma_rate, xi, learn):
+    """Critic factors of x' (into e_new), TD error (Eq. 9), actor (Eq. 5) and critic (Eq. 8)
+    updates. e_old, inv_z_old hold the factors of x. Returns (delta, V(x') after the update, s,
+    1/Z of x'); y_old, y_new are scratch."""
+    inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new)
+    delta = td_error(R, V, V_next, gamma, terminal, terminal_rule, td_clip)
+    if learn:
+        if exploration == EXPLORATION_DOYA:
+            actor_update(w, ua, alpha, delta, eps)
+        elif sigma > 0.0 and eps != 0.0:
+            s = learned_sigma_update(w, ua, s, n, sigma, alpha, sigma_rate, xi, delta)
+        V_next = update_value_of(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, offsets, counts,
+                                 prune, y_old, y_new)
+    return delta, V_next, s, inv_z_new
+
+
+@njit(cache=True, inline="always")
+def ico_learn(rho, z, x0, x0_next, mask, mu, rule, threshold):
+    return ico_update(rho, z, x0, x0_next, mask, mu, rule, threshold)
+
+
+def exploration_decay(count, decay):
+    """The robot task's exp(-count / decay); decay <= 0 means no decay."""
+    return 1.0 if decay <= 0 else math.exp(-count / decay)

@@ -1,0 +1,16 @@
+"""Mixer of Eq. 10: O_COM = zeta (O_ICO + O_RL)."""
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def mix(o_ico, o_rl, use_ico, use_rl, zeta, zeta_alone):
+    """A switched-off learner contributes nothing; zeta_alone says whether zeta still
+    scales the output when only one learner runs (REPRODUCTION_NOTES §3.6)."""
+    o = 0.0
+    if use_ico:
+        o += o_ico
+    if use_rl:
+        o += o_rl
+    if use_ico and use_rl:
+        return zeta * o
+    return zeta * o if zeta_alone else o

@@ -1,0 +1,65 @@
+"""Counter-based exploration noise: a pure function of (seed, run, stream, counter).
+
+The graph and the batch engine draw the same numbers without sharing generator state,
+and a grid can be split across processes without changing any result.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+_GAMMA = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_S30 = np.uint64(30)
+_S27 = np.uint64(27)
+_S31 = np.uint64(31)
+_S11 = np.uint64(11)
+_S32 = np.uint64(32)
+_MASK32 = np.uint64(0xFFFFFFFF)
+
+# Streams keep the exploration noise and the initial-state noise independent.
+STREAM_EXPLORATION = 1
+STREAM_INITIAL = 2
+
+
+@njit(cache=True, inline="always")
+def mix64(z):
+    """SplitMix64's finaliser (uint64 -> uint64)."""
+    z = (z ^ (z >> _S30)) * _M1
+    z = (z ^ (z >> _S27)) * _M2
+    return z ^ (z >> _S31)
+
+
+@njit(cache=True)
+def stream_key(seed, run, stream):
+    """Key of one noise stream; computed once per run, not per step."""
+    k = mix64(np.uint64(seed) * _GAMMA + np.uint64(0x5851F42D4C957F2D))
+    k = mix64(k ^ (np.uint64(run) * _GAMMA))
+    return mix64(k ^ (np.uint64(stream) * _GAMMA + _GAMMA))
+
+
+@njit(cache=True, inline="always")
+def uniform_pair(key, counter):
+    """Two uniforms in (0, 1] from one hash of (key, counter)."""
+    h = mix64(key + (np.uint64(counter) + np.uint64(1)) * _GAMMA)
+    u1 = (float(h >> _S32) + 1.0) * 2.3283064365386963e-10
+    u2 = (float(h & _MASK32) + 0.5) * 2.3283064365386963e-10
+    return u1, u2
+
+
+@njit(cache=True, inline="always")
+def normal(key, counter):
+    """Standard normal draw number `counter` of the stream `key` (Box-Muller)."""
+    u1, u2 = uniform_pair(key, counter)
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(6.283185307179586 * u2)
+
+
+@njit(cache=True)
+def normals(seed, run, stream, start, count):
+    """Array form, for tests and for nodes that want a block of draws."""
+    key = stream_key(seed, run, stream)
+    out = np.empty(count)
+    for i in range(count):
+        out[i] = normal(key, start + i)
+    return out

@@ -1,0 +1,25 @@
+"""TD error of Eq. 9, discrete: delta = R + gamma V(x') - V(x), gamma = 1 - dt/tau."""
+from numba import njit
+
+TERMINAL_ZERO = 0       # at failure delta = R - V(x): the failed state has no future
+TERMINAL_BOOTSTRAP = 1  # at failure delta = R + gamma V(x') - V(x), as Eq. 9 is printed
+TERMINALS = {"terminal": TERMINAL_ZERO, "bootstrap": TERMINAL_BOOTSTRAP}
+
+
+def gamma_of(dt, tau):
+    return 1.0 - dt / tau
+
+
+@njit(cache=True, inline="always")
+def td_error(R, V, V_next, gamma, terminal, terminal_rule, clip):
+    """clip <= 0 means no clipping."""
+    if terminal and terminal_rule == TERMINAL_ZERO:
+        d = R - V
+    else:
+        d = R + gamma * V_next - V
+    if clip > 0.0:
+        if d > clip:
+            d = clip
+        elif d < -clip:
+            d = -clip
+    return d

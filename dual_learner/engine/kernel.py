@@ -1,0 +1,218 @@
+"""The compiled cart-pole learning run: trials from one initial condition until success or the
+trial limit (Sec. 5.1), built from the core's equations."""
+import math
+
+import numpy as np
+from numba import njit
+
+from ..core.cartpole import failed, reflex, rk4, scale
+from ..core.actor import actor_output
+from ..core.ico import ico_output
+from ..core.learners import ac_act, ac_learn, ac_observe, ico_learn
+from ..core.mixer import mix
+from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
+from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
+                   GAMMA, ICO_ON, ICO_RAW, ICO_START, INIT_PER_TRIAL, INIT_SD_THD, INIT_SD_XD,
+                   INIT_TH, INIT_UNIFORM, INIT_X, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
+                   MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, SIG_RATE, TD_CLIP,
+                   TD_TERM, TH_LIM, THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE)
+
+TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
+STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diverged"}
+# Columns of the per-trial record.
+REC_STEPS, REC_RHO, REC_W = 0, 1, 5
+REC_COLS = 9
+
+
+@njit(cache=True, inline="always")
+def observe(x, xd, th, thd, P, raw, scaled):
+    raw[0] = x
+    raw[1] = xd
+    raw[2] = th
+    raw[3] = thd
+    clip = P[CLIP] != 0.0
+    scaled[0] = scale(x, P[R_X], clip)
+    scaled[1] = scale(xd, P[R_XD], clip)
+    scaled[2] = scale(th, P[R_TH], clip)
+    scaled[3] = scale(thd, P[R_THD], clip)
+
+
+@njit(cache=True, inline="always")
+def pick(raw, scaled, use_raw, out):
+    if use_raw:
+        out[:] = raw
+    else:
+        out[:] = scaled
+
+
+@njit(cache=True)
+def initial_velocities(P, seed, run, trial):
+    """Initial (x_dot, theta_dot): Gaussian or uniform noise, once per run or per trial."""
+    key = stream_key(seed, run, STREAM_INITIAL)
+    c = trial if P[INIT_PER_TRIAL] != 0.0 else 0
+    if P[INIT_UNIFORM] != 0.0:
+        u1, u2 = uniform_pair(key, c)
+        return P[INIT_SD_XD] * (2.0 * u1 - 1.0), P[INIT_SD_THD] * (2.0 * u2 - 1.0)
+    return P[INIT_SD_XD] * normal(key, 2 * c), P[INIT_SD_THD] * normal(key, 2 * c + 1)
+
+
+@njit(cache=True, nogil=True)
+def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
+            rho, w, v, rec):
+    """One learning run from (x_init [m], th_init [rad]); rho, w, v are the starting weights and
+    receive the final ones. rec (n_trials x REC_COLS, or 0 rows) receives the per-trial record.
+    Returns (status, trials, total_steps)."""
+    Mb = v.shape[0]
+    # Scratch for the critic's factors (outer and inner blocks), old and new state.
+    y_old = np.empty(Mb + centres.shape[0] + 1)
+    y_new = np.empty(Mb + centres.shape[0] + 1)
+    e_old = np.empty(centres.shape[0])
+    e_new = np.empty(centres.shape[0])
+    inv_z = 0.0
+    raw = np.empty(4)
+    sc = np.empty(4)
+    z = np.empty(4)
+    ua = np.empty(4)
+    uc = np.empty(4)
+    x0 = np.zeros(1)
+    x0_n = np.zeros(1)
+    key = stream_key(seed, run, STREAM_EXPLORATION)
+    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P]
+    gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
+    max_steps = int(P[MAX_STEPS])
+    max_trials = int(P[MAX_TRIALS])
+    ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
+    ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
+    mu, rule, thresh = P[MU], int(P[RULE]), P[THRESH]
+    alpha, lam, gamma, xi, vmax, vmin = P[ALPHA], P[LAM], P[GAMMA], P[XI], P[VMAX], P[VMIN]
+    expl, sig_rate, beta, prune = int(P[EXPL]), P[SIG_RATE], P[BETA], P[PRUNE]
+    td_term, td_clip = int(P[TD_TERM]), P[TD_CLIP]
+    zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
+    s_sig = 0.0
+    total = 0
+    trial = 0
+    checking = False  # the second trial of the two-trial success rule
+    n_rec = rec.shape[0]
+    while trial < max_trials:
+        ico_act = ico_on and trial >= P[ICO_START]
+        ac_active = ac_on and trial >= P[AC_START]
+        xd0, thd0 = initial_velocities(P, seed, run, trial)
+        x, xd, th, thd = x_init, xd0, th_init, thd0
+        observe(x, xd, th, thd, P, raw, sc)
+        x0[0] = reflex(x, th, ref_x, ref_th)
+        V = 0.0
+        if ac_active:
+            pick(raw, sc, critic_raw, uc)
+            inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts,
+                                  prune, e_old, y_old)
+        e_filt = 0.0
+        steps = 0
+        ok = True
+        diverged = False
+        explore = 0.0 if checking else 1.0
+        # No array variable is rebound inside the step loop: rebinding costs reference counting.
+        while True:
+            pick(raw, sc, ico_raw, z)
+            pick(raw, sc, actor_raw, ua)
+            o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
+            o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
+            if ac_active:
+                o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, xi, vmax,
+                                                     vmin, expl, beta, explore)
+            F = gain * mix(o_ico, o_rl, ico_act, ac_active, zeta, zeta_alone)
+            if not math.isfinite(F):
+                diverged = True
+                break
+            x, xd, th, thd = rk4(x, xd, th, thd, F, dt, g, Mc, m, l, mu_c, mu_p)
+            total += 1
+            steps += 1
+            fail = failed(x, th, x_lim, th_lim)
+            observe(x, xd, th, thd, P, raw, sc)
+            if ac_active:
+                R = -1.0 if fail else 0.0
+                pick(raw, sc, critic_raw, uc)
+                delta, V, s_sig, inv_z = ac_learn(
+                    v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets,
+                    counts, prune, ua, R, fail, V, eps, n, sigma, s_sig, expl, alpha, lam, gamma,
+                    td_term, td_clip, sig_rate, xi, True)
+                e_old[:] = e_new
+            x0_n[0] = reflex(x, th, ref_x, ref_th)
+            if ico_act and not checking:
+                ico_learn(rho, z, x0, x0_n, mask, mu, rule, thresh)
+            x0[0] = x0_n[0]
+            if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th) and math.isfinite(thd)):
+                diverged = True
+                break
+            if fail:
+                ok = False
+                break
+            if steps >= max_steps:
+                break
+        if trial < n_rec:
+            rec[trial, REC_STEPS] = steps
+            for k in range(4):
+                rec[trial, REC_RHO + k] = rho[k]
+                rec[trial, REC_W + k] = w[k]
+        trial += 1
+        for k in range(4):
+            if not (math.isfinite(rho[k]) and math.isfinite(w[k])):
+                diverged = True
+        if diverged:
+            return DIVERGED, trial, total
+        if ok:
+            if P[TWO_TRIAL] != 0.0 and not checking:
+                checking = True
+                continue
+            return SUCCESS, trial, total
+        checking = False
+    return TRIAL_LIMIT, trial, total
+
+
+@njit(cache=True, nogil=True)
+def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
+             status, trials, steps, weights, recs):
+    """Runs i = 0..n-1 from inits[i] = (x, theta [rad]) with run index runs[i]; weights[i] receives
+    (rho, w); recs is (n, n_trials, REC_COLS) or (n, 0, REC_COLS)."""
+    Mb = 1
+    for d in range(counts.shape[0]):
+        Mb *= counts[d]
+    for i in range(runs.shape[0]):
+        rho = np.zeros(4)
+        w = np.zeros(4)
+        v = np.zeros(Mb)
+        st, tr, to = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i],
+                             inits[i, 0], inits[i, 1], rho, w, v, recs[i])
+        status[i] = st
+        trials[i] = tr
+        steps[i] = to
+        weights[i, :4] = rho
+        weights[i, 4:] = w
+
+
+@njit(cache=True)
+def rollout(P, rho, w, rho0, x_init, th_init, steps, use_ico, use_rl, trace):
+    """Fixed weights, no exploration, no learning, zero initial velocities (Figs. 9-11).
+    trace[i] = (t, x, x_dot, theta, theta_dot, F applied from there); returns the number of steps
+    taken (fewer than `steps` if the system failed)."""
+    raw = np.empty(4)
+    sc = np.empty(4)
+    x0 = np.zeros(1)
+    x, xd, th, thd = x_init, 0.0, th_init, 0.0
+    dt = P[DT]
+    for i in range(steps + 1):
+        observe(x, xd, th, thd, P, raw, sc)
+        x0[0] = reflex(x, th, P[REF_X], P[REF_TH])
+        o_ico = ico_output(rho0, x0, rho, raw if P[ICO_RAW] != 0.0 else sc)
+        o_rl = actor_output(0.0, w, raw if P[ACTOR_RAW] != 0.0 else sc)
+        F = P[GAIN] * mix(o_ico, o_rl, use_ico, use_rl, P[ZETA], P[ZETA_ALONE] != 0.0)
+        trace[i, 0] = i * dt
+        trace[i, 1] = x
+        trace[i, 2] = xd
+        trace[i, 3] = th
+        trace[i, 4] = thd
+        trace[i, 5] = F
+        if i == steps or (i > 0 and failed(x, th, P[X_LIM], P[TH_LIM])):
+            trace[i, 5] = 0.0
+            return i
+        x, xd, th, thd = rk4(x, xd, th, thd, F, dt, P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P])
+    return steps

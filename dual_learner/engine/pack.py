@@ -1,0 +1,99 @@
+"""A Config turned into the flat arrays the compiled kernels take."""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import critic_grid
+from ..core.actor import EXPLORATIONS
+from ..core.ico import RULES
+from ..core.td import TERMINALS, gamma_of
+
+# Slots of the float parameter vector P (numba reads module globals as constants).
+DT, G, M, MP, L, MU_C, MU_P, GAIN, X_LIM, TH_LIM, REF_X, REF_TH = range(12)
+R_X, R_XD, R_TH, R_THD, CLIP, INIT_X, INIT_TH, INIT_UNIFORM, INIT_SD_XD, INIT_SD_THD = range(12, 22)
+MAX_STEPS, MAX_TRIALS, TWO_TRIAL, INIT_PER_TRIAL = range(22, 26)
+ICO_ON, ICO_RAW, MU, RULE, THRESH, ICO_START = range(26, 32)
+AC_ON, ACTOR_RAW, CRITIC_RAW, ALPHA, LAM, GAMMA, XI, VMAX, VMIN, EXPL, SIG_RATE, BETA = range(32, 44)
+PRUNE, TD_TERM, TD_CLIP, AC_START, ZETA, ZETA_ALONE = range(44, 50)
+NP = 50
+
+
+@dataclass
+class Packed:
+    P: np.ndarray
+    centres: np.ndarray
+    inv_widths: np.ndarray
+    offsets: np.ndarray
+    counts: np.ndarray
+    rho0: np.ndarray
+    mask: np.ndarray
+    seed: int
+
+    @property
+    def M(self):
+        return int(np.prod(self.counts))
+
+
+def pack(cfg, init=None):
+    """init = (x [m], theta [deg]) overrides the file's initial condition."""
+    sim, ico, ac, mx = cfg["cartpole_sim"], cfg["ico_learner"], cfg["actor_critic"], cfg["mixer"]
+    P = np.zeros(NP)
+    P[DT] = sim["dt"]
+    P[G] = sim["gravity"]
+    P[M] = sim["cart_mass"]
+    P[MP] = sim["pole_mass"]
+    P[L] = sim["half_length"]
+    P[MU_C] = sim["mu_c"] if sim["friction"] else 0.0
+    P[MU_P] = sim["mu_p"] if sim["friction"] else 0.0
+    P[GAIN] = sim["force_gain"]
+    P[X_LIM] = sim["x_limit"]
+    P[TH_LIM] = math.radians(sim["theta_limit_deg"])
+    P[REF_X] = sim["reflex_x"]
+    P[REF_TH] = math.radians(sim["reflex_theta_deg"])
+    P[R_X:R_THD + 1] = sim["input_range"]
+    P[CLIP] = sim["input_clip"]
+    x0, th0 = (sim["init_x"], sim["init_theta_deg"]) if init is None else init
+    P[INIT_X] = x0
+    P[INIT_TH] = math.radians(th0)
+    P[INIT_UNIFORM] = sim["init_noise"] == "uniform"
+    P[INIT_SD_XD] = sim["init_noise_xdot"]
+    P[INIT_SD_THD] = sim["init_noise_thetadot"]
+    P[MAX_STEPS] = sim["max_trial_steps"]
+    P[MAX_TRIALS] = sim["max_trials"]
+    P[TWO_TRIAL] = sim["success_rule"] == "two_trial"
+    P[INIT_PER_TRIAL] = sim["init_noise_per_trial"]
+    P[ICO_ON] = ico["enabled"]
+    P[ICO_RAW] = ico["inputs"] == "raw"
+    P[MU] = ico["mu"]
+    P[RULE] = RULES[ico["rule"]]
+    P[THRESH] = ico["threshold"]
+    P[ICO_START] = ico["start_trial"]
+    P[AC_ON] = ac["enabled"]
+    P[ACTOR_RAW] = ac["actor_inputs"] == "raw"
+    P[CRITIC_RAW] = ac["critic_inputs"] == "raw"
+    P[ALPHA] = ac["alpha"]
+    P[LAM] = ac["lam"]
+    P[GAMMA] = gamma_of(sim["dt"], ac["tau"])
+    P[XI] = ac["xi"]
+    P[VMAX] = ac["v_max"]
+    P[VMIN] = ac["v_min"]
+    P[EXPL] = EXPLORATIONS[ac["exploration"]]
+    P[SIG_RATE] = ac["sigma_rate"]
+    P[BETA] = ac["noise_filter"]
+    P[PRUNE] = ac["prune"]
+    P[TD_TERM] = TERMINALS[ac["td_terminal"]]
+    P[TD_CLIP] = ac["td_clip"]
+    P[AC_START] = ac["start_trial"]
+    P[ZETA] = mx["zeta"]
+    P[ZETA_ALONE] = mx["zeta_alone"]
+    if ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4:
+        raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
+                         "len(actor_critic.critic_counts) must be 4")
+    grid = critic_grid(cfg)
+    rho0 = np.asarray(ico["rho0"], dtype=float)
+    if rho0.size != 1:
+        raise ValueError("the cart-pole has one reflex: ico_learner.rho0 needs one value")
+    mask = (np.asarray(ico["train_mask"], dtype=np.int64).reshape(1, 4) if ico["train_mask"]
+            else np.ones((1, 4), dtype=np.int64))
+    return Packed(P, grid.centres, grid.inv_widths, grid.offsets, grid.counts, rho0, mask, cfg["cartpole_sim"]["seed"])

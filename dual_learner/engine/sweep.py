@@ -1,0 +1,154 @@
+"""Many independent learning runs on all cores: compiled kernels (which release the GIL) on a
+thread pool, chunk by chunk; each finished chunk is written atomically, so an interrupted sweep
+resumes where it stopped and never leaves a half-written file."""
+import hashlib
+import json
+import os
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+
+import numpy as np
+
+from .kernel import REC_COLS, run_many
+from .pack import pack
+
+
+def atomic_save(path, **arrays):
+    """np.savez to a temporary file in the same folder, then rename: all or nothing."""
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp.npz")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez_compressed(f, **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_text(path, text):
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_json(path, obj):
+    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True) + "\n")
+
+
+class Progress:
+    """One self-overwriting line on stderr: runs done, rate, time left."""
+
+    def __init__(self, total, label, stream=sys.stderr):
+        self.total, self.label, self.stream = total, label, stream
+        self.done = 0
+        self.t0 = time.monotonic()
+        self.tty = hasattr(stream, "isatty") and stream.isatty()
+        self.last = 0.0
+
+    def add(self, n):
+        self.done += n
+        now = time.monotonic()
+        if now - self.last < (0.2 if self.tty else 10.0) and self.done < self.total:
+            return
+        self.last = now
+        el = now - self.t0
+        left = el / self.done * (self.total - self.done) if self.done else float("nan")
+        msg = f"{self.label}: {self.done}/{self.total} runs, {el:.0f} s elapsed, ~{left:.0f} s left"
+        self.stream.write(("\r" + msg + "   ") if self.tty else msg + "\n")
+        if self.tty and self.done >= self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def _kernel_call(pk, runs, inits, n_rec):
+    n = len(runs)
+    status = np.zeros(n, np.int64)
+    trials = np.zeros(n, np.int64)
+    steps = np.zeros(n, np.int64)
+    weights = np.zeros((n, 8))
+    recs = np.zeros((n, n_rec, REC_COLS))
+    run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
+             np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
+             status, trials, steps, weights, recs)
+    return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs)
+
+
+def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25, label="runs",
+              chunk_dir=None, progress=True):
+    """Learning runs from inits_deg[i] = (x [m], theta [deg]) with run indices runs[i].
+
+    Returns arrays: status (see kernel.STATUS_NAMES), trials, steps, weights (n, 8: rho then w)
+    and, with record_trials, recs (n, max_trials, 9: steps, rho, w after each trial; rows past
+    the last trial are 0). chunk_dir keeps finished chunks so that a rerun resumes."""
+    inits_deg = np.asarray(inits_deg, dtype=float).reshape(-1, 2)
+    runs = np.asarray(runs, dtype=np.int64)
+    if len(inits_deg) != len(runs):
+        raise ValueError("one run index per initial condition is needed")
+    if len(runs) == 0:
+        raise ValueError("no runs requested: the grid is empty")
+    inits = np.column_stack([inits_deg[:, 0], np.radians(inits_deg[:, 1])])
+    pk = pack(cfg)
+    n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
+    threads = threads or os.cpu_count() or 1
+    pieces = [(i, min(i + chunk, len(runs))) for i in range(0, len(runs), chunk)]
+    tag = None
+    if chunk_dir:
+        # Chunks are only reused for the very same parameters and runs.
+        h = hashlib.sha256(pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes()
+                           + pk.rho0.tobytes() + pk.mask.tobytes() + str(pk.seed).encode()
+                           + inits.tobytes() + runs.tobytes() + str(n_rec).encode()).hexdigest()[:16]
+        tag = os.path.join(chunk_dir, f"{label}-{h}")
+        os.makedirs(tag, exist_ok=True)
+    results = [None] * len(pieces)
+    prog = Progress(len(runs), label) if progress else None
+    todo = []
+    for ci, (a, b) in enumerate(pieces):
+        path = tag and os.path.join(tag, f"{ci:06d}.npz")
+        if path and os.path.exists(path):
+            with np.load(path) as z:
+                results[ci] = {k: z[k] for k in z.files}
+            if prog:
+                prog.add(b - a)
+        else:
+            todo.append((ci, a, b, path))
+
+    def work(item):
+        ci, a, b, path = item
+        res = _kernel_call(pk, runs[a:b], inits[a:b], n_rec)
+        if path:
+            atomic_save(path, **res)
+        return ci, res
+
+    with ThreadPoolExecutor(max_workers=threads) as ex:
+        futs = [ex.submit(work, it) for it in todo]
+        try:
+            for fut in as_completed(futs):
+                ci, res = fut.result()
+                results[ci] = res
+                if prog:
+                    prog.add(len(res["status"]))
+        except BaseException:
+            for f in futs:
+                f.cancel()
+            raise
+    return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
+
+
+def warm_up():
+    """Compile (or load from cache) the kernels once, before timing anything."""
+    from .. import config
+    cfg = config.defaults().with_overrides({"cartpole_sim.max_trials": 1, "cartpole_sim.max_trial_steps": 10})
+    run_batch(cfg, [(0.0, 0.0)], [0], progress=False)

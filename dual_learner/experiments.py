@@ -1,0 +1,195 @@
+"""The paper's cart-pole experiments (Figs. 6-12) on the batch engine; each writes its data,
+figures and a machine-readable summary.json into an output folder."""
+import math
+import os
+import time
+
+import numpy as np
+
+from .engine.kernel import REC_COLS, REC_RHO, REC_STEPS, REC_W, STATUS_NAMES, SUCCESS, rollout
+from .engine.pack import pack
+from .engine.sweep import atomic_json, atomic_save, run_batch
+
+LEARNERS = {
+    "combined": {},
+    "actor_critic": {"ico_learner.enabled": False},
+    "ico": {"actor_critic.enabled": False},
+}
+PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}
+
+
+def learner_cfg(cfg, learner):
+    return cfg.with_overrides(LEARNERS[learner])
+
+
+def grid_axes(n_theta, n_x):
+    if n_theta < 1 or n_x < 1:
+        raise ValueError(f"the grid is empty ({n_theta} x {n_x})")
+    return np.linspace(-12.0, 12.0, n_theta), np.linspace(-2.4, 2.4, n_x)
+
+
+def areas(rate):
+    """The three counting rules of REPRODUCTION_NOTES §3.7, in percent."""
+    return {"mean_rate": float(100 * rate.mean()),
+            "any_success": float(100 * (rate > 0).mean()),
+            "majority": float(100 * (rate >= 0.5).mean())}
+
+
+def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEARNERS)):
+    thetas, xs = grid_axes(n_theta, n_x)
+    if runs < 1:
+        raise ValueError("runs must be at least 1")
+    T, X = np.meshgrid(thetas, xs, indexing="ij")
+    pts = np.column_stack([X.ravel(), T.ravel()])
+    inits = np.repeat(pts, runs, axis=0)
+    run_ids = np.arange(len(inits))
+    summary = {"grid": {"theta_deg": thetas.tolist(), "x_m": xs.tolist(), "runs": runs},
+               "paper_areas_percent": PAPER_AREAS, "learners": {}}
+    maps = {}
+    for name in learners:
+        t0 = time.monotonic()
+        res = run_batch(learner_cfg(cfg, name), inits, run_ids, threads=threads, label=f"fig6 {name}",
+                        chunk=runs, chunk_dir=os.path.join(out, "chunks"))
+        ok = (res["status"] == SUCCESS).reshape(n_theta, n_x, runs)
+        rate = ok.mean(axis=2)
+        maps[name] = rate
+        tr = res["trials"].reshape(n_theta, n_x, runs)
+        summary["learners"][name] = {
+            "areas_percent": areas(rate),
+            "mean_trials_to_success": float(tr[ok].mean()) if ok.any() else None,
+            "diverged_runs": int((res["status"] == 2).sum()),
+            "total_steps": int(res["steps"].sum()),
+            "wall_time_s": round(time.monotonic() - t0, 1),
+        }
+        atomic_save(os.path.join(out, f"fig6_{name}.npz"), rate=rate, trials=tr, status=res["status"].reshape(
+            n_theta, n_x, runs), theta_deg=thetas, x_m=xs)
+    from .plots import plot_fig6
+    plot_fig6(maps, thetas, xs, summary, os.path.join(out, "fig6.png"))
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary
+
+
+FIG7_POINTS = {"a_noncritical": (1.0, -1.0), "b_critical": (-1.8, -5.0)}
+
+
+def fig7(cfg, out, runs=25, threads=None):
+    summary = {"runs": runs, "points": {}}
+    curves = {}
+    for key, (x, th) in FIG7_POINTS.items():
+        summary["points"][key] = {"x_m": x, "theta_deg": th, "learners": {}}
+        for name in LEARNERS:
+            res = run_batch(learner_cfg(cfg, name), [(x, th)] * runs, np.arange(runs), threads=threads,
+                            chunk=max(1, runs // (2 * (threads or os.cpu_count() or 1))),
+                            label=f"fig7 {key} {name}")
+            ok = res["status"] == SUCCESS
+            curves[(key, name)] = np.where(ok, res["trials"], np.inf)
+            summary["points"][key]["learners"][name] = {
+                "success_rate": float(ok.mean()),
+                "mean_trials_to_success": float(res["trials"][ok].mean()) if ok.any() else None,
+                "trials_to_success": [int(t) if o else None for t, o in zip(res["trials"], ok)],
+            }
+    max_trials = cfg["cartpole_sim"]["max_trials"]
+    from .plots import plot_fig7
+    plot_fig7(curves, summary, max_trials, os.path.join(out, "fig7.png"))
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary
+
+
+def _record(cfg, init, run=0):
+    res = run_batch(cfg, [init], [run], record_trials=True, progress=False)
+    n = int(res["trials"][0])
+    rec = res["recs"][0, :n]
+    return {"status": STATUS_NAMES[int(res["status"][0])], "trials": n, "steps": int(res["steps"][0]),
+            "cum_steps": np.cumsum(rec[:, REC_STEPS]), "rho": rec[:, REC_RHO:REC_RHO + 4],
+            "w": rec[:, REC_W:REC_W + 4], "final": res["weights"][0]}
+
+
+def _convergence(r, tol=1e-3):
+    """First trial after which every weight stays within tol (relative) of its final value."""
+    W = np.column_stack([r["rho"], r["w"]])
+    final = W[-1]
+    dev = np.abs(W - final).max(axis=1) / max(1.0, np.abs(final).max())
+    bad = np.nonzero(dev > tol)[0]
+    t = int(bad[-1]) + 2 if bad.size else 1
+    return {"trial": t, "step": int(r["cum_steps"][t - 1]) if t - 1 < len(r["cum_steps"]) else None}
+
+
+def fig8(cfg, out, init=(2.1, 11.0), run=0):
+    runs = {name: _record(learner_cfg(cfg, name), init, run) for name in LEARNERS}
+    summary = {"init": {"x_m": init[0], "theta_deg": init[1]}, "run": run, "learners": {}}
+    for name, r in runs.items():
+        s = {"status": r["status"], "trials": r["trials"], "steps": r["steps"],
+             "final_rho": r["final"][:4].tolist(), "final_w": r["final"][4:].tolist(),
+             "max_abs_weight": float(np.abs(np.column_stack([r["rho"], r["w"]])).max())}
+        if r["status"] == "success":
+            s["converged_after"] = _convergence(r)
+        summary["learners"][name] = s
+    from .plots import plot_weights
+    plot_weights(runs, os.path.join(out, "fig8.png"), f"Weights at x = {init[0]} m, theta = {init[1]} deg")
+    atomic_save(os.path.join(out, "fig8.npz"), **{f"{n}_{k}": v for n, r in runs.items()
+                                                  for k, v in r.items() if isinstance(v, np.ndarray)})
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary
+
+
+FIG9_RHO = (8.0774, 1.8395, 4.2815, 3.0069)
+FIG9_W = (-2.5790, 1.9225, 2.4527, 3.2216)
+
+
+def fixed_weight_run(cfg, rho, w, init=(2.1, 11.0), steps=50000, use_ico=True, use_rl=True):
+    """Exploration and learning off, weights held: the trace (t, x, x_dot, theta, theta_dot, F)
+    until failure or `steps`."""
+    pk = pack(cfg)
+    trace = np.zeros((steps + 1, 6))
+    n = rollout(pk.P, np.asarray(rho, float), np.asarray(w, float), pk.rho0, init[0], math.radians(init[1]),
+                steps, use_ico, use_rl, trace)
+    return trace[:n + 1]
+
+
+def fig9_11(cfg, out, init=(2.1, 11.0), steps=50000):
+    cases = {"fig9_both": (FIG9_RHO, FIG9_W, True, True),
+             "fig10_rho_only": (FIG9_RHO, (0, 0, 0, 0), True, True),
+             "fig11_w_only": ((0, 0, 0, 0), FIG9_W, True, True)}
+    th_lim = cfg["cartpole_sim"]["theta_limit_deg"]
+    summary = {"init": {"x_m": init[0], "theta_deg": init[1]}, "cases": {}}
+    traces = {}
+    for key, (rho, w, ui, ur) in cases.items():
+        tr = fixed_weight_run(cfg, rho, w, init, steps, ui, ur)
+        traces[key] = tr
+        n = len(tr) - 1
+        failed = n < steps
+        last = tr[-1]
+        first_F = tr[0, 5]
+        summary["cases"][key] = {
+            "rho": list(rho), "w": list(w), "steps": n, "balanced": not failed,
+            "fail_time_s": float(last[0]) if failed else None,
+            "fail_theta_deg": float(math.degrees(last[3])) if failed else None,
+            "fail_x_m": float(last[1]) if failed else None,
+            "initial_force_N": float(first_F),
+            "final_state": [float(v) for v in last[1:5]],
+        }
+        if not failed:
+            summary["cases"][key]["theta_limit_deg"] = th_lim
+    from .plots import plot_traces
+    plot_traces(traces, os.path.join(out, "fig9_11.png"))
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary
+
+
+def fig12(cfg, out, init=(2.1, 11.0), delay=100, run=0):
+    orders = {"rl_first_ico_after": {"ico_learner.start_trial": delay},
+              "ico_first_rl_after": {"actor_critic.start_trial": delay}}
+    runs, summary = {}, {"init": {"x_m": init[0], "theta_deg": init[1]}, "delay_trials": delay, "orders": {}}
+    for key, ov in orders.items():
+        r = _record(cfg.with_overrides(ov), init, run)
+        runs[key] = r
+        s = {"status": r["status"], "trials": r["trials"], "steps": r["steps"],
+             "final_rho": r["final"][:4].tolist(), "final_w": r["final"][4:].tolist()}
+        if r["status"] == "success":
+            s["converged_after"] = _convergence(r)
+        summary["orders"][key] = s
+    from .plots import plot_weights
+    plot_weights(runs, os.path.join(out, "fig12.png"), f"One learner switched on after {delay} trials",
+                 mark_trial=delay)
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary

@@ -1,0 +1,129 @@
+"""Engine speed and memory (not a test): combined-learner cart-pole steps per second per core,
+beside a plain-numpy version of the same step and Gymnasium's CartPole-v1 env.step (if
+installed), all measured in this one process; and the peak memory of a full-scale Fig. 6 sweep
+(25 x 49 grid x 25 runs x 3 learners; trials shortened, which leaves the memory unchanged)."""
+import argparse
+import math
+import os
+import resource
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+from dual_learner import config  # noqa: E402
+from dual_learner.engine.sweep import run_batch, warm_up  # noqa: E402
+
+
+def engine_rate(cfg, runs=4):
+    """Single-thread steps/s of the compiled kernel on full learning runs."""
+    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False)
+    t = time.perf_counter()
+    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False)
+    return r["steps"].sum() / (time.perf_counter() - t)
+
+
+def numpy_rate(cfg, steps=20000):
+    """The same combined step (RK4, ICO, actor, 162-basis critic, TD) in plain numpy, one run."""
+    from dual_learner.config import critic_grid
+    g = critic_grid(cfg)
+    C, S = g.dense()
+    rng = np.random.default_rng(0)
+    rng_half = np.array(cfg["cartpole_sim"]["input_range"])
+    rho, w, v = np.zeros(4), np.zeros(4), np.zeros(g.M)
+
+    def acc(s, F):
+        x, xd, th, thd = s
+        sn, cs = np.sin(th), np.cos(th)
+        thdd = (9.8 * sn + cs * ((-F - 0.05 * thd ** 2 * sn + 5e-4 * np.sign(xd)) / 1.1) - 2e-6 * thd / 0.05) / (
+            0.5 * (4 / 3 - 0.1 * cs ** 2 / 1.1))
+        xdd = (F + 0.05 * (thd ** 2 * sn - thdd * cs) - 5e-4 * np.sign(xd)) / 1.1
+        return np.array([xd, xdd, thd, thdd])
+
+    def feats(s):
+        a = np.exp(-np.sum(((s - C) / S) ** 2, axis=1))
+        return a / a.sum()
+
+    s = np.array([1.0, 0.0, math.radians(-1.0), 0.0])
+    y = feats(s)
+    V = v @ y
+    x0 = 0.0
+    t = time.perf_counter()
+    for _ in range(steps):
+        z = np.clip(s / rng_half, -1, 1)
+        eps = 5.0 * rng.standard_normal() * min(1.0, max(0.0, -V))
+        F = 10 * 0.5 * (x0 + rho @ z + eps + w @ s)
+        k1 = acc(s, F)
+        k2 = acc(s + 0.005 * k1, F)
+        k3 = acc(s + 0.005 * k2, F)
+        k4 = acc(s + 0.01 * k3, F)
+        s2 = s + 0.01 / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        fail = abs(s2[0]) > 2.4 or abs(s2[2]) > math.radians(12)
+        y2 = feats(s2)
+        V2 = v @ y2
+        delta = (-1.0 - V) if fail else 0.95 * V2 - V
+        w += 0.5 * delta * eps * s
+        v += 0.5 * delta * y
+        x1 = 1.0 if (s2[0] < -2.35 or s2[2] > math.radians(11.5)) else (
+            -1.0 if (s2[0] > 2.35 or s2[2] < -math.radians(11.5)) else 0.0)
+        if abs(x1) > abs(x0):
+            rho += 0.1 * z * (x1 - x0)
+        x0 = x1
+        s, y, V = (np.array([1.0, 0.0, math.radians(-1.0), 0.0]), y, v @ y) if fail else (s2, y2, v @ y2)
+    return steps / (time.perf_counter() - t)
+
+
+def gym_rate(steps=100000):
+    try:
+        import gymnasium as gym
+    except ImportError:
+        return None
+    env = gym.make("CartPole-v1").unwrapped
+    env.reset(seed=0)
+    t = time.perf_counter()
+    for i in range(steps):
+        _, _, term, _, _ = env.step(i & 1)
+        if term:
+            env.reset()
+    return steps / (time.perf_counter() - t)
+
+
+def sweep_peak_memory(cfg, threads):
+    """Peak RSS of a sweep of the full Fig. 6 size (3 x 30,625 runs), trials shortened."""
+    from dual_learner.experiments import grid_axes, learner_cfg
+    short = cfg.with_overrides({"cartpole_sim.max_trial_steps": 50, "cartpole_sim.max_trials": 3})
+    thetas, xs = grid_axes(25, 49)
+    T, X = np.meshgrid(thetas, xs, indexing="ij")
+    inits = np.repeat(np.column_stack([X.ravel(), T.ravel()]), 25, axis=0)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    for name in ("combined", "actor_critic", "ico"):
+        run_batch(learner_cfg(short, name), inits, np.arange(len(inits)), threads=threads, chunk=25,
+                  progress=False)
+    return before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--config", default=os.path.join(os.path.dirname(__file__), "..", "config", "paper.yaml"))
+    ap.add_argument("--runs", type=int, default=4)
+    args = ap.parse_args()
+    cfg = config.load(args.config)
+    warm_up()
+    eng = engine_rate(cfg, args.runs)
+    npy = numpy_rate(cfg)
+    gym = gym_rate()
+    print(f"engine, combined learner, 1 thread : {eng / 1e6:8.3f} M steps/s per core")
+    print(f"plain numpy, same step, 1 run      : {npy / 1e6:8.4f} M steps/s   engine / numpy = {eng / npy:,.0f}x")
+    if gym is None:
+        print("gymnasium CartPole-v1 env.step     : not installed (pip install gymnasium)")
+    else:
+        print(f"gymnasium CartPole-v1 env.step only: {gym / 1e6:8.4f} M steps/s   engine / gym   = {eng / gym:,.1f}x")
+    print(f"floor 1.5 M steps/s per core       : engine / floor = {eng / 1.5e6:.2f}")
+    before, peak = sweep_peak_memory(cfg, os.cpu_count())
+    print(f"full-size Fig. 6 sweep peak RSS    : {peak:8.0f} MiB (before the sweep {before:.0f} MiB; limit 2048 MiB)")
+
+
+if __name__ == "__main__":
+    main()

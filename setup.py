@@ -1,0 +1,35 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "dual_learner"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("config/*.yaml")),
+    ],
+    python_requires=">=3.10",
+    install_requires=["numpy", "numba", "pyyaml", "matplotlib", "pymunk", "setuptools"],
+    extras_require={
+        # ROS 2 from PyPI wheels; a machine with a ROS installation skips this extra.
+        "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
+                "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python"],
+        "test": ["pytest", "scipy"],
+    },
+    zip_safe=True,
+    maintainer="dual_learner maintainers",
+    maintainer_email="maintainers@dual-learner.invalid",
+    description="Combinatorial ICO + actor-critic learning (Manoonpong et al. 2013) for ROS 2",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "dual-learner = dual_learner.cli:main",
+        ],
+    },
+)

@@ -1,0 +1,72 @@
+"""Bad experiment files are refused before any work, naming the file and the key."""
+import os
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from dual_learner import config
+from dual_learner.config import ConfigError
+
+from .conftest import CONFIG
+
+
+def _write(tmp_path, mutate):
+    with open(os.path.join(CONFIG, "paper.yaml")) as f:
+        doc = yaml.safe_load(f)
+    mutate(doc)
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    return str(p)
+
+
+def _set(section, key, value):
+    def m(doc):
+        doc[section]["ros__parameters"][key] = value
+    return m
+
+
+BAD = {
+    "unknown key": (_set("actor_critic", "alpah", 0.5), "actor_critic.alpah"),
+    "wrong type": (_set("ico_learner", "mu", "fast"), "ico_learner.mu"),
+    "nan": (_set("actor_critic", "lam", float("nan")), "actor_critic.lam"),
+    "zero dt": (_set("cartpole_sim", "dt", 0.0), "cartpole_sim.dt"),
+    "negative dt": (_set("cartpole_sim", "dt", -0.01), "cartpole_sim.dt"),
+    "rate out of range": (_set("actor_critic", "alpha", 1.5), "actor_critic.alpha"),
+    "empty critic grid": (_set("actor_critic", "critic_counts", []), "critic_counts"),
+    "bad choice": (_set("ico_learner", "rule", "hebb"), "ico_learner.rule"),
+    "bool for number": (_set("mixer", "zeta", True), "mixer.zeta"),
+    "unknown section": (lambda d: d.update({"mixr": {"ros__parameters": {}}}), "mixr"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_file_refused_with_key_and_file(tmp_path, case):
+    mutate, key = BAD[case]
+    path = _write(tmp_path, mutate)
+    with pytest.raises(ConfigError) as exc:
+        config.load(path)
+    assert key in str(exc.value) and path in str(exc.value)
+
+
+def test_presets_load(paper_cfg, authors_cfg):
+    assert paper_cfg["actor_critic"]["alpha"] == 0.5
+    assert authors_cfg["ico_learner"]["rule"] == "authors"
+    assert authors_cfg["cartpole_sim"]["friction"] is False
+
+
+@pytest.mark.parametrize("case,args", [
+    ("nan", []), ("unknown key", []), ("zero dt", []), (None, ["--grid", "0", "5"]),
+])
+def test_cli_refuses_before_writing(tmp_path, case, args):
+    path = _write(tmp_path, BAD[case][0]) if case else os.path.join(CONFIG, "paper.yaml")
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "dual_learner.cli", "fig6", "--config", path, "--out", str(out)]
+                       + args, capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0
+    assert not out.exists()
+    if case:
+        assert BAD[case][1] in r.stderr and path in r.stderr
+    else:
+        assert "0" in r.stderr

@@ -1,0 +1,109 @@
+"""The batch engine: determinism, thread independence, the ICO map's symmetry, divergence."""
+import numpy as np
+import pytest
+
+from dual_learner.engine.kernel import DIVERGED, SUCCESS, TRIAL_LIMIT
+from dual_learner.engine.sweep import run_batch
+from dual_learner.experiments import LEARNERS, areas, learner_cfg
+
+
+def _small(cfg, **ov):
+    base = {"cartpole_sim.max_trial_steps": 2000, "cartpole_sim.max_trials": 60}
+    base.update(ov)
+    return cfg.with_overrides(base)
+
+
+INITS = [(1.0, -1.0), (-1.8, -5.0), (2.1, 11.0), (0.0, 0.0), (-2.2, 8.0), (0.5, 3.0)]
+
+
+def test_fixed_seed_sweep_stable_and_thread_independent(paper_cfg):
+    cfg = _small(paper_cfg)
+    inits = [p for p in INITS for _ in range(3)]
+    runs = np.arange(len(inits))
+    a = run_batch(cfg, inits, runs, threads=1, chunk=1, progress=False)
+    b = run_batch(cfg, inits, runs, threads=2, chunk=4, progress=False)
+    c = run_batch(cfg, inits, runs, threads=2, chunk=1, progress=False)
+    for k in ("status", "trials", "steps", "weights"):
+        assert np.array_equal(a[k], b[k]) and np.array_equal(a[k], c[k]), k
+    # The runs differ from each other (noise streams), and some succeed.
+    assert (a["status"] == SUCCESS).any()
+    assert len(set(a["steps"].tolist())) > 3
+
+
+def test_run_is_a_function_of_its_index_not_of_its_neighbours(paper_cfg):
+    cfg = _small(paper_cfg)
+    full = run_batch(cfg, INITS, np.arange(6), threads=1, progress=False)
+    one = run_batch(cfg, [INITS[4]], [4], threads=1, progress=False)
+    assert one["steps"][0] == full["steps"][4]
+    assert np.array_equal(one["weights"][0], full["weights"][4])
+
+
+def test_record_trials_matches_final(paper_cfg):
+    cfg = _small(paper_cfg)
+    r = run_batch(cfg, [(2.1, 11.0)], [0], record_trials=True, progress=False)
+    n = r["trials"][0]
+    rec = r["recs"][0]
+    assert rec[:n, 0].sum() == r["steps"][0]
+    assert np.array_equal(rec[n - 1, 1:9], r["weights"][0])
+    assert (rec[n:] == 0).all()
+
+
+def test_ico_only_map_point_symmetric(paper_cfg):
+    """With a sign-symmetric rule, (x, theta) -> (-x, -theta) maps the ICO-only problem onto
+    itself up to the tiny initial noise: at most a few border cells may differ."""
+    cfg = _small(learner_cfg(paper_cfg, "ico"), **{"ico_learner.rule": "authors",
+                                                   "cartpole_sim.max_trial_steps": 3000,
+                                                   "cartpole_sim.max_trials": 200})
+    thetas = np.linspace(-10, 10, 9)
+    xs = np.linspace(-2.0, 2.0, 9)
+    T, X = np.meshgrid(thetas, xs, indexing="ij")
+    pts = np.column_stack([X.ravel(), T.ravel()])
+    r = run_batch(cfg, pts, np.arange(len(pts)), progress=False)
+    ok = (r["status"] == SUCCESS).reshape(9, 9)
+    assert 0.2 < ok.mean() < 1.0  # a map with both outcomes, so the check has teeth
+    mismatches = int((ok != ok[::-1, ::-1]).sum())
+    assert mismatches <= 4, mismatches
+
+
+def test_diverging_run_recorded_not_raised(paper_cfg):
+    # A huge force gain and learning rate drive the weights and state to overflow.
+    cfg = _small(paper_cfg, **{"cartpole_sim.force_gain": 1e4, "actor_critic.alpha": 1.0,
+                               "actor_critic.xi": 1e3, "cartpole_sim.max_trials": 400})
+    r = run_batch(cfg, [(2.1, 11.0), (0.0, 0.0)], [0, 1], progress=False)
+    assert set(r["status"].tolist()) <= {SUCCESS, TRIAL_LIMIT, DIVERGED}
+
+
+def test_divergence_reason(paper_cfg):
+    from dual_learner.engine.pack import pack
+    from dual_learner.engine.kernel import run_one, REC_COLS
+    cfg = _small(paper_cfg)
+    pk = pack(cfg)
+    rho = np.full(4, 1e308)
+    w = np.zeros(4)
+    v = np.zeros(162)
+    st, tr, steps = run_one(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, 1, 0,
+                            0.0, 0.1, rho, w, v, np.zeros((0, REC_COLS)))
+    assert st == DIVERGED and tr == 1
+
+
+def test_learners_differ_and_areas_rules():
+    rate = np.array([[0.0, 0.2], [0.6, 1.0]])
+    a = areas(rate)
+    assert a == {"mean_rate": pytest.approx(45.0), "any_success": 75.0, "majority": 50.0}
+    assert set(LEARNERS) == {"combined", "actor_critic", "ico"}
+
+
+def test_resume_from_chunks(paper_cfg, tmp_path):
+    cfg = _small(paper_cfg)
+    a = run_batch(cfg, INITS, np.arange(6), chunk=2, chunk_dir=str(tmp_path), label="t", progress=False)
+    files = sorted(tmp_path.rglob("*.npz"))
+    assert len(files) == 3
+    # Tamper with one stored chunk: a rerun must read it back instead of recomputing.
+    import numpy as _np
+    with _np.load(files[0]) as z:
+        d = {k: z[k] for k in z.files}
+    d["steps"] = d["steps"] + 1000
+    _np.savez_compressed(files[0], **d)
+    b = run_batch(cfg, INITS, np.arange(6), chunk=2, chunk_dir=str(tmp_path), label="t", progress=False)
+    assert np.array_equal(b["steps"][:2], a["steps"][:2] + 1000)
+    assert np.array_equal(b["steps"][2:], a["steps"][2:])

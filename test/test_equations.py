@@ -1,0 +1,185 @@
+"""Each equation against values computed by hand."""
+import math
+
+import numpy as np
+import pytest
+
+from dual_learner.core import actor, cartpole, critic, ico, mixer, noise, td
+
+
+def test_reflex_signs_and_thresholds():
+    r = lambda x, th_deg: cartpole.reflex(x, math.radians(th_deg), 2.35, math.radians(11.5))
+    assert r(0.0, 0.0) == 0.0
+    assert r(-2.36, 0.0) == 1.0 and r(0.0, 11.6) == 1.0
+    assert r(2.36, 0.0) == -1.0 and r(0.0, -11.6) == -1.0
+    assert r(-2.34, 11.4) == 0.0
+
+
+def test_failure_limits():
+    assert not cartpole.failed(2.4, math.radians(12.0), 2.4, math.radians(12.0))
+    assert cartpole.failed(2.4001, 0.0, 2.4, math.radians(12.0))
+    assert cartpole.failed(0.0, -math.radians(12.01), 2.4, math.radians(12.0))
+
+
+def test_scaling_and_clip():
+    assert cartpole.scale(1.2, 2.4, True) == 0.5
+    assert cartpole.scale(-7.0, 3.5, True) == -1.0
+    assert cartpole.scale(-7.0, 3.5, False) == -2.0
+
+
+def test_ico_output_eq1():
+    o = ico.ico_output(np.array([1.0]), np.array([-1.0]), np.array([2.0, 0.5]), np.array([0.25, -1.0]))
+    assert o == pytest.approx(-1.0 + 0.5 - 0.5)
+
+
+def _seq(rule, x0_seq, x, mu=0.1, thr=0.0, rho_start=(0.0, 0.0)):
+    rho = np.array(rho_start, float)
+    mask = np.ones((1, 2), np.int64)
+    for a, b in zip(x0_seq[:-1], x0_seq[1:]):
+        ico.ico_update(rho, np.array(x, float), np.array([a]), np.array([b]), mask, mu, rule, thr)
+    return rho
+
+
+def test_ico_literal_rule_only_positive_derivative():
+    x = (0.5, -0.8)
+    # 0 -> +1 (dx0 = +1) counts; +1 -> 0 (offset, dx0 = -1) does not.
+    assert _seq(ico.RULE_LITERAL, [0, 1, 0], x) == pytest.approx([0.05, -0.08])
+    # 0 -> -1 is a negative derivative: no change; -1 -> 0 has dx0 = +1 and counts.
+    assert _seq(ico.RULE_LITERAL, [0, -1], x) == pytest.approx([0.0, 0.0])
+    assert _seq(ico.RULE_LITERAL, [-1, 0], x) == pytest.approx([0.05, -0.08])
+
+
+def test_ico_onset_rule_signed():
+    x = (0.5, -0.8)
+    assert _seq(ico.RULE_ONSET, [0, -1, 0], x) == pytest.approx([-0.05, 0.08])
+    assert _seq(ico.RULE_ONSET, [0, 1, 0], x) == pytest.approx([0.05, -0.08])
+
+
+def test_ico_authors_rule_absolute_values():
+    x = (0.5, -0.8)
+    assert _seq(ico.RULE_AUTHORS, [0, -1, 0, 1], x) == pytest.approx([0.1, 0.16])
+
+
+def test_ico_threshold_and_mask():
+    x = (0.5, -0.8)
+    # A change of 0.4 below the threshold 0.5 is ignored, 0.6 above it is not.
+    assert _seq(ico.RULE_AUTHORS, [0.0, 0.4], x, thr=0.5) == pytest.approx([0, 0])
+    assert _seq(ico.RULE_AUTHORS, [0.0, 0.6], x, thr=0.5) == pytest.approx([0.03, 0.048])
+    # Two reflexes, each training only its own input.
+    rho = np.zeros(2)
+    mask = np.array([[1, 0], [0, 1]], np.int64)
+    ico.ico_update(rho, np.array([0.5, -0.8]), np.array([0.0, 0.0]), np.array([0.6, 0.0]), mask, 0.1,
+                   ico.RULE_AUTHORS, 0.0)
+    assert rho == pytest.approx([0.03, 0.0])
+
+
+def test_actor_eq3_eq4_eq5():
+    # Eq. 4 with Vmax = 0, Vmin = -1: factor clip(-V, 0, 1)
+    assert actor.doya_factor(0.0, 0.0, -1.0) == 0.0
+    assert actor.doya_factor(-0.25, 0.0, -1.0) == 0.25
+    assert actor.doya_factor(-3.0, 0.0, -1.0) == 1.0
+    assert actor.doya_exploration(2.0, -0.25, 5.0, 0.0, -1.0) == pytest.approx(2.5)
+    w = np.array([1.0, -2.0])
+    x = np.array([0.5, 0.25])
+    assert actor.actor_output(0.3, w, x) == pytest.approx(0.3 + 0.5 - 0.5)
+    actor.actor_update(w, x, 0.5, -0.4, 2.0)
+    assert w == pytest.approx([1.0 - 0.2, -2.0 - 0.1])
+
+
+def test_lowpass_and_learned_sigma():
+    assert actor.lowpass(1.0, 3.0, 0.01) == pytest.approx(0.99 + 0.03)
+    assert actor.learned_sigma(0.0, 5.0) == pytest.approx(2.5)
+    w = np.zeros(1)
+    s = actor.learned_sigma_update(w, np.array([2.0]), 0.0, 1.0, 2.5, 0.5, 0.5, 5.0, 0.8)
+    assert w[0] == pytest.approx(0.5 * 0.8 * (1.0 / 6.25) * 2.0)
+    assert s == pytest.approx(0.5 * 0.8 * max(-1.0, (1 - 6.25) * 0.5 / 6.25))
+
+
+def test_td_error_variants():
+    g = td.gamma_of(0.01, 0.2)
+    assert g == pytest.approx(0.95)
+    assert td.td_error(0.0, -0.2, -0.4, g, False, td.TERMINAL_ZERO, 0.0) == pytest.approx(0.95 * -0.4 + 0.2)
+    assert td.td_error(-1.0, -0.2, -0.4, g, True, td.TERMINAL_ZERO, 0.0) == pytest.approx(-0.8)
+    assert td.td_error(-1.0, -0.2, -0.4, g, True, td.TERMINAL_BOOTSTRAP, 0.0) == pytest.approx(-1.18)
+    assert td.td_error(-1.0, 0.5, 0.0, g, True, td.TERMINAL_ZERO, 1.0) == -1.0
+
+
+def test_mixer_eq10():
+    assert mixer.mix(1.0, 3.0, True, True, 0.5, True) == 2.0
+    assert mixer.mix(1.0, 3.0, False, True, 0.5, True) == 1.5
+    assert mixer.mix(1.0, 3.0, True, False, 0.5, False) == 1.0
+
+
+def test_nearest_widths():
+    c = [-9.0, -3.5, -0.5, 0.5, 3.5, 9.0]
+    assert critic.nearest_widths(c) == pytest.approx([11.0, 6.0, 2.0, 2.0, 6.0, 11.0])
+    assert critic.nearest_widths([-1.6, 0.0, 1.6]) == pytest.approx([3.2, 3.2, 3.2])
+
+
+@pytest.mark.parametrize("preset", ["paper_cfg", "authors_cfg"])
+def test_separable_critic_equals_direct_162_terms(preset, request):
+    from dual_learner.config import critic_grid
+    g = critic_grid(request.getfixturevalue(preset))
+    assert g.M == 162
+    C, S = g.dense()
+    rng = np.random.default_rng(3)
+    v = rng.normal(size=162)
+    e = np.empty(g.centres.size)
+    y = np.empty(162)
+    f = np.empty(critic.scratch_size(g.counts))
+    for _ in range(50):
+        u = rng.uniform([-2.4, -2, -0.21, -2], [2.4, 2, 0.21, 2])
+        ref = critic.features_direct(u, C, S)
+        critic.features(u, g.centres, g.inv_widths, g.offsets, g.counts, 0.0, y, e)
+        assert np.allclose(y, ref, rtol=1e-12, atol=1e-15)
+        assert y.sum() == pytest.approx(1.0)
+        inv_z = critic.exponentials(u, g.centres, g.inv_widths, g.offsets, g.counts, e)
+        assert critic.value_of(v, e, inv_z, g.offsets, g.counts, 0.0, f) == pytest.approx(ref @ v, rel=1e-12)
+        assert critic.value_of(v, e, inv_z, g.offsets, g.counts, 0.01, f) == pytest.approx(
+            np.where(ref >= 0.01, ref, 0.0) @ v, rel=1e-12)
+
+
+def test_fused_update_equals_update_then_value():
+    from dual_learner import config
+    g = config.critic_grid(config.defaults())
+    rng = np.random.default_rng(5)
+    v = rng.normal(size=g.M)
+    u0, u1 = np.array([0.3, -0.1, 0.02, 0.4]), np.array([0.31, -0.12, 0.025, 0.38])
+    C, S = g.dense()
+    y0, y1 = critic.features_direct(u0, C, S), critic.features_direct(u1, C, S)
+    e0, e1 = np.empty(15), np.empty(15)
+    z0 = critic.exponentials(u0, g.centres, g.inv_widths, g.offsets, g.counts, e0)
+    z1 = critic.exponentials(u1, g.centres, g.inv_widths, g.offsets, g.counts, e1)
+    f0, f1 = np.empty(27), np.empty(27)
+    v2 = v.copy()
+    V = critic.update_value_of(v2, e0, z0, 0.25, e1, z1, g.offsets, g.counts, 0.0, f0, f1)
+    assert v2 == pytest.approx(v + 0.25 * y0, rel=1e-12)
+    assert V == pytest.approx((v + 0.25 * y0) @ y1, rel=1e-12)
+
+
+def test_critic_general_dimensions():
+    """The two-dimensional robot critic (4 x 4) through the general path."""
+    g = critic.Grid([[-3, -1, 1, 3], [-3, -1, 1, 3]])
+    C, S = g.dense()
+    u = np.array([0.4, -2.2])
+    y = np.empty(16)
+    e = np.empty(8)
+    critic.features(u, g.centres, g.inv_widths, g.offsets, g.counts, 0.0, y, e)
+    assert np.allclose(y, critic.features_direct(u, C, S), rtol=1e-12)
+
+
+def test_noise_is_a_pure_function_and_standard_normal():
+    a = noise.normals(7, 3, noise.STREAM_EXPLORATION, 0, 200000)
+    b = noise.normals(7, 3, noise.STREAM_EXPLORATION, 0, 200000)
+    assert np.array_equal(a, b)
+    # Any window of the stream is the same numbers: a pure function of the counter.
+    assert np.array_equal(noise.normals(7, 3, noise.STREAM_EXPLORATION, 1000, 10), a[1000:1010])
+    c = noise.normals(7, 4, noise.STREAM_EXPLORATION, 0, 200000)
+    d = noise.normals(7, 3, noise.STREAM_INITIAL, 0, 200000)
+    assert not np.array_equal(a, c) and not np.array_equal(a, d)
+    # Moments: the standard errors at n = 2e5 are 0.0022 (mean) and 0.0032 (variance).
+    for s in (a, c, d):
+        assert abs(s.mean()) < 0.011
+        assert abs(s.var() - 1.0) < 0.016
+    assert abs(np.corrcoef(a[:-1], a[1:])[0, 1]) < 0.011
+    assert abs(np.corrcoef(a, c)[0, 1]) < 0.011
