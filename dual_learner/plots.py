@@ -19,7 +19,8 @@ def _save(fig, path):
 
 
 def plot_fig6(maps, thetas, xs, summary, path):
-    fig, axes = plt.subplots(1, len(maps), figsize=(4.6 * len(maps), 3.6), squeeze=False)
+    fig, axes = plt.subplots(1, len(maps), figsize=(4.8 * len(maps), 3.6), squeeze=False)
+    fig.subplots_adjust(wspace=0.35)
     for ax, (name, rate) in zip(axes[0], maps.items()):
         a = summary["learners"][name]["areas_percent"]
         im = ax.imshow(rate, origin="lower", cmap="gray", vmin=0, vmax=1, aspect="auto",
