@@ -4,6 +4,8 @@
   ros__parameters:
     use_sim_time: true
     seed: 1
+    use_ico: true            # which learners run (Eq. 10); every node reads these
+    use_rl: true
 
 cartpole_sim:
   ros__parameters:

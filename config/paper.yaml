@@ -4,6 +4,8 @@
   ros__parameters:
     use_sim_time: true
     seed: 1
+    use_ico: true            # which learners run (Eq. 10); every node reads these
+    use_rl: true
 
 cartpole_sim:
   ros__parameters:
@@ -38,7 +40,6 @@ cartpole_sim:
 
 ico_learner:
   ros__parameters:
-    enabled: true
     n_inputs: 4
     inputs: scaled
     rho0: [1.0]
@@ -55,7 +56,6 @@ ico_learner:
 
 actor_critic:
   ros__parameters:
-    enabled: true
     n_inputs: 4
     actor_inputs: raw        # open §3.3: raw states (the Fig. 9-11 check supports raw)
     critic_inputs: raw

@@ -40,7 +40,11 @@ COMMON = [
     _p("use_sim_time", "bool", True, "Nodes take their time from /clock (the simulator's)."),
     _p("seed", "int", 1, "Seed of the counter-based noise (exploration and initial state).", lo=0),
     _p("run", "int", 0, "Index of the learning run; with seed it selects the noise streams.", lo=0),
+    # Which learners run: every node must agree, so these belong in the /** section.
+    _p("use_ico", "bool", True, "The ICO learner runs and O_ICO enters the mix."),
+    _p("use_rl", "bool", True, "The actor-critic learner runs and O_RL enters the mix."),
 ]
+SHARED = ("use_ico", "use_rl", "seed", "run")
 
 SCHEMA = {
     "cartpole_sim": [
@@ -75,7 +79,6 @@ SCHEMA = {
            "with exploration and ICO learning off (the authors' code).", choices=("single", "two_trial")),
     ],
     "ico_learner": [
-        _p("enabled", "bool", True, "Run the ICO learner (off: O_ICO is absent from the mix)."),
         _p("n_inputs", "int", 4, "Number of predictive inputs x_k.", lo=1, hi=64),
         _p("inputs", "str", "scaled", "Which observation the ICO learner reads.", choices=("scaled", "raw")),
         _p("rho0", "float_array", [1.0], "Fixed reflex weights, one per reflex.", lo=0.0),
@@ -88,7 +91,6 @@ SCHEMA = {
         _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
     ],
     "actor_critic": [
-        _p("enabled", "bool", True, "Run the actor-critic learner (off: O_RL is absent from the mix)."),
         _p("n_inputs", "int", 4, "Number of actor inputs x_k.", lo=1, hi=64),
         _p("actor_inputs", "str", "raw", "Which observation the actor reads.", choices=("scaled", "raw")),
         _p("critic_inputs", "str", "raw", "Which observation the critic reads.", choices=("scaled", "raw")),
@@ -178,10 +180,12 @@ class Config:
         """A copy with {"section.name": value} overrides, each checked like a file entry."""
         sections = {s: dict(v) for s, v in self.sections.items()}
         for key, value in overrides.items():
-            section, _, name = key.partition(".")
-            if section not in SCHEMA or name not in params_of(section):
+            section, _, name = key.rpartition(".")
+            targets = list(SCHEMA) if section == WILDCARD else [section]
+            if not all(t in SCHEMA and name in params_of(t) for t in targets):
                 raise ConfigError(f"override {key}: unknown parameter")
-            sections[section][name] = check_value(params_of(section)[name], value, f"override {key}")
+            for t in targets:
+                sections[t][name] = check_value(params_of(t)[name], value, f"override {key}")
         cfg = Config(sections, self.source, self.given)
         cross_check(cfg)
         return cfg
@@ -254,8 +258,13 @@ def cross_check(cfg):
     if ac["critic_widths"] and len(ac["critic_widths"]) != sum(counts):
         raise ConfigError(f"{src}: actor_critic.critic_widths: expected {sum(counts)} values, "
                           f"got {len(ac['critic_widths'])}")
-    if not (ico["enabled"] or ac["enabled"]):
-        raise ConfigError(f"{src}: ico_learner.enabled / actor_critic.enabled: at least one learner must run")
+    for key in SHARED:
+        values = {cfg[sec][key] for sec in SCHEMA}
+        if len(values) > 1:
+            raise ConfigError(f"{src}: {key}: nodes disagree ({', '.join(f'{sec}: {cfg[sec][key]}' for sec in SCHEMA)}); "
+                              f"set it in the {WILDCARD} section")
+    if not (ico["use_ico"] or ico["use_rl"]):
+        raise ConfigError(f"{src}: {WILDCARD}.use_ico / use_rl: at least one learner must run")
     if sim["reflex_x"] > sim["x_limit"] or sim["reflex_theta_deg"] > sim["theta_limit_deg"]:
         raise ConfigError(f"{src}: cartpole_sim.reflex_x / reflex_theta_deg: the reflex must fire "
                           "inside the failure limits")

@@ -12,8 +12,8 @@ from .engine.sweep import atomic_json, atomic_save, run_batch
 
 LEARNERS = {
     "combined": {},
-    "actor_critic": {"ico_learner.enabled": False},
-    "ico": {"actor_critic.enabled": False},
+    "actor_critic": {"/**.use_ico": False},
+    "ico": {"/**.use_rl": False},
 }
 PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}
 

@@ -38,6 +38,8 @@ BAD = {
     "bad choice": (_set("ico_learner", "rule", "hebb"), "ico_learner.rule"),
     "bool for number": (_set("mixer", "zeta", True), "mixer.zeta"),
     "unknown section": (lambda d: d.update({"mixr": {"ros__parameters": {}}}), "mixr"),
+    "nodes disagree on a learner": (_set("mixer", "use_ico", False), "use_ico"),
+    "no learner": (lambda d: d["/**"]["ros__parameters"].update(use_ico=False, use_rl=False), "use_ico"),
 }
 
 

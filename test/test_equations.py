@@ -127,6 +127,7 @@ def test_separable_critic_equals_direct_162_terms(preset, request):
     e = np.empty(g.centres.size)
     y = np.empty(162)
     f = np.empty(critic.scratch_size(g.counts))
+    assert f.size >= 162
     for _ in range(50):
         u = rng.uniform([-2.4, -2, -0.21, -2], [2.4, 2, 0.21, 2])
         ref = critic.features_direct(u, C, S)
@@ -150,9 +151,10 @@ def test_fused_update_equals_update_then_value():
     e0, e1 = np.empty(15), np.empty(15)
     z0 = critic.exponentials(u0, g.centres, g.inv_widths, g.offsets, g.counts, e0)
     z1 = critic.exponentials(u1, g.centres, g.inv_widths, g.offsets, g.counts, e1)
-    f0, f1 = np.empty(27), np.empty(27)
+    f0, f1 = np.empty(critic.scratch_size(g.counts)), np.empty(critic.scratch_size(g.counts))
     v2 = v.copy()
-    V = critic.update_value_of(v2, e0, z0, 0.25, e1, z1, g.offsets, g.counts, 0.0, f0, f1)
+    V1 = critic.value_of(v, e1, z1, g.offsets, g.counts, 0.0, f1)
+    V = critic.update_value_of(v2, e0, z0, 0.25, e1, z1, V1, g.offsets, g.counts, 0.0, f0, f1)
     assert v2 == pytest.approx(v + 0.25 * y0, rel=1e-12)
     assert V == pytest.approx((v + 0.25 * y0) @ y1, rel=1e-12)
 

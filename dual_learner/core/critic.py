@@ -120,7 +120,7 @@ def scratch_size(counts):
     """Length of the scratch arrays `value_of` and `update_value_of` take."""
     counts = [int(c) for c in counts]
     s = len(counts) - 2 if len(counts) >= 2 else 0
-    return int(np.prod(counts[:s])) + int(np.prod(counts[s:]))
+    return max(int(np.prod(counts[:s])) + 2 * int(np.prod(counts[s:])), int(np.prod(counts)))
 
 
 @njit(cache=True)
@@ -142,65 +142,62 @@ def features(u, centres, inv_widths, offsets, counts, prune, y, e):
 
 @njit(cache=True, inline="always")
 def value_of(v, e, inv_z, offsets, counts, prune, f):
-    """V = sum_j v_j y_j (Eq. 6) for the factors e, 1/Z of a state, without forming y:
-    y_{aB+b} = f_a f_{A+b}. f is scratch of scratch_size(counts)."""
+    """V = sum_j v_j y_j (Eq. 6) for the factors e, 1/Z of a state, with y_{aB+b} = f_a f_{A+b}
+    never formed: t_b = sum_a f_a v_{aB+b} runs B independent sums (no long chain of dependent
+    additions), then V = sum_b t_b f_{A+b}. f is scratch of scratch_size(counts)."""
+    if prune > 0.0:
+        outer(e, inv_z, offsets, counts, prune, f)
+        return value(v, f)
     A, B = factors(e, inv_z, offsets, counts, f)
-    V = 0.0
+    t = A + B
+    for b in range(B):
+        f[t + b] = 0.0
     for a in range(A):
         fa = f[a]
         base = a * B
-        s0 = s1 = 0.0
-        b = 0
-        if prune > 0.0:
-            for b in range(B):
-                y = fa * f[A + b]
-                if y >= prune:
-                    s0 += v[base + b] * y
-            V += s0
-            continue
-        while b + 2 <= B:
-            s0 += v[base + b] * f[A + b]
-            s1 += v[base + b + 1] * f[A + b + 1]
-            b += 2
-        if b < B:
-            s0 += v[base + b] * f[A + b]
-        V += fa * (s0 + s1)
-    return V
+        for b in range(B):
+            f[t + b] += fa * v[base + b]
+    s0 = s1 = 0.0
+    b = 0
+    while b + 2 <= B:
+        s0 += f[t + b] * f[A + b]
+        s1 += f[t + b + 1] * f[A + b + 1]
+        b += 2
+    if b < B:
+        s0 += f[t + b] * f[A + b]
+    return s0 + s1
 
 
 @njit(cache=True, inline="always")
-def update_value_of(v, e_old, inv_z_old, g, e_new, inv_z_new, offsets, counts, prune, f_old, f_new):
-    """v_j += g y_j(x) (Eq. 8 with g = lambda delta), then V(x') = sum_j v_j y_j(x') with the
-    updated v, in one pass; the same sums as value_of. f_old, f_new are scratch."""
+def overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts):
+    """sum_j y_j(x) y_j(x') = prod_d (sum_i e_{d,i}(x) e_{d,i}(x')) / (Z Z'): separable too."""
+    p = inv_z_old * inv_z_new
+    for d in range(counts.shape[0]):
+        o = offsets[d]
+        s = 0.0
+        for i in range(counts[d]):
+            s += e_old[o + i] * e_new[o + i]
+        p *= s
+    return p
+
+
+@njit(cache=True, inline="always")
+def update_value_of(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, counts, prune, f_old, f_new):
+    """v_j += g y_j(x) (Eq. 8 with g = lambda delta); returns V(x') with the updated v, given
+    V_new = V(x') before the update: V_new + g sum_j y_j(x) y_j(x'). f_old, f_new are scratch."""
+    if prune > 0.0:
+        outer(e_old, inv_z_old, offsets, counts, prune, f_old)
+        outer(e_new, inv_z_new, offsets, counts, prune, f_new)
+        for j in range(v.shape[0]):
+            v[j] += g * f_old[j]
+        return value(v, f_new)
     A, B = factors(e_old, inv_z_old, offsets, counts, f_old)
-    factors(e_new, inv_z_new, offsets, counts, f_new)
-    V = 0.0
     for a in range(A):
-        go = g * f_old[a]
-        fa = f_new[a]
+        ga = g * f_old[a]
         base = a * B
-        s0 = s1 = 0.0
-        if prune > 0.0:
-            for b in range(B):
-                if f_old[a] * f_old[A + b] >= prune:
-                    v[base + b] += go * f_old[A + b]
-                y = fa * f_new[A + b]
-                if y >= prune:
-                    s0 += v[base + b] * y
-            V += s0
-            continue
-        b = 0
-        while b + 2 <= B:
-            v[base + b] += go * f_old[A + b]
-            v[base + b + 1] += go * f_old[A + b + 1]
-            s0 += v[base + b] * f_new[A + b]
-            s1 += v[base + b + 1] * f_new[A + b + 1]
-            b += 2
-        if b < B:
-            v[base + b] += go * f_old[A + b]
-            s0 += v[base + b] * f_new[A + b]
-        V += fa * (s0 + s1)
-    return V
+        for b in range(B):
+            v[base + b] += ga * f_old[A + b]
+    return V_new + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
 
 
 def features_direct(u, C, S):

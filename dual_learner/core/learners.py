@@ -51,8 +51,8 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
             actor_update(w, ua, alpha, delta, eps)
         elif sigma > 0.0 and eps != 0.0:
             s = learned_sigma_update(w, ua, s, n, sigma, alpha, sigma_rate, xi, delta)
-        V_next = update_value_of(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, offsets, counts,
-                                 prune, y_old, y_new)
+        V_next = update_value_of(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, V_next, offsets,
+                                 counts, prune, y_old, y_new)
     return delta, V_next, s, inv_z_new
 
 

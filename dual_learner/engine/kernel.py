@@ -39,10 +39,16 @@ def observe(x, xd, th, thd, P, raw, scaled):
 
 @njit(cache=True, inline="always")
 def pick(raw, scaled, use_raw, out):
-    if use_raw:
-        out[:] = raw
-    else:
-        out[:] = scaled
+    src = raw if use_raw else scaled
+    for k in range(out.shape[0]):
+        out[k] = src[k]
+
+
+@njit(cache=True, inline="always")
+def copy(src, dst):
+    # An explicit loop: slice assignment costs reference counting on the hot path.
+    for k in range(dst.shape[0]):
+        dst[k] = src[k]
 
 
 @njit(cache=True)
@@ -64,8 +70,8 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
     Returns (status, trials, total_steps)."""
     Mb = v.shape[0]
     # Scratch for the critic's factors (outer and inner blocks), old and new state.
-    y_old = np.empty(Mb + centres.shape[0] + 1)
-    y_new = np.empty(Mb + centres.shape[0] + 1)
+    y_old = np.empty(3 * Mb + 1)
+    y_new = np.empty(3 * Mb + 1)
     e_old = np.empty(centres.shape[0])
     e_new = np.empty(centres.shape[0])
     inv_z = 0.0
@@ -135,7 +141,7 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
                     v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets,
                     counts, prune, ua, R, fail, V, eps, n, sigma, s_sig, expl, alpha, lam, gamma,
                     td_term, td_clip, sig_rate, xi, True)
-                e_old[:] = e_new
+                copy(e_new, e_old)
             x0_n[0] = reflex(x, th, ref_x, ref_th)
             if ico_act and not checking:
                 ico_learn(rho, z, x0, x0_n, mask, mu, rule, thresh)

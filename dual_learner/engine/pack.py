@@ -63,13 +63,13 @@ def pack(cfg, init=None):
     P[MAX_TRIALS] = sim["max_trials"]
     P[TWO_TRIAL] = sim["success_rule"] == "two_trial"
     P[INIT_PER_TRIAL] = sim["init_noise_per_trial"]
-    P[ICO_ON] = ico["enabled"]
+    P[ICO_ON] = ico["use_ico"]
     P[ICO_RAW] = ico["inputs"] == "raw"
     P[MU] = ico["mu"]
     P[RULE] = RULES[ico["rule"]]
     P[THRESH] = ico["threshold"]
     P[ICO_START] = ico["start_trial"]
-    P[AC_ON] = ac["enabled"]
+    P[AC_ON] = ac["use_rl"]
     P[ACTOR_RAW] = ac["actor_inputs"] == "raw"
     P[CRITIC_RAW] = ac["critic_inputs"] == "raw"
     P[ALPHA] = ac["alpha"]

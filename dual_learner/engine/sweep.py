@@ -15,33 +15,27 @@ from .kernel import REC_COLS, run_many
 from .pack import pack
 
 
-def atomic_save(path, **arrays):
-    """np.savez to a temporary file in the same folder, then rename: all or nothing."""
+def _atomic(path, mode, write, suffix):
+    """Write through a temporary file in the same folder, then rename: all or nothing."""
     d = os.path.dirname(os.path.abspath(path))
     os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp.npz")
+    fd, tmp = tempfile.mkstemp(dir=d, suffix=suffix)
     try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez_compressed(f, **arrays)
+        with os.fdopen(fd, mode) as f:
+            write(f)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def atomic_save(path, **arrays):
+    _atomic(path, "wb", lambda f: np.savez_compressed(f, **arrays), ".tmp.npz")
 
 
 def atomic_write_text(path, text):
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    _atomic(path, "w", lambda f: f.write(text), ".tmp")
 
 
 def atomic_json(path, obj):

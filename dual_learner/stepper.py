@@ -1,0 +1,234 @@
+"""The graph's roles one step at a time, without ROS: the simulator, the two learners and the
+mixer as small objects that call the same compiled core functions as the batch engine's kernel,
+in the same order. The nodes wrap these; the equivalence with the engine is tested here and over
+the graph."""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .core.cartpole import failed, reflex, rk4
+from .core.ico import ico_output
+from .core.learners import ac_act, ac_learn, ac_observe, ico_learn
+from .core.mixer import mix
+from .core.noise import STREAM_EXPLORATION, stream_key
+from .engine import pack as L
+from .engine.kernel import initial_velocities, observe
+from .engine.pack import pack
+
+
+@dataclass
+class Observation:
+    """What the simulator publishes each step (the fields a learner needs)."""
+    raw: np.ndarray          # x_k in SI units
+    scaled: np.ndarray       # x_k mapped onto [-1, 1]
+    reflex: np.ndarray       # x0 per reflex
+    reward: float
+    first: bool              # first step of a trial: no transition to learn from
+    terminal: bool           # failure: TD error without bootstrap
+    last: bool               # the trial ends here: no command is needed
+    check: bool              # the two-trial rule's check trial: exploration and ICO learning off
+    trial: int
+    step: int                # steps taken so far in the run (the noise counter)
+
+
+class CartPoleSim:
+    """Trials from one initial condition until success or the trial limit (Sec. 5.1)."""
+
+    def __init__(self, cfg):
+        self.pk = pack(cfg)
+        self.P = self.pk.P
+        self.seed = cfg["cartpole_sim"]["seed"]
+        self.run = cfg["cartpole_sim"]["run"]
+        self.max_steps = int(self.P[L.MAX_STEPS])
+        self.max_trials = int(self.P[L.MAX_TRIALS])
+        self.two_trial = self.P[L.TWO_TRIAL] != 0.0
+        self.total = 0
+        self.trial = 0
+        self.checking = False
+        self.done = False
+        self.status = None
+        self.trial_log = []
+        self._start_trial()
+
+    def _start_trial(self):
+        xd, thd = initial_velocities(self.P, self.seed, self.run, self.trial)
+        self.state = (self.P[L.INIT_X], xd, self.P[L.INIT_TH], thd)
+        self.steps = 0
+        self.reward = 0.0
+        self.first = True
+        self.terminal = False
+        self.last = False
+
+    def observation(self):
+        raw, sc = np.empty(4), np.empty(4)
+        x, xd, th, thd = self.state
+        observe(x, xd, th, thd, self.P, raw, sc)
+        x0 = np.array([reflex(x, th, self.P[L.REF_X], self.P[L.REF_TH])])
+        return Observation(raw, sc, x0, self.reward, self.first, self.terminal, self.last, self.checking,
+                           self.trial, self.total)
+
+    def force(self, o_com):
+        return self.P[L.GAIN] * o_com
+
+    def step(self, o_com):
+        """Apply the command; returns the trial summary when the trial ended, else None.
+        A non-finite command is refused: the trial ends as failed, the state is not integrated."""
+        if self.done or self.last:
+            raise RuntimeError("the trial has ended; call next_trial()")
+        P = self.P
+        F = self.force(o_com)
+        self.first = False
+        if not math.isfinite(F):
+            self.terminal = self.last = True
+            self.reward = -1.0
+            return self._end(False, "invalid command")
+        self.state = rk4(*self.state, F, P[L.DT], P[L.G], P[L.M], P[L.MP], P[L.L], P[L.MU_C], P[L.MU_P])
+        self.total += 1
+        self.steps += 1
+        x, _, th, _ = self.state
+        fail = failed(x, th, P[L.X_LIM], P[L.TH_LIM])
+        self.reward = -1.0 if fail else 0.0
+        self.terminal = bool(fail)
+        if not all(math.isfinite(s) for s in self.state):
+            self.terminal = self.last = True
+            return self._end(False, "diverged")
+        if fail:
+            self.last = True
+            return self._end(False, "failure")
+        if self.steps >= self.max_steps:
+            self.last = True
+            return self._end(True, "balanced")
+        return None
+
+    def _end(self, ok, reason):
+        summary = {"trial": self.trial, "steps": self.steps, "success": ok, "reason": reason,
+                   "check_trial": self.checking, "total_steps": self.total}
+        self.trial_log.append(summary)
+        self.trial += 1
+        if reason == "diverged":
+            self.done, self.status = True, "diverged"
+        elif ok and not (self.two_trial and not self.checking):
+            self.done, self.status = True, "success"
+        elif self.trial >= self.max_trials:
+            self.done, self.status = True, "trial_limit"
+        self.checking = ok and self.two_trial and not self.checking
+        return summary
+
+    def next_trial(self):
+        if not self.done:
+            self._start_trial()
+
+    def run_summary(self):
+        return {"status": self.status, "trials": self.trial, "total_steps": self.total}
+
+
+class IcoLearner:
+    """O_ICO (Eq. 1) and the rho update (Eq. 2) from successive observations."""
+
+    def __init__(self, cfg, rho=None):
+        self.pk = pack(cfg)
+        P = self.P = self.pk.P
+        self.use_raw = P[L.ICO_RAW] != 0.0
+        self.mu, self.rule, self.thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
+        self.start = P[L.ICO_START]
+        self.rho = np.zeros(4) if rho is None else np.array(rho, dtype=float)
+        self.prev = None
+
+    def active(self, obs):
+        return obs.trial >= self.start
+
+    def on_observation(self, obs):
+        """Returns O_ICO(t), or None for the last observation of a trial."""
+        z = obs.raw if self.use_raw else obs.scaled
+        if not obs.first and self.prev is not None:
+            z_prev, x0_prev, check, act = self.prev
+            if act and not check:
+                ico_learn(self.rho, z_prev, x0_prev, obs.reflex, self.pk.mask, self.mu, self.rule, self.thresh)
+        self.prev = None
+        if obs.last:
+            return None
+        act = self.active(obs)
+        self.prev = (z.copy(), obs.reflex.copy(), obs.check, act)
+        return ico_output(self.pk.rho0, obs.reflex, self.rho, z) if act else 0.0
+
+
+class ActorCritic:
+    """O_RL (Eq. 3-4) and the actor and critic updates (Eq. 5-9) from successive observations."""
+
+    def __init__(self, cfg, w=None, v=None, s=0.0):
+        pk = self.pk = pack(cfg)
+        P = self.P = pk.P
+        self.key = stream_key(cfg["actor_critic"]["seed"], cfg["actor_critic"]["run"], STREAM_EXPLORATION)
+        self.actor_raw, self.critic_raw = P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
+        self.start = P[L.AC_START]
+        Mb = pk.M
+        self.w = np.zeros(4) if w is None else np.array(w, dtype=float)
+        self.v = np.zeros(Mb) if v is None else np.array(v, dtype=float)
+        self.s = float(s)
+        self.e_old = np.empty(pk.centres.shape[0])
+        self.e_new = np.empty(pk.centres.shape[0])
+        self.y_old = np.empty(3 * Mb + 1)
+        self.y_new = np.empty(3 * Mb + 1)
+        self.prev = None
+
+    def on_observation(self, obs):
+        P, pk = self.P, self.pk
+        uc = obs.raw if self.critic_raw else obs.scaled
+        ua = obs.raw if self.actor_raw else obs.scaled
+        if obs.first or self.prev is None:
+            if obs.trial < self.start:
+                self.prev = None
+                return 0.0
+            self.inv_z, self.V = ac_observe(self.v, uc.copy(), pk.centres, pk.inv_widths, pk.offsets, pk.counts,
+                                            P[L.PRUNE], self.e_old, self.y_old)
+            self.e_filt = 0.0
+        else:
+            ua_prev, eps, n, sigma = self.prev
+            _, self.V, self.s, self.inv_z = ac_learn(
+                self.v, self.w, self.e_old, self.inv_z, self.e_new, self.y_old, self.y_new, uc.copy(),
+                pk.centres, pk.inv_widths, pk.offsets, pk.counts, P[L.PRUNE], ua_prev, obs.reward,
+                obs.terminal, self.V, eps, n, sigma, self.s, int(P[L.EXPL]), P[L.ALPHA], P[L.LAM],
+                P[L.GAMMA], int(P[L.TD_TERM]), P[L.TD_CLIP], P[L.SIG_RATE], P[L.XI], True)
+            self.e_old[:] = self.e_new
+        self.prev = None
+        if obs.last:
+            return None
+        o_rl, eps, n, self.e_filt, sigma = ac_act(
+            self.key, obs.step, self.V, self.w, ua, self.e_filt, self.s, P[L.XI], P[L.VMAX], P[L.VMIN],
+            int(P[L.EXPL]), P[L.BETA], 0.0 if obs.check else 1.0)
+        self.prev = (ua.copy(), eps, n, sigma)
+        return o_rl
+
+
+class Mixer:
+    """O_COM = zeta (O_ICO + O_RL) (Eq. 10)."""
+
+    def __init__(self, cfg):
+        self.P = pack(cfg).P
+
+    def combine(self, o_ico, o_rl, ico_active, rl_active):
+        return mix(o_ico, o_rl, ico_active, rl_active, self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0)
+
+
+def run_in_process(cfg):
+    """One learning run through the four roles in turn, as the lockstep graph performs it.
+    Returns the simulator's per-trial log, the final weights (rho, w) and the run summary."""
+    sim, ico, ac, mx = CartPoleSim(cfg), IcoLearner(cfg), ActorCritic(cfg), Mixer(cfg)
+    use_ico, use_rl = cfg["mixer"]["use_ico"], cfg["mixer"]["use_rl"]
+    weights = []
+    while True:
+        obs = sim.observation()
+        o_i = ico.on_observation(obs) if use_ico else 0.0
+        o_r = ac.on_observation(obs) if use_rl else 0.0
+        if obs.last:
+            # The learners have learned from the trial's last step: the trial's weights.
+            weights.append(np.concatenate([ico.rho, ac.w]))
+            if sim.done:
+                break
+            sim.next_trial()
+            continue
+        ico_on = use_ico and obs.trial >= ico.start
+        rl_on = use_rl and obs.trial >= ac.start
+        sim.step(mx.combine(o_i, o_r, ico_on, rl_on))
+    return sim.trial_log, np.array(weights), sim.run_summary()

@@ -1,0 +1,43 @@
+"""The graph's roles, stepped in one process, against the batch engine: same trials, same
+weights after every trial, bitwise."""
+import numpy as np
+import pytest
+
+from dual_learner.engine.kernel import STATUS_NAMES
+from dual_learner.engine.sweep import run_batch
+from dual_learner.stepper import CartPoleSim, run_in_process
+
+
+@pytest.mark.parametrize("preset,overrides", [
+    ("paper_cfg", {}),
+    ("paper_cfg", {"/**.use_ico": False}),
+    ("paper_cfg", {"/**.use_rl": False}),
+    ("paper_cfg", {"ico_learner.start_trial": 3}),
+    ("authors_cfg", {"cartpole_sim.max_trial_steps": 300}),
+])
+def test_roles_in_process_equal_engine(request, preset, overrides):
+    base = {"cartpole_sim.max_trial_steps": 1500, "cartpole_sim.max_trials": 25,
+            "cartpole_sim.init_x": 2.1, "cartpole_sim.init_theta_deg": 11.0}
+    base.update(overrides)
+    cfg = request.getfixturevalue(preset).with_overrides(base)
+    log, weights, summary = run_in_process(cfg)
+    r = run_batch(cfg, [(2.1, 11.0)], [cfg["cartpole_sim"]["run"]], record_trials=True, progress=False)
+    n = int(r["trials"][0])
+    assert summary["trials"] == n
+    assert summary["status"] == STATUS_NAMES[int(r["status"][0])]
+    assert [t["steps"] for t in log] == r["recs"][0, :n, 0].astype(int).tolist()
+    assert np.array_equal(weights, r["recs"][0, :n, 1:9])
+    # The run includes failures and resets, so the check covers them.
+    assert any(not t["success"] for t in log)
+
+
+def test_invalid_command_ends_trial_without_integrating(paper_cfg):
+    sim = CartPoleSim(paper_cfg)
+    before = sim.state
+    summary = sim.step(float("nan"))
+    assert summary["reason"] == "invalid command" and not summary["success"]
+    assert sim.state == before
+    obs = sim.observation()
+    assert obs.last and obs.terminal and obs.reward == -1.0
+    sim.next_trial()
+    assert sim.trial == 1 and sim.observation().first
