@@ -4,7 +4,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: demo test figures bench report clean
+.PHONY: demo test figures bench bench-graph clean
 
 $(STAMP): setup.py setup.cfg package.xml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -12,9 +12,11 @@ $(STAMP): setup.py setup.cfg package.xml
 	$(PY) -m pip install --quiet -e ".[ros,test]"
 	touch $(STAMP)
 
+# The cart-pole graph, four processes in lockstep, from (2.1 m, 11 deg) until a trial succeeds.
 demo: $(STAMP)
-	$(VENV)/bin/dual-learner demo --out results/demo
+	$(VENV)/bin/dual-learner-graph-demo --out results/graph_demo
 
+# The batch engine: a reduced Fig. 6 map and the Fig. 7 comparison.
 figures: $(STAMP)
 	$(VENV)/bin/dual-learner demo --out results/demo
 
@@ -24,6 +26,9 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) scripts/bench_engine.py
+
+bench-graph: $(STAMP)
+	$(PY) scripts/bench_graph.py
 
 clean:
 	rm -rf $(VENV) .numba_cache results build install log

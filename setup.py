@@ -19,7 +19,7 @@ setup(
         # ROS 2 from PyPI wheels; a machine with a ROS installation skips this extra.
         "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python"],
-        "test": ["pytest", "scipy"],
+        "test": ["pytest", "scipy", "colcon-common-extensions"],
     },
     zip_safe=True,
     maintainer="dual_learner maintainers",
@@ -30,6 +30,11 @@ setup(
     entry_points={
         "console_scripts": [
             "dual-learner = dual_learner.cli:main",
+            "dual-learner-graph-demo = dual_learner.graph_demo:main",
+            "cartpole_sim = dual_learner.nodes.cartpole_sim:main",
+            "ico_learner = dual_learner.nodes.ico_learner:main",
+            "actor_critic = dual_learner.nodes.actor_critic:main",
+            "mixer = dual_learner.nodes.mixer:main",
         ],
     },
 )

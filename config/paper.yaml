@@ -68,14 +68,18 @@ actor_critic:
     exploration: doya        # Eq. 4
     noise_filter: 1.0        # white noise
     noise_decay: 0.0
-    # open §3.4: 3 x 3 x 6 x 3 box midpoints of Barto, Sutton & Anderson (1983); x boxes split
-    # at +-0.8 m, x_dot at +-0.5 m/s (outer boxes closed at +-1.5), theta at 0, +-1, +-6 deg,
-    # theta_dot at +-50 deg/s (outer boxes closed at +-150 deg/s).
+    # open §3.4: 3 x 3 x 6 x 3 centres on the boxes of Barto, Sutton & Anderson (1983): x boxes
+    # split at +-0.8 m (centres at the box midpoints -1.6, 0, 1.6), theta at 0, +-1, +-6 deg
+    # (midpoints +-0.5, +-3.5, +-9 deg); the x_dot and theta_dot boxes (split at +-0.5 m/s and
+    # +-50 deg/s) are open-ended, and their outer centres are put where the authors' grid has
+    # them, +-2.333 m/s and +-1.333 rad/s. Closing the outer boxes at +-1.5 m/s and +-150 deg/s
+    # instead (centres +-1.0 m/s, +-1.745 rad/s) lowered the combined learner's Fig. 6 area from
+    # 88.9 % to 82.1 % on a 9 x 13 x 3 grid (docs/REPORT.md).
     critic_counts: [3, 3, 6, 3]
     critic_centres: [-1.6, 0.0, 1.6,
-                     -1.0, 0.0, 1.0,
+                     -2.333333333, 0.0, 2.333333333,
                      -0.157079632679, -0.06108652382, -0.00872664626, 0.00872664626, 0.06108652382, 0.157079632679,
-                     -1.745329251994, 0.0, 1.745329251994]
+                     -1.333333333, 0.0, 1.333333333]
     critic_widths: []        # twice the distance to the nearest neighbouring centre, per dimension
     prune: 0.0
     td_terminal: terminal    # open §3.5: delta = R - V(x) at failure

@@ -9,10 +9,10 @@ import yaml
 
 WILDCARD = "/**"
 
-# Centres of the boxes of Barto, Sutton & Anderson (1983) in SI units: x boxes split at +-0.8 m,
-# x_dot at +-0.5 m/s (outer boxes closed at +-1.5), theta at 0, +-1, +-6 deg, theta_dot at
-# +-50 deg/s (outer boxes closed at +-150 deg/s); each centre is its box's midpoint.
-BOXES_CENTRES = [-1.6, 0.0, 1.6, -1.0, 0.0, 1.0, -0.157079632679, -0.06108652382, -0.00872664626, 0.00872664626, 0.06108652382, 0.157079632679, -1.745329251994, 0.0, 1.745329251994]
+# Centres on the boxes of Barto, Sutton & Anderson (1983) in SI units: box midpoints for x
+# (split at +-0.8 m) and theta (split at 0, +-1, +-6 deg); the open-ended outer boxes of x_dot and
+# theta_dot have their centres at +-2.333 m/s and +-1.333 rad/s (config/paper.yaml says why).
+BOXES_CENTRES = [-1.6, 0.0, 1.6, -2.333333333, 0.0, 2.333333333, -0.157079632679, -0.06108652382, -0.00872664626, 0.00872664626, 0.06108652382, 0.157079632679, -1.333333333, 0.0, 1.333333333]
 
 
 class ConfigError(ValueError):
@@ -75,6 +75,12 @@ SCHEMA = {
            "(false: once per run, so every trial restarts from the same state)."),
         _p("max_trial_steps", "int", 50000, "A trial that lasts this many steps is a success.", lo=1),
         _p("max_trials", "int", 1000, "Trials per learning run at most.", lo=1),
+        _p("mode", "str", "lockstep", "lockstep: step when the command of the current step arrives; "
+           "free: step on a timer with the latest command.", choices=("lockstep", "free")),
+        _p("real_time_factor", "float", 1.0, "Free-running speed relative to real time.", lo=0.0, hi=1e4, lo_open=True),
+        _p("command_timeout", "float", 1.0, "Lockstep: re-send the observation after this long without a "
+           "command [s].", lo=0.0, hi=3600.0, lo_open=True),
+        _p("shutdown_on_done", "bool", True, "The node exits when the run has ended."),
         _p("success_rule", "str", "single", "single: one trial of max_trial_steps; two_trial: then a second one "
            "with exploration and ICO learning off (the authors' code).", choices=("single", "two_trial")),
     ],
@@ -83,12 +89,14 @@ SCHEMA = {
         _p("inputs", "str", "scaled", "Which observation the ICO learner reads.", choices=("scaled", "raw")),
         _p("rho0", "float_array", [1.0], "Fixed reflex weights, one per reflex.", lo=0.0),
         _p("mu", "float", 0.1, "Learning rate mu of Eq. 2.", lo=0.0, hi=1.0),
-        _p("rule", "str", "onset", "Update rule: literal (dx0 > thr), onset (|x0| rising, signed), "
+        _p("rule", "str", "authors", "Update rule: literal (dx0 > thr), onset (|x0| rising, signed), "
            "authors (|x0| rising, mu |dx0| |x_k|).", choices=("literal", "onset", "authors")),
         _p("threshold", "float", 0.0, "The reflex change must exceed this for an update.", lo=0.0, hi=1e3),
         _p("train_mask", "int_array", [], "Row-major n_reflexes x n_inputs 0/1 mask of the inputs each "
            "reflex trains; empty: every reflex trains every input.", lo=0, hi=1),
         _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
+        _p("weights_file", "str", "", "Weights saved here (atomically) at every trial end and on shutdown, "
+           "and loaded at start if the file exists; empty: none."),
     ],
     "actor_critic": [
         _p("n_inputs", "int", 4, "Number of actor inputs x_k.", lo=1, hi=64),
@@ -117,6 +125,8 @@ SCHEMA = {
            choices=("terminal", "bootstrap")),
         _p("td_clip", "float", 0.0, "Clip delta to +-td_clip; 0: no clipping.", lo=0.0, hi=1e6),
         _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
+        _p("weights_file", "str", "", "Weights (w, v, s) saved here atomically at every trial end and on "
+           "shutdown, and loaded at start if the file exists; empty: none."),
     ],
     "mixer": [
         _p("zeta", "float", 0.5, "Scale factor zeta of Eq. 10.", lo=0.0, hi=1e3, lo_open=True),

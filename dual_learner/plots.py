@@ -88,3 +88,29 @@ def plot_traces(traces, path):
             for ax in axes[:, col]:
                 ax.set_xscale("symlog", linthresh=1.0)
     _save(fig, path)
+
+
+def plot_graph_demo(rho, w, cum_steps, trace, path):
+    """Weights per trial (Fig. 8's view) and the last trial's states and force (Fig. 9's view)."""
+    names = ["x", "x_dot", "theta", "theta_dot"]
+    fig, axes = plt.subplots(2, 3, figsize=(14, 6))
+    for k in range(rho.shape[1] if rho.size else 0):
+        axes[0, 0].plot(cum_steps[:len(rho)], rho[:, k], label=f"rho_{names[k]}")
+    for k in range(w.shape[1] if w.size else 0):
+        axes[1, 0].plot(cum_steps[:len(w)], w[:, k], label=f"w_{names[k]}")
+    for ax, t in ((axes[0, 0], "ICO weights"), (axes[1, 0], "actor weights")):
+        ax.set_title(t)
+        ax.set_xlabel("time steps (at trial ends)")
+        ax.legend(fontsize=7)
+    if len(trace):
+        t = (trace[:, 0] - trace[0, 0]) * 1e-9
+        panels = [(axes[0, 1], 1, "x [m]"), (axes[0, 2], 3, "theta [deg]"), (axes[1, 1], 2, "x_dot [m/s]"),
+                  (axes[1, 2], 5, "F [N]")]
+        for ax, col, label in panels:
+            y = np.degrees(trace[:, col]) if col == 3 else trace[:, col]
+            ax.plot(t, y)
+            ax.set_xscale("symlog", linthresh=1.0)
+            ax.set_ylabel(label)
+            ax.set_xlabel("t in the last trial [s]")
+    fig.tight_layout()
+    _save(fig, path)

@@ -1,0 +1,82 @@
+"""A bare rclpy chain of the graph's shape, the baseline of scripts/bench_graph.py: a source
+publishes a stamped message, two echo processes answer it, a joiner publishes back once it holds
+both answers, and the source sends the next one. No learning, the same messages and QoS."""
+import sys
+import time
+
+import rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from .nodes.common import STEP_QOS, stamp_key
+
+
+class Source(Node):
+    def __init__(self, seconds):
+        super().__init__("bare_source")
+        self.pub = self.create_publisher(JointState, "observation", STEP_QOS)
+        self.create_subscription(JointState, "command", self.on_back, STEP_QOS)
+        self.n = 0
+        self.seconds = seconds
+        self.t0 = None
+        self.create_timer(0.02, self.kick)
+
+    def kick(self):
+        if self.t0 is None and self.pub.get_subscription_count() >= 2 and self.count_publishers(
+                self.resolve_topic_name("command")) >= 1:
+            self.t0 = time.monotonic()
+            self.send()
+
+    def send(self):
+        m = JointState(name=["x_1"], position=[float(self.n)])
+        m.header.stamp.sec, m.header.stamp.nanosec = divmod(self.n * 10_000_000, 1_000_000_000)
+        self.pub.publish(m)
+
+    def on_back(self, msg):
+        self.n += 1
+        if time.monotonic() - self.t0 >= self.seconds:
+            print(f"bare chain: {self.n} round trips in {time.monotonic() - self.t0:.2f} s", flush=True)
+            raise SystemExit(0)
+        self.send()
+
+
+class Echo(Node):
+    def __init__(self, name, out):
+        super().__init__(name)
+        self.pub = self.create_publisher(JointState, out, STEP_QOS)
+        self.create_subscription(JointState, "observation", lambda m: self.pub.publish(
+            JointState(header=m.header, name=[out], position=[m.position[0]])), STEP_QOS)
+
+
+class Join(Node):
+    def __init__(self):
+        super().__init__("bare_join")
+        self.pub = self.create_publisher(JointState, "command", STEP_QOS)
+        self.held = {}
+        for t in ("o_ico", "o_rl"):
+            self.create_subscription(JointState, t, lambda m, t=t: self.on(t, m), STEP_QOS)
+
+    def on(self, topic, m):
+        k = stamp_key(m.header.stamp)
+        slot = self.held.setdefault(k, {})
+        slot[topic] = m.position[0]
+        if len(slot) == 2:
+            self.pub.publish(JointState(header=m.header, name=["o_com"], position=[sum(slot.values())]))
+            del self.held[k]
+
+
+def main(argv=None):
+    argv = sys.argv if argv is None else argv
+    role = argv[1]
+    with rclpy.init(args=argv):
+        node = {"source": lambda: Source(float(argv[2])), "echo_a": lambda: Echo("bare_echo_a", "o_ico"),
+                "echo_b": lambda: Echo("bare_echo_b", "o_rl"), "join": Join}[role]()
+        try:
+            rclpy.spin(node)
+        except (KeyboardInterrupt, SystemExit, rclpy.executors.ExternalShutdownException):
+            pass
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,101 @@
+"""The main job: the cart-pole graph as separate processes in lockstep, from (2.1 m, 11 deg) with
+the combined learner until a trial succeeds; one line per trial, then a figure of the weights per
+trial and of the successful trial's states and force."""
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from .harness import Graph
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="dual-learner-graph-demo", description=__doc__)
+    ap.add_argument("--config", default="paper")
+    ap.add_argument("--out", default="results/graph_demo")
+    ap.add_argument("--max-trials", type=int, default=1000)
+    ap.add_argument("--timeout", type=float, default=1800.0, help="wall-time limit [s]")
+    args = ap.parse_args(argv)
+    from .cli import preset_path
+    from .config import ConfigError
+    try:
+        path = preset_path(args.config)
+        g = Graph(path, overrides={"cartpole_sim.max_trials": args.max_trials})
+    except (ConfigError, ValueError) as exc:
+        print(f"dual-learner-graph-demo: error: {exc}", file=sys.stderr)
+        return 2
+    os.makedirs(args.out, exist_ok=True)
+    t0 = time.monotonic()
+    trials, weights = [], {}
+    states = []      # (stamp, x, x_dot, theta, theta_dot, F) of the running trial
+    starts = {}      # trial -> stamp of its first observation
+
+    def key(m):
+        return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+
+    printed = [0]
+    kinds = [k for k, on in (("rho", g.cfg["mixer"]["use_ico"]), ("w", g.cfg["mixer"]["use_rl"])) if on]
+    counts = dict.fromkeys(kinds, 0)
+
+    def flush():
+        # A trial's line once its summary and every learner's weights for it have arrived.
+        while printed[0] < len(trials) and all(k in weights.get(printed[0], {}) for k in kinds):
+            s, wt = trials[printed[0]], weights[printed[0]]
+            print(f"trial {s['trial']:4d}  steps {s['steps']:6d}  {s['reason']:9s}  "
+                  + "  ".join(f"{k} {np.round(wt[k], 3).tolist()}" for k in kinds), flush=True)
+            printed[0] += 1
+
+    def on_trial(m):
+        trials.append(json.loads(m.data))
+        flush()
+
+    def on_weights(kind):
+        def f(m):
+            weights.setdefault(counts[kind], {})[kind] = list(m.position)
+            counts[kind] += 1
+            flush()
+        return f
+
+    def on_obs(m):
+        d = dict(zip(m.name, m.position))
+        if d.get("first"):
+            starts[int(d["trial"])] = key(m)
+
+    def on_js(m):
+        states.append((key(m), m.position[0], m.velocity[0], m.position[1], m.velocity[1], m.effort[0]))
+
+    with g:
+        from .nodes.common import qos_for
+        g.node.create_subscription(String, "trial_summary", on_trial, qos_for("trial_summary"))
+        g.node.create_subscription(JointState, "ico_weights", on_weights("rho"), qos_for("ico_weights"))
+        g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))
+        g.node.create_subscription(JointState, "observation", on_obs, qos_for("observation"))
+        g.node.create_subscription(JointState, "joint_states", on_js, qos_for("joint_states"))
+        print(f"graph: {', '.join(g.nodes)} (domain {g.domain_id}, logs in {g.log_dir})", flush=True)
+        g.wait_for(lambda: g.run_summary() is not None, args.timeout, "the end of the run")
+        g.wait_for(lambda: len(trials) == g.run_summary()["trials"], 30, "every trial summary")
+        g.wait_for(lambda: all(counts[k] >= len(trials) for k in kinds), 30, "every trial's weights")
+        summary = g.run_summary()
+    wall = time.monotonic() - t0
+    print(f"run: {summary['status']} after {summary['trials']} trials, {summary['total_steps']} steps, "
+          f"{wall:.0f} s ({summary['total_steps'] / wall:.0f} steps/s)")
+    last = max(starts) if starts else 0
+    tr = np.array([s for s in states if s[0] >= starts.get(last, 0)])
+    flush()
+    rho = np.array([weights[k]["rho"] for k in sorted(weights) if "rho" in weights[k]])
+    w = np.array([weights[k]["w"] for k in sorted(weights) if "w" in weights[k]])
+    from .plots import plot_graph_demo
+    plot_graph_demo(rho, w, np.cumsum([s["steps"] for s in trials]), tr, os.path.join(args.out, "graph_demo.png"))
+    from .engine.sweep import atomic_json
+    atomic_json(os.path.join(args.out, "summary.json"), {"run": summary, "trials": trials, "wall_time_s": wall})
+    print(f"wrote {args.out}")
+    return 0 if summary["status"] == "success" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,218 @@
+"""A launch-free harness: start a graph from an experiment file, each node its own OS process in
+its own ROS domain with localhost-only discovery; wait until it is connected; publish, record
+and wait for conditions; stop every process (SIGINT, then SIGKILL) even when a test fails.
+
+    from dual_learner.harness import Graph
+    with Graph("config/paper.yaml", overrides={"cartpole_sim.max_trials": 5}) as g:
+        trials = g.record("trial_summary", String)
+        g.wait_for(lambda: g.run_summary() is not None, timeout=120)
+"""
+import itertools
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import yaml
+
+NODES = ("cartpole_sim", "ico_learner", "actor_critic", "mixer")
+_counter = itertools.count()
+
+
+def free_domain_id():
+    """A ROS domain per graph: distinct for graphs of one process and, by pid, across processes."""
+    return 1 + (os.getpid() * 7 + next(_counter)) % 100
+
+
+class Recorder(list):
+    """Messages of one topic, as they arrive."""
+
+
+class Graph:
+    def __init__(self, params_file, overrides=None, namespace="/cartpole", nodes=None, domain_id=None,
+                 installed_prefix=None, log_dir=None):
+        from . import config
+        with open(params_file) as f:
+            doc = yaml.safe_load(f)
+        cfg = config.from_dict(doc, params_file)
+        if overrides:
+            for key, value in overrides.items():
+                section, _, name = key.rpartition(".")
+                doc.setdefault(section, {"ros__parameters": {}})["ros__parameters"][name] = value
+            cfg = cfg.with_overrides(overrides)
+        self.cfg = cfg
+        self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
+        self.params_file = os.path.join(self.log_dir, "params.yaml")
+        with open(self.params_file, "w") as f:
+            yaml.safe_dump(doc, f)
+        self.namespace = namespace
+        use = {"ico_learner": cfg["mixer"]["use_ico"], "actor_critic": cfg["mixer"]["use_rl"]}
+        self.nodes = list(nodes) if nodes else [n for n in NODES if use.get(n, True)]
+        self.domain_id = free_domain_id() if domain_id is None else domain_id
+        self.installed_prefix = installed_prefix
+        self.procs = {}
+        self.env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                        PYTHONUNBUFFERED="1")
+        if installed_prefix:
+            # What sourcing the workspace's setup script would add.
+            site = os.path.join(installed_prefix, "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}",
+                                "site-packages")
+            self.env["PYTHONPATH"] = os.pathsep.join(p for p in (site, self.env.get("PYTHONPATH")) if p)
+            self.env["AMENT_PREFIX_PATH"] = os.pathsep.join(
+                p for p in (installed_prefix, self.env.get("AMENT_PREFIX_PATH")) if p)
+        self._ctx = self._node = self._executor = None
+
+    # -- processes ---------------------------------------------------------------------------
+    def command(self, name):
+        if self.installed_prefix:
+            exe = [os.path.join(self.installed_prefix, "lib", "dual_learner", name)]
+        else:
+            exe = [sys.executable, "-m", f"dual_learner.nodes.{name}"]
+        return exe + ["--ros-args", "--params-file", self.params_file, "-r", f"__ns:={self.namespace}"]
+
+    def start_node(self, name):
+        log = open(os.path.join(self.log_dir, f"{name}.log"), "ab")
+        self.procs[name] = subprocess.Popen(self.command(name), env=self.env, stdout=log, stderr=subprocess.STDOUT,
+                                            start_new_session=True)
+        log.close()
+        return self.procs[name]
+
+    def start(self):
+        self._init_ros()
+        for n in self.nodes:
+            if n != "cartpole_sim":
+                self.start_node(n)
+        self.start_node("cartpole_sim")
+        return self
+
+    def log(self, name):
+        with open(os.path.join(self.log_dir, f"{name}.log"), errors="replace") as f:
+            return f.read()
+
+    def kill(self, name, sig=signal.SIGKILL):
+        p = self.procs[name]
+        p.send_signal(sig)
+        p.wait(10)
+
+    def stop(self, grace=5.0):
+        """SIGINT every process, SIGKILL what is left after `grace` seconds; nothing stays behind."""
+        for p in self.procs.values():
+            if p.poll() is None:
+                try:
+                    os.killpg(p.pid, signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+        deadline = time.monotonic() + grace
+        for p in self.procs.values():
+            try:
+                p.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                p.wait(5)
+        self._shutdown_ros()
+
+    def __enter__(self):
+        return self.start()
+
+    def __exit__(self, *exc):
+        self.stop()
+
+    # -- the harness's own ROS node ----------------------------------------------------------
+    def _init_ros(self):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        self._ctx = rclpy.Context()
+        rclpy.init(context=self._ctx, domain_id=self.domain_id)
+        self._node = rclpy.create_node("harness", namespace=self.namespace, context=self._ctx)
+        self._executor = SingleThreadedExecutor(context=self._ctx)
+        self._executor.add_node(self._node)
+        self._run_summary = None
+        from std_msgs.msg import String
+        from .nodes.common import LATCHED_QOS
+        self._node.create_subscription(String, "run_summary", self._on_run, LATCHED_QOS)
+
+    def _on_run(self, msg):
+        self._run_summary = json.loads(msg.data)
+
+    def _shutdown_ros(self):
+        if self._ctx is not None:
+            self._executor.shutdown()
+            self._node.destroy_node()
+            self._ctx.try_shutdown()
+            self._ctx = None
+
+    @property
+    def node(self):
+        return self._node
+
+    def spin(self, seconds=0.05):
+        self._executor.spin_once(timeout_sec=seconds)
+
+    def wait_for(self, predicate, timeout=30.0, what="condition"):
+        """Spin until predicate() is true; TimeoutError (with the nodes' exit codes) if not."""
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > deadline:
+                codes = {n: p.poll() for n, p in self.procs.items()}
+                raise TimeoutError(f"{what} not reached in {timeout} s (node exit codes: {codes}; logs in "
+                                   f"{self.log_dir})")
+            self.spin(0.05)
+
+    def record(self, topic, msg_type, qos=None):
+        from .nodes.common import qos_for
+        rec = Recorder()
+        self._node.create_subscription(msg_type, topic, rec.append, qos or qos_for(topic))
+        return rec
+
+    def publisher(self, topic, msg_type, qos=None):
+        from .nodes.common import qos_for
+        return self._node.create_publisher(msg_type, topic, qos or qos_for(topic))
+
+    def count_publishers(self, topic):
+        return self._node.count_publishers(self._node.resolve_topic_name(topic))
+
+    def count_subscribers(self, topic):
+        return self._node.count_subscribers(self._node.resolve_topic_name(topic))
+
+    def wait_connected(self, timeout=30.0):
+        """Every node's publishers are seen: the graph is discovered."""
+        need = ["observation", "command"] + [t for t, n in (("o_ico", "ico_learner"), ("o_rl", "actor_critic"))
+                                              if n in self.nodes]
+        self.wait_for(lambda: all(self.count_publishers(t) >= 1 for t in need), timeout, "graph connected")
+
+    def run_summary(self):
+        return self._run_summary
+
+    def topics(self):
+        return dict(self._node.get_topic_names_and_types())
+
+
+def _fixture():
+    import pytest
+
+    @pytest.fixture
+    def ros_graph():
+        """Factory of started graphs; every one is stopped when the test ends, pass or fail."""
+        graphs = []
+
+        def make(*args, **kwargs):
+            g = Graph(*args, **kwargs)
+            graphs.append(g)
+            return g.start()
+        yield make
+        for g in graphs:
+            g.stop()
+    return ros_graph
+
+
+try:
+    ros_graph = _fixture()
+except ImportError:  # pytest is only needed for the fixture
+    pass

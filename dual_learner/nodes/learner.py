@@ -1,0 +1,56 @@
+"""What the two learner nodes share: observation in, partial output out (stamped like the
+observation), idempotent on a repeated stamp, weights saved at every trial end and on shutdown."""
+import os
+
+from sensor_msgs.msg import JointState
+
+from .common import LOG_QOS, STEP_QOS, SchemaNode, atomic_npz, labelled, load_npz, parse_observation, stamp_key
+
+
+class LearnerNode(SchemaNode):
+    output = None        # topic and label of the partial output
+    weight_names = ()    # labels of the published weights
+
+    def __init__(self, name, args):
+        super().__init__(name, args)
+        c = self.cfg[self.section]
+        self.n_inputs = c["n_inputs"]
+        self.path = c["weights_file"]
+        saved = load_npz(self.path) if self.path and os.path.exists(self.path) else None
+        self.learner = self.make_learner(saved)
+        if saved is not None:
+            self.get_logger().info(f"weights loaded from {self.path}")
+        self.out_pub = self.create_publisher(JointState, self.output, STEP_QOS)
+        self.w_pub = self.create_publisher(JointState, self.output.replace("o_", "") + "_weights", LOG_QOS)
+        self.create_subscription(JointState, "observation", self.on_observation, STEP_QOS)
+        self.last_key = None
+        self.last_out = None
+
+    def on_observation(self, msg):
+        key = stamp_key(msg.header.stamp)
+        if key == self.last_key:
+            # A re-sent observation: answer again, do not learn twice.
+            if self.last_out is not None:
+                self.out_pub.publish(self.last_out)
+            return
+        try:
+            obs = parse_observation(msg, self.n_inputs)
+        except ValueError as exc:
+            self.get_logger().error(f"malformed observation dropped: {exc}")
+            return
+        self.last_key = key
+        o = self.learner.on_observation(obs)
+        if obs.last:
+            self.last_out = None
+            self.save()
+            self.w_pub.publish(labelled(msg.header.stamp, self.weight_names, self.weights()))
+            return
+        self.last_out = labelled(msg.header.stamp, [self.output, "active"], [o, float(self.active(obs))])
+        self.out_pub.publish(self.last_out)
+
+    def save(self):
+        if self.path:
+            atomic_npz(self.path, **self.state())
+
+    def on_shutdown(self):
+        self.save()

@@ -1,0 +1,58 @@
+"""Lockstep rate of the four-process cart-pole graph (not a test), beside a bare rclpy chain of
+the same hops measured in the same run: source -> two echoes -> joiner -> source."""
+import argparse
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+from sensor_msgs.msg import JointState  # noqa: E402
+
+from dual_learner.harness import Graph, free_domain_id  # noqa: E402
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+
+
+def graph_rate(seconds):
+    # Fixed Fig. 9-like start: learning runs, trials reset; every step is one lockstep round.
+    with Graph(os.path.join(ROOT, "config", "paper.yaml"),
+               overrides={"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
+                          "cartpole_sim.init_theta_deg": 0.0}) as g:
+        obs = []
+        g.node.create_subscription(JointState, "observation", lambda m: obs.append(time.monotonic()), 10)
+        g.wait_for(lambda: len(obs) >= 50, 60, "graph running")
+        n0, t0 = len(obs), time.monotonic()
+        g.wait_for(lambda: time.monotonic() - t0 >= seconds, seconds + 30)
+        return (len(obs) - n0) / (time.monotonic() - t0)
+
+
+def bare_rate(seconds):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(free_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    mod = [sys.executable, "-m", "dual_learner.bare_chain"]
+    others = [subprocess.Popen(mod + [r], env=env, cwd=ROOT) for r in ("echo_a", "echo_b", "join")]
+    try:
+        out = subprocess.run(mod + ["source", str(seconds)], env=env, cwd=ROOT, capture_output=True, text=True,
+                             timeout=seconds + 60).stdout
+    finally:
+        for p in others:
+            p.terminate()
+            p.wait(10)
+    n, t = out.split()[2], out.split()[6]
+    return int(n) / float(t)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--seconds", type=float, default=15.0)
+    args = ap.parse_args()
+    bare = bare_rate(args.seconds)
+    graph = graph_rate(args.seconds)
+    print(f"bare 4-process rclpy chain : {bare:8.0f} round trips/s")
+    print(f"lockstep cart-pole graph   : {graph:8.0f} steps/s ({graph / 100:.1f}x real time at dt = 0.01 s)")
+    print(f"graph / bare               : {graph / bare:8.2f} (target >= 0.70)")
+
+
+if __name__ == "__main__":
+    main()

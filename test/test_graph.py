@@ -1,0 +1,134 @@
+"""The node graph as separate processes, through the launch-free harness."""
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import String  # noqa: E402
+
+from dual_learner.engine.sweep import run_batch  # noqa: E402
+from dual_learner.harness import Graph, ros_graph  # noqa: E402,F401
+from dual_learner.nodes.common import STEP_QOS  # noqa: E402
+
+from .conftest import CONFIG, ROOT  # noqa: E402
+
+PAPER = os.path.join(CONFIG, "paper.yaml")
+SHORT = {"cartpole_sim.max_trials": 8, "cartpole_sim.max_trial_steps": 400}
+
+
+def _by_stamp(msgs):
+    return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
+
+
+def test_lockstep_graph_equals_engine(ros_graph):
+    g = ros_graph(PAPER, overrides=SHORT)
+    trials = g.record("trial_summary", String)
+    rho = g.record("ico_weights", JointState)
+    w = g.record("rl_weights", JointState)
+    g.wait_for(lambda: g.run_summary() is not None, 180, "run end")
+    g.wait_for(lambda: len(rho) == len(w) == g.run_summary()["trials"], 30, "all weights")
+    cfg = g.cfg
+    r = run_batch(cfg, [(2.1, 11.0)], [0], record_trials=True, progress=False)
+    n = int(r["trials"][0])
+    steps = [json.loads(m.data)["steps"] for m in trials]
+    assert steps == r["recs"][0, :n, 0].astype(int).tolist()
+    graph_w = np.array([list(a.position) + list(b.position) for a, b in zip(_by_stamp(rho), _by_stamp(w))])
+    # Bitwise: the nodes call the engine's own compiled step functions in the same order.
+    assert np.array_equal(graph_w, r["recs"][0, :n, 1:9])
+    assert any(not json.loads(m.data)["success"] for m in trials)
+
+
+def _readme_topics():
+    text = open(os.path.join(ROOT, "README.md")).read()
+    block = text.split("## Topics", 1)[1].split("\n## ", 1)[0]
+    rows = {}
+    for line in block.splitlines():
+        m = re.match(r"\|\s*`([^`]+)`\s*\|\s*`([^`]+)`\s*\|", line)
+        if m:
+            rows[m.group(1)] = m.group(2)
+    return rows
+
+
+def test_running_graph_topics_match_readme(ros_graph):
+    g = ros_graph(PAPER, overrides=SHORT)
+    table = _readme_topics()
+    assert len(table) >= 10
+    g.wait_connected(30)
+    g.wait_for(lambda: all(t in g.topics() for t in table), 30, "every documented topic")
+    seen = g.topics()
+    for topic, typ in table.items():
+        assert seen[topic] == [typ], topic
+    ours = {t for t in seen if t.startswith("/cartpole/") or t == "/clock"}
+    assert ours == set(table)
+
+
+def test_ico_killed_and_restarted_from_its_weights(ros_graph, tmp_path):
+    wf = str(tmp_path / "ico.npz")
+    g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 40, "cartpole_sim.max_trial_steps": 400,
+                                    "cartpole_sim.command_timeout": 0.3, "ico_learner.weights_file": wf})
+    trials = g.record("trial_summary", String)
+    g.wait_for(lambda: len(trials) >= 3, 120, "three trials")
+    g.kill("ico_learner", signal.SIGKILL)
+    assert os.path.exists(wf)  # written at every trial end
+    g.start_node("ico_learner")
+    g.wait_for(lambda: g.run_summary() is not None, 240, "run end")
+    g.wait_for(lambda: len(trials) == g.run_summary()["trials"], 30, "all trial summaries")
+    idx = [json.loads(m.data)["trial"] for m in trials]
+    assert idx == list(range(g.run_summary()["trials"]))  # none lost, none twice
+    assert "re-sending" in g.log("cartpole_sim")
+    assert "weights loaded" in g.log("ico_learner")
+
+
+def test_invalid_command_refused(ros_graph):
+    g = ros_graph(PAPER, overrides={"/**.use_rl": False, **SHORT}, nodes=["cartpole_sim"])
+    obs = g.record("observation", JointState, STEP_QOS)
+    trials = g.record("trial_summary", String)
+    pub = g.publisher("command", JointState)
+    g.wait_for(lambda: len(obs) >= 1, 60, "first observation")
+    first = obs[0]
+    pub.publish(JointState(header=first.header, name=["o_com"], position=[float("nan")]))
+    g.wait_for(lambda: len(trials) >= 1, 30, "trial summary")
+    s = json.loads(trials[0].data)
+    assert s["reason"] == "invalid command" and not s["success"] and s["steps"] == 0
+    g.wait_for(lambda: len(obs) >= 3, 30, "next trial")
+    d = dict(zip(obs[-1].name, obs[-1].position))
+    assert d["first"] == 1.0 and d["trial"] == 1.0
+    assert d["x_1"] == pytest.approx(2.1)  # the state was never integrated with the NaN
+
+
+def test_malformed_observation_dropped(ros_graph):
+    g = ros_graph(PAPER, nodes=["ico_learner"])
+    out = g.record("o_ico", JointState, STEP_QOS)
+    pub = g.publisher("observation", JointState)
+    g.wait_for(lambda: g.count_subscribers("observation") >= 1, 60, "ico subscribed")
+    from dual_learner.nodes.common import observation_msg
+    from dual_learner.stepper import CartPoleSim
+    good = observation_msg(rclpy.time.Time(seconds=1).to_msg(), CartPoleSim(g.cfg).observation())
+    bad = JointState(header=good.header, name=list(good.name), position=list(good.position)[:-3])
+    pub.publish(bad)
+    good.header.stamp = rclpy.time.Time(seconds=2).to_msg()
+    pub.publish(good)
+    g.wait_for(lambda: len(out) >= 1, 30, "o_ico for the good observation")
+    assert out[0].header.stamp.sec == 2
+    assert g.procs["ico_learner"].poll() is None
+    assert "malformed observation dropped" in g.log("ico_learner")
+
+
+def test_misspelled_parameter_stops_node(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    text = open(PAPER).read().replace("    mu: 0.1", "    mu_rate: 0.1")
+    bad.write_text(text)
+    r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.ico_learner", "--ros-args", "--params-file",
+                        str(bad)], capture_output=True, text=True, timeout=60,
+                       env=dict(os.environ, ROS_DOMAIN_ID="77", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
+    assert r.returncode == 2
+    assert "ico_learner.mu_rate" in r.stderr and str(bad) in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
