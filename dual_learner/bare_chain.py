@@ -26,6 +26,10 @@ class Source(Node):
                 self.resolve_topic_name("command")) >= 1:
             self.t0 = time.monotonic()
             self.send()
+        elif self.t0 is not None and self.n == 0 and time.monotonic() - self.t0 > 0.5:
+            # The first message can precede the far side's match: send it again, restart the clock.
+            self.t0 = time.monotonic()
+            self.send()
 
     def send(self):
         m = JointState(name=["x_1"], position=[float(self.n)])
@@ -33,6 +37,8 @@ class Source(Node):
         self.pub.publish(m)
 
     def on_back(self, msg):
+        if stamp_key(msg.header.stamp) != self.n * 10_000_000:
+            return  # an answer to a re-sent first message
         self.n += 1
         if time.monotonic() - self.t0 >= self.seconds:
             print(f"bare chain: {self.n} round trips in {time.monotonic() - self.t0:.2f} s", flush=True)

@@ -27,6 +27,15 @@ def free_domain_id():
     return 1 + (os.getpid() * 7 + next(_counter)) % 100
 
 
+def _die_with_parent():
+    """In the child: SIGTERM when the harness process dies, however it dies (Linux)."""
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
 class Recorder(list):
     """Messages of one topic, as they arrive."""
 
@@ -76,7 +85,7 @@ class Graph:
     def start_node(self, name):
         log = open(os.path.join(self.log_dir, f"{name}.log"), "ab")
         self.procs[name] = subprocess.Popen(self.command(name), env=self.env, stdout=log, stderr=subprocess.STDOUT,
-                                            start_new_session=True)
+                                            start_new_session=True, preexec_fn=_die_with_parent)
         log.close()
         return self.procs[name]
 

@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from .core.cartpole import failed, reflex, rk4
 from .core.ico import ico_output
@@ -159,46 +160,66 @@ class ActorCritic:
     def __init__(self, cfg, w=None, v=None, s=0.0):
         pk = self.pk = pack(cfg)
         P = self.P = pk.P
-        self.key = stream_key(cfg["actor_critic"]["seed"], cfg["actor_critic"]["run"], STREAM_EXPLORATION)
+        self.key = np.uint64(stream_key(cfg["actor_critic"]["seed"], cfg["actor_critic"]["run"], STREAM_EXPLORATION))
         self.actor_raw, self.critic_raw = P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
         self.start = P[L.AC_START]
         Mb = pk.M
         self.w = np.zeros(4) if w is None else np.array(w, dtype=float)
         self.v = np.zeros(Mb) if v is None else np.array(v, dtype=float)
-        self.s = float(s)
+        self.S = np.zeros(8)
+        self.S[S_SIG] = float(s)
+        self.ua_prev = np.zeros(4)
         self.e_old = np.empty(pk.centres.shape[0])
         self.e_new = np.empty(pk.centres.shape[0])
         self.y_old = np.empty(3 * Mb + 1)
         self.y_new = np.empty(3 * Mb + 1)
-        self.prev = None
 
     def on_observation(self, obs):
-        P, pk = self.P, self.pk
+        """Returns O_RL(t), or None for the last observation of a trial."""
+        if (obs.first or not self.S[S_PREV]) and obs.trial < self.start:
+            self.S[S_PREV] = 0.0
+            return 0.0
+        pk = self.pk
         uc = obs.raw if self.critic_raw else obs.scaled
         ua = obs.raw if self.actor_raw else obs.scaled
-        if obs.first or self.prev is None:
-            if obs.trial < self.start:
-                self.prev = None
-                return 0.0
-            self.inv_z, self.V = ac_observe(self.v, uc.copy(), pk.centres, pk.inv_widths, pk.offsets, pk.counts,
-                                            P[L.PRUNE], self.e_old, self.y_old)
-            self.e_filt = 0.0
-        else:
-            ua_prev, eps, n, sigma = self.prev
-            _, self.V, self.s, self.inv_z = ac_learn(
-                self.v, self.w, self.e_old, self.inv_z, self.e_new, self.y_old, self.y_new, uc.copy(),
-                pk.centres, pk.inv_widths, pk.offsets, pk.counts, P[L.PRUNE], ua_prev, obs.reward,
-                obs.terminal, self.V, eps, n, sigma, self.s, int(P[L.EXPL]), P[L.ALPHA], P[L.LAM],
-                P[L.GAMMA], int(P[L.TD_TERM]), P[L.TD_CLIP], P[L.SIG_RATE], P[L.XI], True)
-            self.e_old[:] = self.e_new
-        self.prev = None
-        if obs.last:
-            return None
-        o_rl, eps, n, self.e_filt, sigma = ac_act(
-            self.key, obs.step, self.V, self.w, ua, self.e_filt, self.s, P[L.XI], P[L.VMAX], P[L.VMIN],
-            int(P[L.EXPL]), P[L.BETA], 0.0 if obs.check else 1.0)
-        self.prev = (ua.copy(), eps, n, sigma)
-        return o_rl
+        # One compiled call per observation: a numba call from Python costs per argument.
+        o = ac_observation_step(self.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, self.key, self.v, self.w,
+                                self.e_old, self.e_new, self.y_old, self.y_new, self.S, uc, ua, self.ua_prev,
+                                obs.first, obs.last, obs.terminal, obs.reward, obs.check, obs.step)
+        return None if obs.last else o
+
+    @property
+    def s(self):
+        return self.S[S_SIG]
+
+
+S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV = range(8)
+
+
+@njit(cache=True)
+def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_old, e_new, y_old, y_new, S,
+                        uc, ua, ua_prev, first, last, terminal, reward, check, step):
+    """ActorCritic.on_observation's arithmetic: the kernel's calls, in the kernel's order."""
+    if first or S[S_PREV] == 0.0:
+        S[S_INVZ], S[S_V] = ac_observe(v, uc, centres, inv_widths, offsets, counts, P[L.PRUNE], e_old, y_old)
+        S[S_FILT] = 0.0
+    else:
+        _, S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
+            v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
+            ua_prev, reward, terminal, S[S_V], S[S_EPS], S[S_N], S[S_SIGMA], S[S_SIG], int(P[L.EXPL]),
+            P[L.ALPHA], P[L.LAM], P[L.GAMMA], int(P[L.TD_TERM]), P[L.TD_CLIP], P[L.SIG_RATE], P[L.XI], True)
+        for i in range(e_old.shape[0]):
+            e_old[i] = e_new[i]
+    S[S_PREV] = 0.0
+    if last:
+        return 0.0
+    o_rl, S[S_EPS], S[S_N], S[S_FILT], S[S_SIGMA] = ac_act(
+        key, step, S[S_V], w, ua, S[S_FILT], S[S_SIG], P[L.XI], P[L.VMAX], P[L.VMIN], int(P[L.EXPL]),
+        P[L.BETA], 0.0 if check else 1.0)
+    for k in range(ua.shape[0]):
+        ua_prev[k] = ua[k]
+    S[S_PREV] = 1.0
+    return o_rl
 
 
 class Mixer:

@@ -132,3 +132,25 @@ def test_misspelled_parameter_stops_node(tmp_path):
     assert r.returncode == 2
     assert "ico_learner.mu_rate" in r.stderr and str(bad) in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_no_node_outlives_a_killed_harness(tmp_path):
+    script = tmp_path / "h.py"
+    script.write_text(
+        "import os, sys\n"
+        f"sys.path.insert(0, {ROOT!r})\n"
+        "from dual_learner.harness import Graph\n"
+        f"g = Graph({PAPER!r}).start()\n"
+        "g.wait_connected(90)\n"
+        "print(' '.join(str(p.pid) for p in g.procs.values()), flush=True)\n"
+        "os.kill(os.getpid(), 9)\n")
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=180)
+    pids = [int(p) for p in r.stdout.split()]
+    assert len(pids) == 4
+    import time
+    deadline = time.monotonic() + 20
+    alive = pids
+    while alive and time.monotonic() < deadline:
+        alive = [p for p in pids if os.path.exists(f"/proc/{p}") and "zombie" not in open(f"/proc/{p}/status").read()]
+        time.sleep(0.2)
+    assert not alive

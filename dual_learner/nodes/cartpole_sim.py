@@ -22,6 +22,7 @@ class CartPoleSimNode(SchemaNode):
         c = self.cfg[self.section]
         self.sim = CartPoleSim(self.cfg)
         self.dt_ns = int(round(c["dt"] * 1e9))
+        self.clock_every = c["clock_every"]
         self.tick = 0
         self.n_learners = int(self.cfg["mixer"]["use_ico"]) + int(self.cfg["mixer"]["use_rl"])
         self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
@@ -55,9 +56,11 @@ class CartPoleSimNode(SchemaNode):
 
     def publish_step(self):
         st = self.stamp()
-        self.clock_pub.publish(Clock(clock=st))
         obs = self.sim.observation()
+        # The observation first: the learners start on it while the rest is published.
         self.obs_pub.publish(observation_msg(st, obs))
+        if self.tick % self.clock_every == 0 or obs.last:
+            self.clock_pub.publish(Clock(clock=st))
         x, xd, th, thd = self.sim.state
         js = JointState(name=["cart", "pole"], position=[float(x), float(th)],
                         velocity=[float(xd), float(thd)], effort=[float(self.sim.force(self.command)), 0.0])

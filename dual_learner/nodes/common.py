@@ -1,5 +1,6 @@
 """What every node shares: parameters from the schema, message packing, QoS, the main()."""
 import json
+from array import array
 import math
 import os
 import signal
@@ -136,7 +137,7 @@ def labelled(stamp, names, values):
     m = JointState()
     m.header.stamp = stamp
     m.name = list(names)
-    m.position = [float(v) for v in values]
+    m.position = array("d", [float(v) for v in values])
     return m
 
 
@@ -144,32 +145,43 @@ def stamp_key(stamp):
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+def observation_names(n_inputs, n_reflexes):
+    return ([f"x_{k + 1}" for k in range(n_inputs)] + [f"z_{k + 1}" for k in range(n_inputs)]
+            + [f"reflex_{r + 1}" for r in range(n_reflexes)] + list(OBS_SCALARS))
+
+
+_LAYOUTS = {}
+
+
 def parse_observation(msg, n_inputs):
     """An Observation from the labelled JointState, or ValueError naming what is wrong."""
     from ..stepper import Observation
-    if len(msg.name) != len(msg.position):
-        raise ValueError(f"{len(msg.name)} names but {len(msg.position)} values")
-    d = dict(zip(msg.name, msg.position))
-    raw = [d.get(f"x_{k + 1}") for k in range(n_inputs)]
-    sc = [d.get(f"z_{k + 1}") for k in range(n_inputs)]
-    refl = [v for k, v in sorted((n, v) for n, v in d.items() if n.startswith("reflex_"))]
-    missing = [n for n in OBS_SCALARS if n not in d]
-    if None in raw or None in sc or missing or not refl:
-        raise ValueError(f"expected x_1..x_{n_inputs}, z_1..z_{n_inputs}, reflex_*, {', '.join(OBS_SCALARS)}; "
-                         f"got {len(msg.name)} entries")
-    extra = [n for n in d if n.startswith(("x_", "z_")) and int(n[2:]) > n_inputs]
-    if extra:
-        raise ValueError(f"{len(extra)} inputs more than n_inputs = {n_inputs}")
-    return Observation(np.array(raw), np.array(sc), np.array(refl), d["reward"], bool(d["first"]),
-                       bool(d["terminal"]), bool(d["last"]), bool(d["check"]), int(d["trial"]), int(d["step"]))
+    names = msg.name
+    if len(names) != len(msg.position):
+        raise ValueError(f"{len(names)} names but {len(msg.position)} values")
+    n_ref = len(names) - 2 * n_inputs - len(OBS_SCALARS)
+    layout = _LAYOUTS.get((n_inputs, n_ref))
+    if layout is None and n_ref >= 1:
+        layout = _LAYOUTS.setdefault((n_inputs, n_ref), observation_names(n_inputs, n_ref))
+    if layout is None or names != layout:
+        raise ValueError(f"expected the entries {', '.join(observation_names(n_inputs, max(1, n_ref)))}; "
+                         f"got {len(names)} entries")
+    p = np.asarray(msg.position, dtype=float)
+    k = 2 * n_inputs + n_ref
+    reward, first, terminal, last, check, trial, step = p[k:].tolist()
+    return Observation(p[:n_inputs].copy(), p[n_inputs:2 * n_inputs].copy(), p[2 * n_inputs:k].copy(), reward,
+                       bool(first), bool(terminal), bool(last), bool(check), int(trial), int(step))
 
 
 def observation_msg(stamp, obs):
-    names = ([f"x_{k + 1}" for k in range(len(obs.raw))] + [f"z_{k + 1}" for k in range(len(obs.scaled))]
-             + [f"reflex_{r + 1}" for r in range(len(obs.reflex))] + list(OBS_SCALARS))
-    values = (list(obs.raw) + list(obs.scaled) + list(obs.reflex)
-              + [obs.reward, obs.first, obs.terminal, obs.last, obs.check, obs.trial, obs.step])
-    return labelled(stamp, names, values)
+    n, r = len(obs.raw), len(obs.reflex)
+    names = _LAYOUTS.get((n, r)) or _LAYOUTS.setdefault((n, r), observation_names(n, r))
+    m = JointState()
+    m.header.stamp = stamp
+    m.name = names
+    m.position = array("d", np.concatenate([obs.raw, obs.scaled, obs.reflex, [
+        obs.reward, obs.first, obs.terminal, obs.last, obs.check, obs.trial, obs.step]]).tobytes())
+    return m
 
 
 def json_msg(obj):
