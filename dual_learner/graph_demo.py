@@ -25,18 +25,14 @@ def main(argv=None):
     from .config import ConfigError
     try:
         path = preset_path(args.config)
-        g = Graph(path, overrides={"cartpole_sim.max_trials": args.max_trials})
+        os.makedirs(args.out, exist_ok=True)
+        trace_file = os.path.abspath(os.path.join(args.out, "last_trial.npz"))
+        g = Graph(path, overrides={"cartpole_sim.max_trials": args.max_trials, "cartpole_sim.trace_file": trace_file})
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner-graph-demo: error: {exc}", file=sys.stderr)
         return 2
-    os.makedirs(args.out, exist_ok=True)
     t0 = time.monotonic()
     trials, weights = [], {}
-    states = []      # (stamp, x, x_dot, theta, theta_dot, F) of the running trial
-    starts = {}      # trial -> stamp of its first observation
-
-    def key(m):
-        return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
 
     printed = [0]
     kinds = [k for k, on in (("rho", g.cfg["mixer"]["use_ico"]), ("w", g.cfg["mixer"]["use_rl"])) if on]
@@ -61,21 +57,12 @@ def main(argv=None):
             flush()
         return f
 
-    def on_obs(m):
-        d = dict(zip(m.name, m.position))
-        if d.get("first"):
-            starts[int(d["trial"])] = key(m)
-
-    def on_js(m):
-        states.append((key(m), m.position[0], m.velocity[0], m.position[1], m.velocity[1], m.effort[0]))
 
     with g:
         from .nodes.common import qos_for
         g.node.create_subscription(String, "trial_summary", on_trial, qos_for("trial_summary"))
         g.node.create_subscription(JointState, "ico_weights", on_weights("rho"), qos_for("ico_weights"))
         g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))
-        g.node.create_subscription(JointState, "observation", on_obs, qos_for("observation"))
-        g.node.create_subscription(JointState, "joint_states", on_js, qos_for("joint_states"))
         print(f"graph: {', '.join(g.nodes)} (domain {g.domain_id}, logs in {g.log_dir})", flush=True)
         g.wait_for(lambda: g.run_summary() is not None, args.timeout, "the end of the run")
         g.wait_for(lambda: len(trials) == g.run_summary()["trials"], 30, "every trial summary")
@@ -84,8 +71,9 @@ def main(argv=None):
     wall = time.monotonic() - t0
     print(f"run: {summary['status']} after {summary['trials']} trials, {summary['total_steps']} steps, "
           f"{wall:.0f} s ({summary['total_steps'] / wall:.0f} steps/s)")
-    last = max(starts) if starts else 0
-    tr = np.array([s for s in states if s[0] >= starts.get(last, 0)])
+    # The simulator kept the last trial's states and forces (no per-step traffic to this process).
+    with np.load(trace_file) as z:
+        tr = z["trace"]
     flush()
     rho = np.array([weights[k]["rho"] for k in sorted(weights) if "rho" in weights[k]])
     w = np.array([weights[k]["w"] for k in sorted(weights) if "w" in weights[k]])

@@ -103,7 +103,7 @@ def plot_graph_demo(rho, w, cum_steps, trace, path):
         ax.set_xlabel("time steps (at trial ends)")
         ax.legend(fontsize=7)
     if len(trace):
-        t = (trace[:, 0] - trace[0, 0]) * 1e-9
+        t = trace[:, 0]
         panels = [(axes[0, 1], 1, "x [m]"), (axes[0, 2], 3, "theta [deg]"), (axes[1, 1], 2, "x_dot [m/s]"),
                   (axes[1, 2], 5, "F [N]")]
         for ax, col, label in panels:

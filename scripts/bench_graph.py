@@ -15,11 +15,11 @@ from dual_learner.harness import Graph, free_domain_id  # noqa: E402
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
 
-def graph_rate(seconds):
+def graph_rate(seconds, extra=None):
     # Fixed Fig. 9-like start: learning runs, trials reset; every step is one lockstep round.
     with Graph(os.path.join(ROOT, "config", "paper.yaml"),
                overrides={"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
-                          "cartpole_sim.init_theta_deg": 0.0}) as g:
+                          "cartpole_sim.init_theta_deg": 0.0, **(extra or {})}) as g:
         obs = []
         g.node.create_subscription(JointState, "observation", lambda m: obs.append(time.monotonic()), 10)
         g.wait_for(lambda: len(obs) >= 50, 60, "graph running")
@@ -49,9 +49,12 @@ def main():
     args = ap.parse_args()
     bare = bare_rate(args.seconds)
     graph = graph_rate(args.seconds)
-    print(f"bare 4-process rclpy chain : {bare:8.0f} round trips/s")
-    print(f"lockstep cart-pole graph   : {graph:8.0f} steps/s ({graph / 100:.1f}x real time at dt = 0.01 s)")
-    print(f"graph / bare               : {graph / bare:8.2f} (target >= 0.70)")
+    lean = graph_rate(args.seconds, {"cartpole_sim.state_every": 10})
+    print(f"bare 4-process rclpy chain            : {bare:6.0f} round trips/s")
+    print(f"lockstep graph, joint_states each step: {graph:6.0f} steps/s ({graph / 100:.1f}x real time), "
+          f"graph / bare = {graph / bare:.2f} (target >= 0.70)")
+    print(f"lockstep graph, joint_states every 10 : {lean:6.0f} steps/s ({lean / 100:.1f}x real time), "
+          f"graph / bare = {lean / bare:.2f}")
 
 
 if __name__ == "__main__":

@@ -4,11 +4,13 @@ stamped with the current observation's time arrives."""
 import sys
 import time
 
+import numpy as np
 from builtin_interfaces.msg import Time
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from ..engine.pack import DT
 from ..stepper import CartPoleSim
 from .common import (LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, json_msg, observation_msg, run_node,
                      stamp_key)
@@ -23,6 +25,9 @@ class CartPoleSimNode(SchemaNode):
         self.sim = CartPoleSim(self.cfg)
         self.dt_ns = int(round(c["dt"] * 1e9))
         self.clock_every = c["clock_every"]
+        self.state_every = c["state_every"]
+        self.trace_file = c["trace_file"]
+        self.trace = []
         self.tick = 0
         self.n_learners = int(self.cfg["mixer"]["use_ico"]) + int(self.cfg["mixer"]["use_rl"])
         self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
@@ -62,10 +67,19 @@ class CartPoleSimNode(SchemaNode):
         if self.tick % self.clock_every == 0 or obs.last:
             self.clock_pub.publish(Clock(clock=st))
         x, xd, th, thd = self.sim.state
+        if self.trace_file:
+            if obs.first:
+                self.trace = []
+            self.trace.append([self.sim.steps * self.sim.P[DT], x, xd, th, thd, 0.0])
+        if self.tick % self.state_every and not obs.last:
+            return self._pending(st, obs)
         js = JointState(name=["cart", "pole"], position=[float(x), float(th)],
                         velocity=[float(xd), float(thd)], effort=[float(self.sim.force(self.command)), 0.0])
         js.header.stamp = st
         self.js_pub.publish(js)
+        return self._pending(st, obs)
+
+    def _pending(self, st, obs):
         self.pending = None if obs.last else stamp_key(st)
         self.sent_at = time.monotonic()
         return obs
@@ -77,6 +91,9 @@ class CartPoleSimNode(SchemaNode):
             if not obs.last:
                 return
             if self.sim.done:
+                if self.trace_file:
+                    from ..engine.sweep import atomic_save
+                    atomic_save(self.trace_file, trace=np.array(self.trace))
                 self.run_pub.publish(json_msg(self.sim.run_summary()))
                 self.get_logger().info(f"run ended: {self.sim.run_summary()}")
                 if self.cfg[self.section]["shutdown_on_done"]:
@@ -102,6 +119,8 @@ class CartPoleSimNode(SchemaNode):
             self.apply(self.command)
 
     def apply(self, value):
+        if self.trace:
+            self.trace[-1][5] = self.sim.force(value)  # the force applied from the recorded state
         summary = self.sim.step(value)
         if summary is not None:
             self.trial_pub.publish(json_msg(summary))
