@@ -16,16 +16,21 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
 
 def graph_rate(seconds, extra=None):
-    # Fixed Fig. 9-like start: learning runs, trials reset; every step is one lockstep round.
+    """Steps per second from the trial summaries (one message a trial carries the run's step count),
+    so that the measurement adds no per-step subscriber to the graph."""
+    import json
+    from std_msgs.msg import String
     with Graph(os.path.join(ROOT, "config", "paper.yaml"),
                overrides={"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
                           "cartpole_sim.init_theta_deg": 0.0, **(extra or {})}) as g:
-        obs = []
-        g.node.create_subscription(JointState, "observation", lambda m: obs.append(time.monotonic()), 10)
-        g.wait_for(lambda: len(obs) >= 50, 60, "graph running")
-        n0, t0 = len(obs), time.monotonic()
-        g.wait_for(lambda: time.monotonic() - t0 >= seconds, seconds + 30)
-        return (len(obs) - n0) / (time.monotonic() - t0)
+        marks = []
+        g.node.create_subscription(String, "trial_summary", lambda m: marks.append(
+            (time.monotonic(), json.loads(m.data)["total_steps"])), 100)
+        g.wait_for(lambda: len(marks) >= 3, 90, "graph running")
+        t0, n0 = marks[-1]
+        g.wait_for(lambda: marks[-1][0] - t0 >= seconds, seconds + 60, "the measuring window")
+        t1, n1 = marks[-1]
+        return (n1 - n0) / (t1 - t0)
 
 
 def bare_rate(seconds):

@@ -154,3 +154,13 @@ def test_no_node_outlives_a_killed_harness(tmp_path):
         alive = [p for p in pids if os.path.exists(f"/proc/{p}") and "zombie" not in open(f"/proc/{p}/status").read()]
         time.sleep(0.2)
     assert not alive
+
+
+def test_free_running_mode(ros_graph):
+    g = ros_graph(PAPER, overrides={"cartpole_sim.mode": "free", "cartpole_sim.real_time_factor": 5.0,
+                                    "cartpole_sim.max_trials": 3, "cartpole_sim.max_trial_steps": 300})
+    trials = g.record("trial_summary", String)
+    g.wait_for(lambda: g.run_summary() is not None, 120, "run end")
+    g.wait_for(lambda: len(trials) == 3, 30, "three trial summaries")
+    assert [json.loads(m.data)["trial"] for m in trials] == [0, 1, 2]
+    assert "re-sending" not in g.log("cartpole_sim")  # free-running never waits for a command
