@@ -128,12 +128,15 @@ class IcoLearner:
     """O_ICO (Eq. 1) and the rho update (Eq. 2) from successive observations."""
 
     def __init__(self, cfg, rho=None):
-        self.pk = pack(cfg)
+        self.pk = pack(cfg, cartpole=False)
         P = self.P = self.pk.P
+        n = cfg["ico_learner"]["n_inputs"]
         self.use_raw = P[L.ICO_RAW] != 0.0
         self.mu, self.rule, self.thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
         self.start = P[L.ICO_START]
-        self.rho = np.zeros(4) if rho is None else np.array(rho, dtype=float)
+        self.rho = np.zeros(n) if rho is None else np.array(rho, dtype=float)
+        if self.rho.shape != (n,):
+            raise ValueError(f"ico_learner: {self.rho.size} saved weights for n_inputs = {n}")
         self.prev = None
 
     def active(self, obs):
@@ -158,17 +161,23 @@ class ActorCritic:
     """O_RL (Eq. 3-4) and the actor and critic updates (Eq. 5-9) from successive observations."""
 
     def __init__(self, cfg, w=None, v=None, s=0.0):
-        pk = self.pk = pack(cfg)
+        pk = self.pk = pack(cfg, cartpole=False)
+        n = cfg["actor_critic"]["n_inputs"]
+        if len(cfg["actor_critic"]["critic_counts"]) != n:
+            raise ValueError(f"actor_critic.critic_counts: the critic's grid needs one dimension per input "
+                             f"({n}), got {len(cfg['actor_critic']['critic_counts'])}")
         P = self.P = pk.P
         self.key = np.uint64(stream_key(cfg["actor_critic"]["seed"], cfg["actor_critic"]["run"], STREAM_EXPLORATION))
         self.actor_raw, self.critic_raw = P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
         self.start = P[L.AC_START]
         Mb = pk.M
-        self.w = np.zeros(4) if w is None else np.array(w, dtype=float)
+        self.w = np.zeros(n) if w is None else np.array(w, dtype=float)
         self.v = np.zeros(Mb) if v is None else np.array(v, dtype=float)
+        if self.w.shape != (n,) or self.v.shape != (Mb,):
+            raise ValueError(f"actor_critic: saved weights do not fit {n} inputs and {Mb} critic bases")
         self.S = np.zeros(8)
         self.S[S_SIG] = float(s)
-        self.ua_prev = np.zeros(4)
+        self.ua_prev = np.zeros(n)
         self.e_old = np.empty(pk.centres.shape[0])
         self.e_new = np.empty(pk.centres.shape[0])
         self.y_old = np.empty(3 * Mb + 1)
@@ -226,7 +235,7 @@ class Mixer:
     """O_COM = zeta (O_ICO + O_RL) (Eq. 10)."""
 
     def __init__(self, cfg):
-        self.P = pack(cfg).P
+        self.P = pack(cfg, cartpole=False).P
 
     def combine(self, o_ico, o_rl, ico_active, rl_active):
         return mix(o_ico, o_rl, ico_active, rl_active, self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0)

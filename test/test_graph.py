@@ -164,3 +164,34 @@ def test_free_running_mode(ros_graph):
     g.wait_for(lambda: len(trials) == 3, 30, "three trial summaries")
     assert [json.loads(m.data)["trial"] for m in trials] == [0, 1, 2]
     assert "re-sending" not in g.log("cartpole_sim")  # free-running never waits for a command
+
+
+TWO_INPUTS = {"ico_learner.n_inputs": 2, "ico_learner.rho0": [1.0, 1.0], "ico_learner.train_mask": [1, 0, 0, 1],
+              "ico_learner.mu": 0.005, "actor_critic.n_inputs": 2, "actor_critic.critic_counts": [4, 4],
+              "actor_critic.critic_centres": [-3.0, -1.0, 1.0, 3.0, -3.0, -1.0, 1.0, 3.0],
+              "actor_critic.alpha": 0.001, "actor_critic.lam": 0.7, "actor_critic.v_max": 50.0,
+              "actor_critic.v_min": 0.0}
+
+
+def test_learners_are_task_agnostic(ros_graph):
+    """The same executables with two inputs and two reflexes (the robot's shape), against the
+    roles stepped in one process."""
+    from dual_learner.nodes.common import observation_msg
+    from dual_learner.stepper import ActorCritic, IcoLearner, Mixer, Observation
+    g = ros_graph(PAPER, overrides=TWO_INPUTS, nodes=["ico_learner", "actor_critic", "mixer"])
+    cmd = g.record("command", JointState)
+    pub = g.publisher("observation", JointState)
+    g.wait_for(lambda: g.count_subscribers("observation") >= 2 and g.count_publishers("command") >= 1, 60,
+               "learners and mixer")
+    seq = [Observation(np.array([0.5, -1.2]), np.array([0.5, -1.2]), np.array([0.0, 0.0]), 0.0, True, False,
+                       False, False, 0, 0),
+           Observation(np.array([0.4, -1.1]), np.array([0.4, -1.1]), np.array([0.4, 0.0]), 1.0, False, False,
+                       False, False, 0, 1)]
+    ico, ac, mx = IcoLearner(g.cfg), ActorCritic(g.cfg), Mixer(g.cfg)
+    expected = []
+    for i, o in enumerate(seq):
+        expected.append(mx.combine(ico.on_observation(o), ac.on_observation(o), True, True))
+        pub.publish(observation_msg(rclpy.time.Time(seconds=i + 1).to_msg(), o))
+        g.wait_for(lambda: len(cmd) > i, 60, f"command {i}")
+    assert [c.position[0] for c in cmd[:2]] == expected
+    assert ico.rho[0] != 0.0 and ico.rho[1] == 0.0  # reflex 1 trains input 1 only

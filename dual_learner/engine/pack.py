@@ -35,8 +35,9 @@ class Packed:
         return int(np.prod(self.counts))
 
 
-def pack(cfg, init=None):
-    """init = (x [m], theta [deg]) overrides the file's initial condition."""
+def pack(cfg, init=None, cartpole=True):
+    """init = (x [m], theta [deg]) overrides the file's initial condition. cartpole=False packs for a
+    learner alone (any number of inputs and reflexes), as the task-agnostic nodes need."""
     sim, ico, ac, mx = cfg["cartpole_sim"], cfg["ico_learner"], cfg["actor_critic"], cfg["mixer"]
     P = np.zeros(NP)
     P[DT] = sim["dt"]
@@ -87,13 +88,14 @@ def pack(cfg, init=None):
     P[AC_START] = ac["start_trial"]
     P[ZETA] = mx["zeta"]
     P[ZETA_ALONE] = mx["zeta_alone"]
-    if ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4:
+    if cartpole and (ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4):
         raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
                          "len(actor_critic.critic_counts) must be 4")
     grid = critic_grid(cfg)
     rho0 = np.asarray(ico["rho0"], dtype=float)
-    if rho0.size != 1:
+    if cartpole and rho0.size != 1:
         raise ValueError("the cart-pole has one reflex: ico_learner.rho0 needs one value")
-    mask = (np.asarray(ico["train_mask"], dtype=np.int64).reshape(1, 4) if ico["train_mask"]
-            else np.ones((1, 4), dtype=np.int64))
+    n = ico["n_inputs"]
+    mask = (np.asarray(ico["train_mask"], dtype=np.int64).reshape(rho0.size, n) if ico["train_mask"]
+            else np.ones((rho0.size, n), dtype=np.int64))
     return Packed(P, grid.centres, grid.inv_widths, grid.offsets, grid.counts, rho0, mask, cfg["cartpole_sim"]["seed"])

@@ -4,7 +4,7 @@ import os
 
 from sensor_msgs.msg import JointState
 
-from .common import LOG_QOS, STEP_QOS, SchemaNode, atomic_npz, labelled, load_npz, parse_observation, stamp_key
+from .common import LOG_QOS, STEP_QOS, ParamError, SchemaNode, atomic_npz, labelled, load_npz, parse_observation, stamp_key
 
 
 class LearnerNode(SchemaNode):
@@ -17,7 +17,10 @@ class LearnerNode(SchemaNode):
         self.n_inputs = c["n_inputs"]
         self.path = c["weights_file"]
         saved = load_npz(self.path) if self.path and os.path.exists(self.path) else None
-        self.learner = self.make_learner(saved)
+        try:
+            self.learner = self.make_learner(saved)
+        except ValueError as exc:
+            raise ParamError(f"{self.cfg.source}: {exc}") from None
         if saved is not None:
             self.get_logger().info(f"weights loaded from {self.path}")
         self.out_pub = self.create_publisher(JointState, self.output, STEP_QOS)
