@@ -24,6 +24,21 @@ PAPER = os.path.join(CONFIG, "paper.yaml")
 SHORT = {"cartpole_sim.max_trials": 8, "cartpole_sim.max_trial_steps": 400}
 
 
+def _send_until(g, publish, done, timeout=60.0, what="an answer"):
+    """Publish, and again every half second, until done(): a message sent right after discovery can
+    reach a reader that has not matched the writer yet (volatile QoS), as the simulator's re-send
+    also handles; the nodes answer a repeated stamp idempotently."""
+    import time
+    deadline = time.monotonic() + timeout
+    while True:
+        publish()
+        try:
+            return g.wait_for(done, 0.5, what)
+        except TimeoutError:
+            if time.monotonic() > deadline:
+                raise
+
+
 def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
@@ -94,8 +109,8 @@ def test_invalid_command_refused(ros_graph):
     pub = g.publisher("command", JointState)
     g.wait_for(lambda: len(obs) >= 1, 60, "first observation")
     first = obs[0]
-    pub.publish(JointState(header=first.header, name=["o_com"], position=[float("nan")]))
-    g.wait_for(lambda: len(trials) >= 1, 30, "trial summary")
+    _send_until(g, lambda: pub.publish(JointState(header=first.header, name=["o_com"], position=[float("nan")])),
+                lambda: len(trials) >= 1, 30, "trial summary")
     s = json.loads(trials[0].data)
     assert s["reason"] == "invalid command" and not s["success"] and s["steps"] == 0
     g.wait_for(lambda: len(obs) >= 3, 30, "next trial")
@@ -113,10 +128,9 @@ def test_malformed_observation_dropped(ros_graph):
     from dual_learner.stepper import CartPoleSim
     good = observation_msg(rclpy.time.Time(seconds=1).to_msg(), CartPoleSim(g.cfg).observation())
     bad = JointState(header=good.header, name=list(good.name), position=list(good.position)[:-3])
-    pub.publish(bad)
     good.header.stamp = rclpy.time.Time(seconds=2).to_msg()
-    pub.publish(good)
-    g.wait_for(lambda: len(out) >= 1, 30, "o_ico for the good observation")
+    _send_until(g, lambda: (pub.publish(bad), pub.publish(good)), lambda: len(out) >= 1, 30,
+                "o_ico for the good observation")
     assert out[0].header.stamp.sec == 2
     assert g.procs["ico_learner"].poll() is None
     assert "malformed observation dropped" in g.log("ico_learner")
@@ -191,7 +205,9 @@ def test_learners_are_task_agnostic(ros_graph):
     expected = []
     for i, o in enumerate(seq):
         expected.append(mx.combine(ico.on_observation(o), ac.on_observation(o), True, True))
-        pub.publish(observation_msg(rclpy.time.Time(seconds=i + 1).to_msg(), o))
-        g.wait_for(lambda: len(cmd) > i, 60, f"command {i}")
-    assert [c.position[0] for c in cmd[:2]] == expected
+        msg = observation_msg(rclpy.time.Time(seconds=i + 1).to_msg(), o)
+        _send_until(g, lambda: pub.publish(msg), lambda: any(c.header.stamp.sec == i + 1 for c in cmd), 60,
+                    f"command {i}")
+    by_stamp = {c.header.stamp.sec: c.position[0] for c in cmd}
+    assert [by_stamp[1], by_stamp[2]] == expected
     assert ico.rho[0] != 0.0 and ico.rho[1] == 0.0  # reflex 1 trains input 1 only
