@@ -81,6 +81,8 @@ SCHEMA = {
         _p("command_timeout", "float", 1.0, "Lockstep: re-send the observation after this long without a "
            "command [s].", lo=0.0, hi=3600.0, lo_open=True),
         _p("shutdown_on_done", "bool", True, "The node exits when the run has ended."),
+        _p("shutdown_delay", "float", 2.0, "Seconds the node stays up after the run, so that late subscribers "
+           "still get the kept summaries.", lo=0.0, hi=3600.0),
         _p("trace_file", "str", "", "At the end of the run, the last trial's states and forces (t, x, x_dot, "
            "theta, theta_dot, F per step) are written here (npz, atomically); empty: not kept."),
         _p("state_every", "int", 1, "Publish joint_states every this many steps (and at every trial's last "

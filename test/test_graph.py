@@ -211,3 +211,21 @@ def test_learners_are_task_agnostic(ros_graph):
     by_stamp = {c.header.stamp.sec: c.position[0] for c in cmd}
     assert [by_stamp[1], by_stamp[2]] == expected
     assert ico.rho[0] != 0.0 and ico.rho[1] == 0.0  # reflex 1 trains input 1 only
+
+
+def test_runtime_parameter_changes_are_validated():
+    from rclpy.parameter import Parameter
+    from dual_learner.nodes.ico_learner import IcoNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=93)
+    try:
+        node = IcoNode(["ico_learner", "--ros-args", "--params-file", PAPER], context=ctx)
+        bad = node.set_parameters([Parameter("mu", value=5.0)])[0]
+        assert not bad.successful and "mu" in bad.reason
+        nan = node.set_parameters([Parameter("threshold", value=float("nan"))])[0]
+        assert not nan.successful
+        ok = node.set_parameters([Parameter("mu", value=0.05)])[0]
+        assert ok.successful and node.get_parameter("mu").value == 0.05
+        node.destroy_node()
+    finally:
+        ctx.try_shutdown()

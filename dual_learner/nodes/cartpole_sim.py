@@ -97,10 +97,14 @@ class CartPoleSimNode(SchemaNode):
                 self.run_pub.publish(json_msg(self.sim.run_summary()))
                 self.get_logger().info(f"run ended: {self.sim.run_summary()}")
                 if self.cfg[self.section]["shutdown_on_done"]:
-                    raise SystemExit(0)
+                    # Linger so that late subscribers still get the kept trial and run summaries.
+                    self.create_timer(self.cfg[self.section]["shutdown_delay"], self._exit, clock=self._wall_clock())
                 return
             self.sim.next_trial()
             self.tick += 1
+
+    def _exit(self):
+        raise SystemExit(0)
 
     def on_command(self, msg):
         if self.free:

@@ -69,8 +69,8 @@ class SchemaNode(Node):
 
     section = None
 
-    def __init__(self, name, args):
-        super().__init__(name, automatically_declare_parameters_from_overrides=False)
+    def __init__(self, name, args, context=None):
+        super().__init__(name, context=context, automatically_declare_parameters_from_overrides=False)
         path = params_file_from_args(args)
         try:
             cfg = config_mod.load(path) if path else config_mod.defaults()

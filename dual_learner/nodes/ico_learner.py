@@ -10,9 +10,9 @@ class IcoNode(LearnerNode):
     section = "ico_learner"
     output = "o_ico"
 
-    def __init__(self, args):
+    def __init__(self, args, context=None):
         self.weight_names = None
-        super().__init__("ico_learner", args)
+        super().__init__("ico_learner", args, context)
 
     def make_learner(self, saved):
         n = self.cfg[self.section]["n_inputs"]

@@ -11,8 +11,8 @@ class LearnerNode(SchemaNode):
     output = None        # topic and label of the partial output
     weight_names = ()    # labels of the published weights
 
-    def __init__(self, name, args):
-        super().__init__(name, args)
+    def __init__(self, name, args, context=None):
+        super().__init__(name, args, context)
         c = self.cfg[self.section]
         self.n_inputs = c["n_inputs"]
         self.path = c["weights_file"]
