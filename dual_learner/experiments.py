@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from .engine.kernel import REC_COLS, REC_RHO, REC_STEPS, REC_W, STATUS_NAMES, SUCCESS, rollout
+from .engine.kernel import REC_RHO, REC_STEPS, REC_W, STATUS_NAMES, SUCCESS, rollout
 from .engine.pack import pack
 from .engine.sweep import atomic_json, atomic_save, run_batch
 

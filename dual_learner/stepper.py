@@ -3,7 +3,7 @@ mixer as small objects that call the same compiled core functions as the batch e
 in the same order. The nodes wrap these; the equivalence with the engine is tested here and over
 the graph."""
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit

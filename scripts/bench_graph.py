@@ -8,8 +8,6 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from sensor_msgs.msg import JointState  # noqa: E402
-
 from dual_learner.harness import Graph, free_domain_id  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")

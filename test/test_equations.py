@@ -185,3 +185,10 @@ def test_noise_is_a_pure_function_and_standard_normal():
         assert abs(s.var() - 1.0) < 0.016
     assert abs(np.corrcoef(a[:-1], a[1:])[0, 1]) < 0.011
     assert abs(np.corrcoef(a, c)[0, 1]) < 0.011
+
+
+def test_exploration_decay_factor():
+    from dual_learner.core.learners import exploration_decay
+    assert exploration_decay(0, 200.0) == 1.0
+    assert exploration_decay(200, 200.0) == pytest.approx(math.exp(-1.0))
+    assert exploration_decay(500, 0.0) == 1.0  # no decay

@@ -1,6 +1,5 @@
 """The node graph as separate processes, through the launch-free harness."""
 import json
-import math
 import os
 import re
 import signal
@@ -15,7 +14,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
 from dual_learner.engine.sweep import run_batch  # noqa: E402
-from dual_learner.harness import Graph, ros_graph  # noqa: E402,F401
+from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
 from dual_learner.nodes.common import STEP_QOS  # noqa: E402
 
 from .conftest import CONFIG, ROOT  # noqa: E402

@@ -223,11 +223,3 @@ def value(v, y):
         s0 += v[j] * y[j]
         j += 1
     return (s0 + s1) + (s2 + s3)
-
-
-@njit(cache=True, inline="always")
-def critic_update(v, y, lam, delta):
-    """Eq. 8: v_j += lam delta y_j."""
-    g = lam * delta
-    for j in range(v.shape[0]):
-        v[j] += g * y[j]

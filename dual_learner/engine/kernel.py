@@ -13,7 +13,7 @@ from ..core.mixer import mix
 from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
                    GAMMA, ICO_ON, ICO_RAW, ICO_START, INIT_PER_TRIAL, INIT_SD_THD, INIT_SD_XD,
-                   INIT_TH, INIT_UNIFORM, INIT_X, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
+                   INIT_UNIFORM, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
                    MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, SIG_RATE, TD_CLIP,
                    TD_TERM, TH_LIM, THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE)
 

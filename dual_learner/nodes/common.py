@@ -1,7 +1,6 @@
 """What every node shares: parameters from the schema, message packing, QoS, the main()."""
 import json
 from array import array
-import math
 import os
 import signal
 import sys
@@ -221,6 +220,3 @@ def run_node(factory, args=None):
             node.destroy_node()
     return getattr(node, "exit_code", 0)
 
-
-def finite(*vals):
-    return all(math.isfinite(v) for v in vals)
