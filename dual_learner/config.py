@@ -80,7 +80,8 @@ SCHEMA = {
         _p("real_time_factor", "float", 1.0, "Free-running speed relative to real time.", lo=0.0, hi=1e4, lo_open=True),
         _p("command_timeout", "float", 1.0, "Lockstep: re-send the observation after this long without a "
            "command [s].", lo=0.0, hi=3600.0, lo_open=True),
-        _p("shutdown_on_done", "bool", True, "The node exits when the run has ended."),
+        _p("shutdown_on_done", "bool", True, "The graph shuts down when the run has ended: the simulator, "
+           "and the learners and the mixer on its run summary (false: all stay up)."),
         _p("shutdown_delay", "float", 2.0, "Seconds the node stays up after the run, so that late subscribers "
            "still get the kept summaries.", lo=0.0, hi=3600.0),
         _p("trace_file", "str", "", "At the end of the run, the last trial's states and forces (t, x, x_dot, "

@@ -58,6 +58,9 @@ def test_lockstep_graph_equals_engine(ros_graph):
     # Bitwise: the nodes call the engine's own compiled step functions in the same order.
     assert np.array_equal(graph_w, r["recs"][0, :n, 1:9])
     assert any(not json.loads(m.data)["success"] for m in trials)
+    # shutdown_on_done: the whole graph leaves with its run.
+    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 30, "the graph shut down")
+    assert all(p.returncode == 0 for p in g.procs.values())
 
 
 def _readme_topics():

@@ -9,10 +9,11 @@ from builtin_interfaces.msg import Time
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 
 from ..engine.pack import DT
 from ..stepper import CartPoleSim
-from .common import (LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, json_msg, observation_msg, run_node,
+from .common import (LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, _exit, json_msg, observation_msg, run_node,
                      stamp_key)
 
 
@@ -33,8 +34,8 @@ class CartPoleSimNode(SchemaNode):
         self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
         self.obs_pub = self.create_publisher(JointState, "observation", STEP_QOS)
         self.js_pub = self.create_publisher(JointState, "joint_states", STEP_QOS)
-        self.trial_pub = self.create_publisher(type(json_msg({})), "trial_summary", LOG_QOS)
-        self.run_pub = self.create_publisher(type(json_msg({})), "run_summary", LATCHED_QOS)
+        self.trial_pub = self.create_publisher(String, "trial_summary", LOG_QOS)
+        self.run_pub = self.create_publisher(String, "run_summary", LATCHED_QOS)
         self.create_subscription(JointState, "command", self.on_command, STEP_QOS)
         self.pending = None  # stamp of the observation awaiting its command
         self.sent_at = 0.0
@@ -98,13 +99,10 @@ class CartPoleSimNode(SchemaNode):
                 self.get_logger().info(f"run ended: {self.sim.run_summary()}")
                 if self.cfg[self.section]["shutdown_on_done"]:
                     # Linger so that late subscribers still get the kept trial and run summaries.
-                    self.create_timer(self.cfg[self.section]["shutdown_delay"], self._exit, clock=self._wall_clock())
+                    self.create_timer(self.cfg[self.section]["shutdown_delay"], _exit, clock=self._wall_clock())
                 return
             self.sim.next_trial()
             self.tick += 1
-
-    def _exit(self):
-        raise SystemExit(0)
 
     def on_command(self, msg):
         if self.free:

@@ -116,6 +116,19 @@ class SchemaNode(Node):
         self.cfg = cfg
         self.add_on_set_parameters_callback(self._validate)
 
+    def follow_run_end(self):
+        """With cartpole_sim.shutdown_on_done, leave when the run summary comes: the whole graph
+        shuts down with its run. The delay lets the node finish the run's last step and lets late
+        subscribers get what it keeps."""
+        if not self.cfg["cartpole_sim"]["shutdown_on_done"]:
+            return
+        delay = self.cfg["cartpole_sim"]["shutdown_delay"]
+
+        def leave(_msg):
+            from rclpy.clock import Clock as RClock, ClockType
+            self.create_timer(delay, _exit, clock=RClock(clock_type=ClockType.STEADY_TIME))
+        self.create_subscription(String, "run_summary", leave, LATCHED_QOS)
+
     def _validate(self, params):
         schema = config_mod.params_of(self.section)
         for prm in params:
@@ -130,6 +143,10 @@ class SchemaNode(Node):
             except ConfigError as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
+
+
+def _exit():
+    raise SystemExit(0)
 
 
 def labelled(stamp, names, values):
@@ -185,11 +202,6 @@ def observation_msg(stamp, obs):
 
 def json_msg(obj):
     return String(data=json.dumps(obj, sort_keys=True))
-
-
-def atomic_npz(path, **arrays):
-    from ..engine.sweep import atomic_save
-    atomic_save(path, **arrays)
 
 
 def load_npz(path):

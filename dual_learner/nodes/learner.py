@@ -4,7 +4,8 @@ import os
 
 from sensor_msgs.msg import JointState
 
-from .common import LOG_QOS, STEP_QOS, ParamError, SchemaNode, atomic_npz, labelled, load_npz, parse_observation, stamp_key
+from ..engine.sweep import atomic_save
+from .common import LOG_QOS, STEP_QOS, ParamError, SchemaNode, labelled, load_npz, parse_observation, stamp_key
 
 
 class LearnerNode(SchemaNode):
@@ -28,6 +29,7 @@ class LearnerNode(SchemaNode):
         self.create_subscription(JointState, "observation", self.on_observation, STEP_QOS)
         self.last_key = None
         self.last_out = None
+        self.follow_run_end()
 
     def on_observation(self, msg):
         key = stamp_key(msg.header.stamp)
@@ -53,7 +55,7 @@ class LearnerNode(SchemaNode):
 
     def save(self):
         if self.path:
-            atomic_npz(self.path, **self.state())
+            atomic_save(self.path, **self.state())
 
     def on_shutdown(self):
         self.save()

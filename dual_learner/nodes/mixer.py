@@ -21,6 +21,7 @@ class MixerNode(SchemaNode):
         self.cmd_pub = self.create_publisher(JointState, "command", STEP_QOS)
         for topic in self.need:
             self.create_subscription(JointState, topic, lambda m, t=topic: self.on_output(t, m), STEP_QOS)
+        self.follow_run_end()
 
     def on_output(self, topic, msg):
         key = stamp_key(msg.header.stamp)
