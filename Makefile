@@ -4,7 +4,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: demo test figures bench bench-graph clean
+.PHONY: demo demo-robot test figures robot-figures bench bench-graph clean
 
 $(STAMP): setup.py setup.cfg package.xml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -15,6 +15,17 @@ $(STAMP): setup.py setup.cfg package.xml
 # The cart-pole graph, four processes in lockstep, from (2.1 m, 11 deg) until a trial succeeds.
 demo: $(STAMP)
 	$(VENV)/bin/dual-learner-graph-demo --out results/graph_demo
+
+# The robot graph (robot_sim in pymunk, the same learner nodes) until the success test passes;
+# draws every trial's path.
+demo-robot: $(STAMP)
+	$(VENV)/bin/dual-learner-graph-demo --config robot --out results/robot_demo
+
+# The robot's figures on the batch engine: the arena, Fig. 14 (3 learners x 50 runs), Figs. 15-20.
+robot-figures: $(STAMP)
+	$(VENV)/bin/dual-learner fig13 --out results/robot/fig13
+	$(VENV)/bin/dual-learner fig14 --out results/robot/fig14
+	$(VENV)/bin/dual-learner fig15 --out results/robot/fig15_20
 
 # The batch engine: a reduced Fig. 6 map and the Fig. 7 comparison.
 figures: $(STAMP)

@@ -32,6 +32,7 @@ setup(
             "dual-learner = dual_learner.cli:main",
             "dual-learner-graph-demo = dual_learner.graph_demo:main",
             "cartpole_sim = dual_learner.nodes.cartpole_sim:main",
+            "robot_sim = dual_learner.nodes.robot_sim:main",
             "ico_learner = dual_learner.nodes.ico_learner:main",
             "actor_critic = dual_learner.nodes.actor_critic:main",
             "mixer = dual_learner.nodes.mixer:main",

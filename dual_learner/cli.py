@@ -34,11 +34,12 @@ def build_parser():
     p = argparse.ArgumentParser(prog="dual-learner", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
 
-    def common(sp, out):
-        sp.add_argument("--config", default="paper", help="experiment YAML file or preset name (default: paper)")
+    def common(sp, out, preset="paper"):
+        sp.add_argument("--config", default=preset, help=f"experiment YAML file or preset name (default: {preset})")
         sp.add_argument("--out", default=out, help=f"output folder (default: {out})")
         sp.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
-        sp.add_argument("--max-trials", type=_positive, default=None, help="override cartpole_sim.max_trials")
+        sp.add_argument("--max-trials", type=_positive, default=None,
+                        help=f"override {'robot_sim' if preset == 'robot' else 'cartpole_sim'}.max_trials")
 
     s = sub.add_parser("fig6", help="success-rate maps over the (theta, x) grid and their areas")
     common(s, "results/fig6")
@@ -58,6 +59,19 @@ def build_parser():
     common(s, "results/fig12")
     s.add_argument("--run", type=int, default=0)
     s.add_argument("--delay", type=_positive, default=100)
+    s = sub.add_parser("fig13", help="robot: the arena, drawn like Fig. 13c")
+    common(s, "results/fig13", "robot")
+    s = sub.add_parser("fig14", help="robot: success rate and trials to success of the three learners")
+    common(s, "results/fig14", "robot")
+    s.add_argument("--runs", type=_positive, default=50)
+    s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
+                   default=("combined", "actor_critic", "ico"))
+    s = sub.add_parser("fig15", help="robot: weights against time, one combined run and each learner alone; "
+                       "with the trajectories of Figs. 17-20 from the combined run")
+    common(s, "results/fig15_20", "robot")
+    s.add_argument("--run", type=int, default=None, help="run index (noise stream); default: the first of "
+                   "runs 0-49 in which the combined learner passes the success test")
+    s.add_argument("--headings", type=_positive, default=11, help="start headings of the trajectory plots")
     s = sub.add_parser("demo", help="a reduced Fig. 6 map and the Fig. 7 comparison (a few minutes)")
     common(s, "results/demo")
     s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(9, 13))
@@ -65,8 +79,24 @@ def build_parser():
     return p
 
 
+ROBOT_CMDS = ("fig13", "fig14", "fig15")
+
+
 def _print_summary(name, summary):
     print(f"== {name}")
+    if name == "fig14":
+        for ln, s in summary["learners"].items():
+            mt, r = s["mean_trials_to_success"], s.get("weight_ratio")
+            trials = "-" if mt is None else f"{mt:.1f}"
+            ratio = "-" if r is None else f"{r['mean']:.2f} +- {r['sd']:.2f}"
+            print(f"  {ln:13s} success {100 * s['success_rate']:5.1f} %  mean trials {trials}  ratio {ratio}  "
+                  f"ends {s['trial_ends']}  {s['wall_time_s']} s")
+        return
+    if name == "fig17_20":
+        for key, st in summary["states"].items():
+            rates = ", ".join(f"{c} {100 * v['goal_rate']:.0f} %" for c, v in st["controllers"].items())
+            print(f"  {key}: goal reached: {rates}")
+        return
     if name in ("fig6", "demo-fig6"):
         for ln, s in summary["learners"].items():
             a = s["areas_percent"]
@@ -88,13 +118,17 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
         cfg = config_mod.load(preset_path(args.config))
+        task = cfg["mixer"]["task"]
         if args.max_trials:
-            cfg = cfg.with_overrides({"cartpole_sim.max_trials": args.max_trials})
+            cfg = cfg.with_overrides({f"{config_mod.sim_section(cfg)}.max_trials": args.max_trials})
+        wanted = "robot" if args.cmd in ROBOT_CMDS else "cartpole"
+        if task != wanted:
+            raise ConfigError(f"{cfg.source}: /**.task is {task!r}, but {args.cmd} is a {wanted} experiment")
         if args.cmd in ("fig6", "demo"):
             from .experiments import grid_axes
             grid_axes(*args.grid)
         from .engine.pack import pack
-        pack(cfg)
+        pack(cfg, cartpole=task == "cartpole")
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
@@ -112,6 +146,19 @@ def main(argv=None):
         _print_summary("fig9", ex.fig9_11(cfg, out))
     elif args.cmd == "fig12":
         _print_summary("fig12", ex.fig12(cfg, out, delay=args.delay, run=args.run))
+    elif args.cmd in ROBOT_CMDS:
+        from . import robot_experiments as rx
+        if args.cmd == "fig13":
+            _print_summary("fig13", rx.fig13(cfg, out))
+        elif args.cmd == "fig14":
+            _print_summary("fig14", rx.fig14(cfg, out, runs=args.runs, threads=args.threads,
+                                             learners=tuple(args.learners)))
+        else:
+            run = args.run if args.run is not None else rx.first_successful_run(cfg)
+            summary, runs = rx.fig15(cfg, out, run=run)
+            _print_summary("fig15", summary)
+            _print_summary("fig17_20", rx.fig17_20(cfg, out, run=run, n_headings=args.headings,
+                                                   recorded=runs["combined"]))
     elif args.cmd == "demo":
         _print_summary("demo-fig6", ex.fig6(cfg, os.path.join(out, "fig6"), *args.grid, runs=args.runs,
                                             threads=args.threads))

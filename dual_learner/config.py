@@ -43,11 +43,33 @@ COMMON = [
     # Which learners run: every node must agree, so these belong in the /** section.
     _p("use_ico", "bool", True, "The ICO learner runs and O_ICO enters the mix."),
     _p("use_rl", "bool", True, "The actor-critic learner runs and O_RL enters the mix."),
+    _p("task", "str", "cartpole", "The plant: cartpole (Sec. 5.1, section cartpole_sim) or robot (Sec. 5.2, "
+       "section robot_sim).", choices=("cartpole", "robot")),
 ]
-SHARED = ("use_ico", "use_rl", "seed", "run")
+SHARED = ("use_ico", "use_rl", "seed", "run", "task")
+SIM_SECTIONS = {"cartpole": "cartpole_sim", "robot": "robot_sim"}
+
+# The simulator-node protocol, the same for both plants.
+SIM_PROTOCOL = [
+        _p("mode", "str", "lockstep", "lockstep: step when the command of the current step arrives; "
+           "free: step on a timer with the latest command.", choices=("lockstep", "free")),
+        _p("real_time_factor", "float", 1.0, "Free-running speed relative to real time.", lo=0.0, hi=1e4, lo_open=True),
+        _p("command_timeout", "float", 1.0, "Lockstep: re-send the observation after this long without a "
+           "command [s].", lo=0.0, hi=3600.0, lo_open=True),
+        _p("shutdown_on_done", "bool", True, "The graph shuts down when the run has ended: the simulator, "
+           "and the learners and the mixer on its run summary (false: all stay up)."),
+        _p("shutdown_delay", "float", 2.0, "Seconds the node stays up after the run, so that late subscribers "
+           "still get the kept summaries.", lo=0.0, hi=3600.0),
+        _p("trace_file", "str", "", "At the end of the run, the last trial's states and commands (per step) are "
+           "written here (npz, atomically); empty: not kept."),
+        _p("state_every", "int", 1, "Publish the plant's state (joint_states; odom and ir for the robot) every this many steps (and at every trial's last "
+           "step).", lo=1, hi=100000),
+        _p("clock_every", "int", 10, "Publish /clock every this many steps (every node with use_sim_time "
+           "receives each one; per-step messages carry their own stamps).", lo=1, hi=100000),
+]
 
 SCHEMA = {
-    "cartpole_sim": [
+    "cartpole_sim": SIM_PROTOCOL + [
         _p("dt", "float", 0.01, "Integration step [s] (RK4).", lo=0.0, hi=1.0, lo_open=True),
         _p("gravity", "float", 9.8, "g [m/s^2].", lo=0.0, hi=100.0, lo_open=True),
         _p("cart_mass", "float", 1.0, "M [kg].", lo=0.0, hi=1e3, lo_open=True),
@@ -75,23 +97,51 @@ SCHEMA = {
            "(false: once per run, so every trial restarts from the same state)."),
         _p("max_trial_steps", "int", 50000, "A trial that lasts this many steps is a success.", lo=1),
         _p("max_trials", "int", 1000, "Trials per learning run at most.", lo=1),
-        _p("mode", "str", "lockstep", "lockstep: step when the command of the current step arrives; "
-           "free: step on a timer with the latest command.", choices=("lockstep", "free")),
-        _p("real_time_factor", "float", 1.0, "Free-running speed relative to real time.", lo=0.0, hi=1e4, lo_open=True),
-        _p("command_timeout", "float", 1.0, "Lockstep: re-send the observation after this long without a "
-           "command [s].", lo=0.0, hi=3600.0, lo_open=True),
-        _p("shutdown_on_done", "bool", True, "The graph shuts down when the run has ended: the simulator, "
-           "and the learners and the mixer on its run summary (false: all stay up)."),
-        _p("shutdown_delay", "float", 2.0, "Seconds the node stays up after the run, so that late subscribers "
-           "still get the kept summaries.", lo=0.0, hi=3600.0),
-        _p("trace_file", "str", "", "At the end of the run, the last trial's states and forces (t, x, x_dot, "
-           "theta, theta_dot, F per step) are written here (npz, atomically); empty: not kept."),
-        _p("state_every", "int", 1, "Publish joint_states every this many steps (and at every trial's last "
-           "step).", lo=1, hi=100000),
-        _p("clock_every", "int", 10, "Publish /clock every this many steps (every node with use_sim_time "
-           "receives each one; per-step messages carry their own stamps).", lo=1, hi=100000),
         _p("success_rule", "str", "single", "single: one trial of max_trial_steps; two_trial: then a second one "
            "with exploration and ICO learning off (the authors' code).", choices=("single", "two_trial")),
+    ],
+    "robot_sim": SIM_PROTOCOL + [
+        _p("dt", "float", 0.01, "Simulator step [s] (pymunk).", lo=0.0, hi=1.0, lo_open=True),
+        _p("arena_size", "float", 6.0, "Side of the square arena [m], centred on the origin.", lo=0.0, hi=1e3,
+           lo_open=True),
+        _p("start", "float_array", [0.0, -2.0], "Start and reset point (x, y) [m].", lo=-1e3, hi=1e3, length=2),
+        _p("start_heading_deg", "float", 90.0, "Mean start heading, counter-clockwise from +x [deg].",
+           lo=-360.0, hi=360.0),
+        _p("heading_range_deg", "float", 45.0, "Start heading drawn uniformly within +-this of the mean [deg].",
+           lo=0.0, hi=180.0),
+        _p("goal", "float_array", [-1.4, 1.2], "Green object (the goal), centre (x, y) [m].", lo=-1e3, hi=1e3,
+           length=2),
+        _p("blue", "float_array", [1.4, 1.2], "Blue object (undesired), centre (x, y) [m].", lo=-1e3, hi=1e3,
+           length=2),
+        _p("object_radius", "float", 0.15, "Radius of the objects as drawn [m] (they are sensed, not collided "
+           "with).", lo=0.0, hi=100.0, lo_open=True),
+        _p("sense_range", "float", 4.0, "D = 1 - distance / sense_range, clipped to [0, 1] (1 = near) [m].",
+           lo=0.0, hi=1e3, lo_open=True),
+        _p("reward_d", "float", 0.7, "Reward and reflex inside an object's circle, D > reward_d.", lo=0.0, hi=1.0,
+           lo_open=True),
+        _p("reward_mode", "str", "inside", "R = +1 (green) / -1 (blue) at every step inside a circle, or only "
+           "on the step that enters it.", choices=("inside", "entry")),
+        _p("reset_d", "float", 0.95, "The trial ends at an object when D > reset_d.", lo=0.0, hi=1.0, lo_open=True),
+        _p("speed", "float", 0.4, "Constant forward speed [m/s].", lo=0.0, hi=100.0, lo_open=True),
+        _p("wheel_base", "float", 0.4, "Distance between the wheels [m]; yaw rate = -4 speed u / wheel_base.",
+           lo=0.0, hi=100.0, lo_open=True),
+        _p("command_clip", "float", 1.0, "The steering command u = O_COM is clipped to +-this.", lo=0.0, hi=100.0,
+           lo_open=True),
+        _p("robot_radius", "float", 0.2, "Radius of the robot's body (the collision disc) [m].", lo=0.0, hi=100.0,
+           lo_open=True),
+        _p("reflex_gain", "float", 1.0, "Reflex x0 = reflex_gain * phi [rad] inside the object's circle.",
+           lo=0.0, hi=1e3, lo_open=True),
+        _p("ir_range", "float", 1.0, "IR sensors see this far beyond the body [m]: reading -1 (nothing) to "
+           "+1 (touching).", lo=0.0, hi=100.0, lo_open=True),
+        _p("max_trial_time", "float", 15.0, "A trial ends after this long [s].", lo=0.0, hi=1e5, lo_open=True),
+        _p("max_trials", "int", 200, "Learning trials per run at most.", lo=1),
+        _p("check_headings_deg", "float_array", [-45.0, -22.5, 0.0, 22.5, 45.0], "Success test: from the start, "
+           "at these headings relative to the mean, with exploration and learning off, the robot must reach the "
+           "goal every time.", lo=-180.0, hi=180.0),
+        _p("check_after", "str", "goal", "When the success test runs: after a learning trial that reached the "
+           "goal, after every trial, or never.", choices=("goal", "every", "never")),
+        _p("stop_on_success", "bool", True, "The run ends when the success test passes (false: it goes on to "
+           "max_trials and records the first pass)."),
     ],
     "ico_learner": [
         _p("n_inputs", "int", 4, "Number of predictive inputs x_k.", lo=1, hi=64),
@@ -130,11 +180,14 @@ SCHEMA = {
         _p("critic_widths", "float_array", [], "Widths sigma of exp(-((u-c)/sigma)^2), like the centres; "
            "empty: twice the distance to the nearest neighbouring centre.", lo=0.0, lo_open=True),
         _p("prune", "float", 0.0, "Normalized activations below this are set to 0.", lo=0.0, hi=1.0),
-        _p("td_terminal", "str", "terminal", "TD error at failure: terminal (R - V) or bootstrap (Eq. 9).",
-           choices=("terminal", "bootstrap")),
+        _p("td_terminal", "str", "terminal", "TD error at a terminal step: terminal (R - V), bootstrap (Eq. 9), "
+           "or absorbing (the state keeps its reward forever: R / (1 - gamma) - V).",
+           choices=("terminal", "bootstrap", "absorbing")),
         _p("td_clip", "float", 0.0, "Clip delta to +-td_clip; 0: no clipping.", lo=0.0, hi=1e6),
         _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
-        _p("weights_file", "str", "", "Weights (w, v, s) saved here atomically at every trial end and on "
+        _p("learn_in_check", "bool", True, "The actor and critic keep learning in check trials (the cart-pole's "
+           "two-trial rule in the authors' code); false: nothing learns there (the robot's success test)."),
+        _p("weights_file", "str", "", "Weights (w, v, s, goal arrivals) saved here atomically at every trial end and on "
            "shutdown, and loaded at start if the file exists; empty: none."),
     ],
     "mixer": [
@@ -284,6 +337,8 @@ def cross_check(cfg):
                               f"set it in the {WILDCARD} section")
     if not (ico["use_ico"] or ico["use_rl"]):
         raise ConfigError(f"{src}: {WILDCARD}.use_ico / use_rl: at least one learner must run")
+    if ico["task"] == "robot":
+        robot_check(cfg)
     if sim["reflex_x"] > sim["x_limit"] or sim["reflex_theta_deg"] > sim["theta_limit_deg"]:
         raise ConfigError(f"{src}: cartpole_sim.reflex_x / reflex_theta_deg: the reflex must fire "
                           "inside the failure limits")
@@ -291,6 +346,39 @@ def cross_check(cfg):
         critic_grid(cfg)
     except ValueError as exc:
         raise ConfigError(f"{src}: actor_critic.critic_centres: {exc}") from None
+
+
+def robot_check(cfg):
+    """The arena's geometry: objects and start inside, reward circles apart, start outside both."""
+    src, r = cfg.source, cfg["robot_sim"]
+    half = 0.5 * r["arena_size"]
+    circle = (1.0 - r["reward_d"]) * r["sense_range"]
+    reach = (1.0 - r["reset_d"]) * r["sense_range"]
+    if not r["reset_d"] > r["reward_d"]:
+        raise ConfigError(f"{src}: robot_sim.reset_d: must be greater than reward_d (the reset lies inside the "
+                          "reward circle)")
+    for key in ("start", "goal", "blue"):
+        x, y = r[key]
+        margin = r["robot_radius"] if key == "start" else r["object_radius"]
+        if abs(x) + margin > half or abs(y) + margin > half:
+            raise ConfigError(f"{src}: robot_sim.{key}: ({x}, {y}) is outside the arena "
+                              f"(+-{half} m, less the {'robot' if key == 'start' else 'object'}'s radius)")
+    (gx, gy), (bx, by), (sx, sy) = r["goal"], r["blue"], r["start"]
+    if math.hypot(gx - bx, gy - by) <= 2.0 * circle:
+        raise ConfigError(f"{src}: robot_sim.goal / blue: the reward circles (radius {circle:.3g} m = "
+                          f"(1 - reward_d) sense_range) overlap; the objects are {math.hypot(gx - bx, gy - by):.3g} m apart")
+    for key, (ox, oy) in (("goal", r["goal"]), ("blue", r["blue"])):
+        if math.hypot(ox - sx, oy - sy) <= circle:
+            raise ConfigError(f"{src}: robot_sim.start: inside the {key} object's reward circle")
+    if reach < 0.5 * r["robot_radius"]:
+        raise ConfigError(f"{src}: robot_sim.reset_d: the reset radius {(reach):.3g} m is too small to reach")
+    if not r["check_headings_deg"] and r["check_after"] != "never":
+        raise ConfigError(f"{src}: robot_sim.check_headings_deg: the success test needs at least one heading")
+
+
+def sim_section(cfg):
+    """The section of the task's simulator."""
+    return SIM_SECTIONS[cfg["mixer"]["task"]]
 
 
 def critic_grid(cfg):

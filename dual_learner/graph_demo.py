@@ -1,6 +1,7 @@
-"""The main job: the cart-pole graph as separate processes in lockstep, from (2.1 m, 11 deg) with
-the combined learner until a trial succeeds; one line per trial, then a figure of the weights per
-trial and of the successful trial's states and force."""
+"""The main job: a task's graph as separate processes in lockstep with the combined learner until
+success. Cart-pole (--config paper): from (2.1 m, 11 deg) until a trial balances; a figure of the
+weights per trial and of the successful trial's states and force. Robot (--config robot): until
+the success test passes; a figure of the weights and of every trial's path."""
 import argparse
 import json
 import os
@@ -18,7 +19,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="dual-learner-graph-demo", description=__doc__)
     ap.add_argument("--config", default="paper")
     ap.add_argument("--out", default="results/graph_demo")
-    ap.add_argument("--max-trials", type=int, default=1000)
+    ap.add_argument("--max-trials", type=int, default=None, help="override the simulator's max_trials")
+    ap.add_argument("--run", type=int, default=None, help="override /**.run (the noise streams)")
     ap.add_argument("--timeout", type=float, default=1800.0, help="wall-time limit [s]")
     args = ap.parse_args(argv)
     from .cli import preset_path
@@ -27,7 +29,14 @@ def main(argv=None):
         path = preset_path(args.config)
         os.makedirs(args.out, exist_ok=True)
         trace_file = os.path.abspath(os.path.join(args.out, "last_trial.npz"))
-        g = Graph(path, overrides={"cartpole_sim.max_trials": args.max_trials, "cartpole_sim.trace_file": trace_file})
+        from . import config
+        sim = config.sim_section(config.load(path))
+        ov = {f"{sim}.trace_file": trace_file}
+        if args.max_trials:
+            ov[f"{sim}.max_trials"] = args.max_trials
+        if args.run is not None:
+            ov["/**.run"] = args.run
+        g = Graph(path, overrides=ov)
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner-graph-demo: error: {exc}", file=sys.stderr)
         return 2
@@ -42,7 +51,8 @@ def main(argv=None):
         # A trial's line once its summary and every learner's weights for it have arrived.
         while printed[0] < len(trials) and all(k in weights.get(printed[0], {}) for k in kinds):
             s, wt = trials[printed[0]], weights[printed[0]]
-            print(f"trial {s['trial']:4d}  steps {s['steps']:6d}  {s['reason']:9s}  "
+            what = s.get("reason") or (("check " if s["check_trial"] else "") + s["end"])
+            print(f"trial {s['trial']:4d}  steps {s['steps']:6d}  {what:11s}  "
                   + "  ".join(f"{k} {np.round(wt[k], 3).tolist()}" for k in kinds), flush=True)
             printed[0] += 1
 
@@ -65,7 +75,8 @@ def main(argv=None):
         g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))
         print(f"graph: {', '.join(g.nodes)} (domain {g.domain_id}, logs in {g.log_dir})", flush=True)
         g.wait_for(lambda: g.run_summary() is not None, args.timeout, "the end of the run")
-        g.wait_for(lambda: len(trials) == g.run_summary()["trials"], 30, "every trial summary")
+        n_all = g.run_summary().get("all_trials", g.run_summary()["trials"])
+        g.wait_for(lambda: len(trials) == n_all, 30, "every trial summary")
         g.wait_for(lambda: all(counts[k] >= len(trials) for k in kinds), 30, "every trial's weights")
         summary = g.run_summary()
     wall = time.monotonic() - t0
@@ -77,8 +88,12 @@ def main(argv=None):
     flush()
     rho = np.array([weights[k]["rho"] for k in sorted(weights) if "rho" in weights[k]])
     w = np.array([weights[k]["w"] for k in sorted(weights) if "w" in weights[k]])
-    from .plots import plot_graph_demo
-    plot_graph_demo(rho, w, np.cumsum([s["steps"] for s in trials]), tr, os.path.join(args.out, "graph_demo.png"))
+    if sim == "robot_sim":
+        from .plots import plot_robot_demo
+        plot_robot_demo(g.cfg, rho, w, trials, tr, os.path.join(args.out, "robot_demo.png"))
+    else:
+        from .plots import plot_graph_demo
+        plot_graph_demo(rho, w, np.cumsum([s["steps"] for s in trials]), tr, os.path.join(args.out, "graph_demo.png"))
     from .engine.sweep import atomic_json
     atomic_json(os.path.join(args.out, "summary.json"), {"run": summary, "trials": trials, "wall_time_s": wall})
     print(f"wrote {args.out}")

@@ -18,7 +18,7 @@ import time
 
 import yaml
 
-NODES = ("cartpole_sim", "ico_learner", "actor_critic", "mixer")
+LEARNER_NODES = ("ico_learner", "actor_critic", "mixer")
 _counter = itertools.count()
 
 
@@ -41,7 +41,7 @@ class Recorder(list):
 
 
 class Graph:
-    def __init__(self, params_file, overrides=None, namespace="/cartpole", nodes=None, domain_id=None,
+    def __init__(self, params_file, overrides=None, namespace=None, nodes=None, domain_id=None,
                  installed_prefix=None, log_dir=None):
         from . import config
         with open(params_file) as f:
@@ -57,9 +57,11 @@ class Graph:
         self.params_file = os.path.join(self.log_dir, "params.yaml")
         with open(self.params_file, "w") as f:
             yaml.safe_dump(doc, f)
-        self.namespace = namespace
+        # The task's simulator (cartpole_sim or robot_sim), in a namespace named after the task.
+        self.sim = config.sim_section(cfg)
+        self.namespace = namespace or "/" + cfg["mixer"]["task"]
         use = {"ico_learner": cfg["mixer"]["use_ico"], "actor_critic": cfg["mixer"]["use_rl"]}
-        self.nodes = list(nodes) if nodes else [n for n in NODES if use.get(n, True)]
+        self.nodes = list(nodes) if nodes else [self.sim] + [n for n in LEARNER_NODES if use.get(n, True)]
         self.domain_id = free_domain_id() if domain_id is None else domain_id
         self.installed_prefix = installed_prefix
         self.procs = {}
@@ -92,9 +94,10 @@ class Graph:
     def start(self):
         self._init_ros()
         for n in self.nodes:
-            if n != "cartpole_sim":
+            if n != self.sim:
                 self.start_node(n)
-        self.start_node("cartpole_sim")
+        if self.sim in self.nodes:
+            self.start_node(self.sim)
         return self
 
     def log(self, name):

@@ -63,20 +63,21 @@ def test_lockstep_graph_equals_engine(ros_graph):
     assert all(p.returncode == 0 for p in g.procs.values())
 
 
-def _readme_topics():
+def readme_topics(namespace):
+    """The README's topics table: the rows of one task's namespace, and /clock."""
     text = open(os.path.join(ROOT, "README.md")).read()
     block = text.split("## Topics", 1)[1].split("\n## ", 1)[0]
     rows = {}
     for line in block.splitlines():
         m = re.match(r"\|\s*`([^`]+)`\s*\|\s*`([^`]+)`\s*\|", line)
-        if m:
+        if m and (m.group(1).startswith(namespace + "/") or m.group(1) == "/clock"):
             rows[m.group(1)] = m.group(2)
     return rows
 
 
 def test_running_graph_topics_match_readme(ros_graph):
     g = ros_graph(PAPER, overrides=SHORT)
-    table = _readme_topics()
+    table = readme_topics("/cartpole")
     assert len(table) >= 10
     g.wait_connected(30)
     g.wait_for(lambda: all(t in g.topics() for t in table), 30, "every documented topic")

@@ -14,7 +14,7 @@ from dual_learner.harness import Graph  # noqa: E402
 
 from .conftest import ROOT  # noqa: E402
 
-EXECUTABLES = ("cartpole_sim", "ico_learner", "actor_critic", "mixer")
+EXECUTABLES = ("cartpole_sim", "robot_sim", "ico_learner", "actor_critic", "mixer")
 
 
 @pytest.fixture(scope="module")
@@ -44,6 +44,7 @@ def test_ament_index_finds_package_and_executables(install_prefix):
     assert os.path.samefile(prefix, install_prefix)
     assert os.path.exists(os.path.join(share, "package.xml"))
     assert os.path.exists(os.path.join(share, "config", "paper.yaml"))
+    assert os.path.exists(os.path.join(share, "config", "robot.yaml"))
     for exe in EXECUTABLES:
         path = os.path.join(prefix, "lib", "dual_learner", exe)
         assert os.access(path, os.X_OK), path

@@ -61,6 +61,12 @@ def ico_learn(rho, z, x0, x0_next, mask, mu, rule, threshold):
     return ico_update(rho, z, x0, x0_next, mask, mu, rule, threshold)
 
 
+@njit(cache=True, inline="always")
+def decay_scale(count, decay):
+    """The robot task's exploration factor exp(-count / decay) (count: goal arrivals); decay <= 0
+    means no decay."""
+    return 1.0 if decay <= 0.0 else math.exp(-count / decay)
+
+
 def exploration_decay(count, decay):
-    """The robot task's exp(-count / decay); decay <= 0 means no decay."""
-    return 1.0 if decay <= 0 else math.exp(-count / decay)
+    return decay_scale(count, float(decay))

@@ -3,7 +3,8 @@ from numba import njit
 
 TERMINAL_ZERO = 0       # at failure delta = R - V(x): the failed state has no future
 TERMINAL_BOOTSTRAP = 1  # at failure delta = R + gamma V(x') - V(x), as Eq. 9 is printed
-TERMINALS = {"terminal": TERMINAL_ZERO, "bootstrap": TERMINAL_BOOTSTRAP}
+TERMINAL_ABSORBING = 2  # the terminal state keeps its reward forever: delta = R / (1 - gamma) - V(x)
+TERMINALS = {"terminal": TERMINAL_ZERO, "bootstrap": TERMINAL_BOOTSTRAP, "absorbing": TERMINAL_ABSORBING}
 
 
 def gamma_of(dt, tau):
@@ -15,6 +16,8 @@ def td_error(R, V, V_next, gamma, terminal, terminal_rule, clip):
     """clip <= 0 means no clipping."""
     if terminal and terminal_rule == TERMINAL_ZERO:
         d = R - V
+    elif terminal and terminal_rule == TERMINAL_ABSORBING:
+        d = R / (1.0 - gamma) - V
     else:
         d = R + gamma * V_next - V
     if clip > 0.0:

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import critic_grid
+from ..config import critic_grid, sim_section
 from ..core.actor import EXPLORATIONS
 from ..core.ico import RULES
 from ..core.td import TERMINALS, gamma_of
@@ -15,8 +15,14 @@ R_X, R_XD, R_TH, R_THD, CLIP, INIT_X, INIT_TH, INIT_UNIFORM, INIT_SD_XD, INIT_SD
 MAX_STEPS, MAX_TRIALS, TWO_TRIAL, INIT_PER_TRIAL = range(22, 26)
 ICO_ON, ICO_RAW, MU, RULE, THRESH, ICO_START = range(26, 32)
 AC_ON, ACTOR_RAW, CRITIC_RAW, ALPHA, LAM, GAMMA, XI, VMAX, VMIN, EXPL, SIG_RATE, BETA = range(32, 44)
-PRUNE, TD_TERM, TD_CLIP, AC_START, ZETA, ZETA_ALONE = range(44, 50)
-NP = 50
+PRUNE, TD_TERM, TD_CLIP, AC_START, ZETA, ZETA_ALONE, LEARN_CHECK, DECAY = range(44, 52)
+NP = 52
+
+# Slots of the robot's world vector W (Sec. 5.2).
+(W_HALF, W_SX, W_SY, W_HEAD, W_HRANGE, W_GX, W_GY, W_BX, W_BY, W_SENSE, W_REWARD_D, W_RESET_D, W_SPEED,
+ W_BASE, W_UCLIP, W_RADIUS, W_REFLEX_GAIN, W_MAX_STEPS, W_MAX_TRIALS, W_CHECK_AFTER, W_STOP, W_REWARD_MODE) = range(22)
+NW = 22
+CHECK_AFTER = {"goal": 0, "every": 1, "never": 2}
 
 
 @dataclass
@@ -40,7 +46,8 @@ def pack(cfg, init=None, cartpole=True):
     learner alone (any number of inputs and reflexes), as the task-agnostic nodes need."""
     sim, ico, ac, mx = cfg["cartpole_sim"], cfg["ico_learner"], cfg["actor_critic"], cfg["mixer"]
     P = np.zeros(NP)
-    P[DT] = sim["dt"]
+    dt = cfg[sim_section(cfg)]["dt"]
+    P[DT] = dt
     P[G] = sim["gravity"]
     P[M] = sim["cart_mass"]
     P[MP] = sim["pole_mass"]
@@ -75,7 +82,7 @@ def pack(cfg, init=None, cartpole=True):
     P[CRITIC_RAW] = ac["critic_inputs"] == "raw"
     P[ALPHA] = ac["alpha"]
     P[LAM] = ac["lam"]
-    P[GAMMA] = gamma_of(sim["dt"], ac["tau"])
+    P[GAMMA] = gamma_of(dt, ac["tau"])
     P[XI] = ac["xi"]
     P[VMAX] = ac["v_max"]
     P[VMIN] = ac["v_min"]
@@ -88,6 +95,8 @@ def pack(cfg, init=None, cartpole=True):
     P[AC_START] = ac["start_trial"]
     P[ZETA] = mx["zeta"]
     P[ZETA_ALONE] = mx["zeta_alone"]
+    P[LEARN_CHECK] = ac["learn_in_check"]
+    P[DECAY] = ac["noise_decay"]
     if cartpole and (ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4):
         raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
                          "len(actor_critic.critic_counts) must be 4")
@@ -99,3 +108,30 @@ def pack(cfg, init=None, cartpole=True):
     mask = (np.asarray(ico["train_mask"], dtype=np.int64).reshape(rho0.size, n) if ico["train_mask"]
             else np.ones((rho0.size, n), dtype=np.int64))
     return Packed(P, grid.centres, grid.inv_widths, grid.offsets, grid.counts, rho0, mask, cfg["cartpole_sim"]["seed"])
+
+
+def pack_world(cfg):
+    """The robot's world vector W and the success test's headings [rad, relative to the mean]."""
+    r = cfg["robot_sim"]
+    W = np.zeros(NW)
+    W[W_HALF] = 0.5 * r["arena_size"]
+    W[W_SX], W[W_SY] = r["start"]
+    W[W_HEAD] = math.radians(r["start_heading_deg"])
+    W[W_HRANGE] = math.radians(r["heading_range_deg"])
+    W[W_GX], W[W_GY] = r["goal"]
+    W[W_BX], W[W_BY] = r["blue"]
+    W[W_SENSE] = r["sense_range"]
+    W[W_REWARD_D] = r["reward_d"]
+    W[W_RESET_D] = r["reset_d"]
+    W[W_SPEED] = r["speed"]
+    W[W_BASE] = r["wheel_base"]
+    W[W_UCLIP] = r["command_clip"]
+    W[W_RADIUS] = r["robot_radius"]
+    W[W_REFLEX_GAIN] = r["reflex_gain"]
+    W[W_MAX_STEPS] = int(round(r["max_trial_time"] / r["dt"]))
+    W[W_MAX_TRIALS] = r["max_trials"]
+    W[W_CHECK_AFTER] = CHECK_AFTER[r["check_after"]]
+    W[W_STOP] = r["stop_on_success"]
+    from ..core.robot import REWARD_MODES
+    W[W_REWARD_MODE] = REWARD_MODES[r["reward_mode"]]
+    return W, np.radians(np.asarray(r["check_headings_deg"], dtype=float))

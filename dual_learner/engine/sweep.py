@@ -96,18 +96,57 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
     inits = np.column_stack([inits_deg[:, 0], np.radians(inits_deg[:, 1])])
     pk = pack(cfg)
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
+    key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
+           + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
+    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, runs[a:b], inits[a:b], n_rec), threads, chunk,
+                    label, chunk_dir, progress)
+
+
+def _robot_kernel_call(pk, W, checks, runs, n_rec):
+    from .robot_kernel import R_COLS, run_many_robot
+    n = len(runs)
+    out = {k: np.zeros(n, np.int64) for k in ("status", "success_trial", "steps", "trials", "arrivals")}
+    out["weights"] = np.zeros((n, 4))
+    out["recs"] = np.zeros((n, n_rec, R_COLS))
+    run_many_robot(pk.P, W, checks, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask,
+                   np.uint64(pk.seed), np.ascontiguousarray(runs, dtype=np.int64), out["status"],
+                   out["success_trial"], out["steps"], out["trials"], out["arrivals"], out["weights"], out["recs"])
+    return out
+
+
+def run_robot_batch(cfg, runs, record_trials=False, threads=None, chunk=5, label="runs", chunk_dir=None,
+                    progress=True):
+    """Robot learning runs (Sec. 5.2) with run indices runs[i]. Returns arrays: status, success_trial
+    (learning trials at the first passed success test, 0: none), steps, trials (learning trials
+    run), arrivals (goal arrivals), weights (n, 4: rho_G, rho_B, w_G, w_B) and, with record_trials,
+    recs (n, max_trials, robot_kernel.R_COLS)."""
+    from .pack import pack_world
+    runs = np.asarray(runs, dtype=np.int64).reshape(-1)
+    if len(runs) == 0:
+        raise ValueError("no runs requested")
+    pk = pack(cfg, cartpole=False)
+    if pk.rho0.size != 2 or cfg["ico_learner"]["n_inputs"] != 2 or cfg["actor_critic"]["n_inputs"] != 2:
+        raise ValueError("the robot task has 2 inputs (phi_G, phi_B) and 2 reflexes: ico_learner.n_inputs, "
+                         "ico_learner.rho0 and actor_critic.n_inputs must say so")
+    W, checks = pack_world(cfg)
+    n_rec = cfg["robot_sim"]["max_trials"] if record_trials else 0
+    key = (pk.P.tobytes() + W.tobytes() + checks.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes()
+           + pk.rho0.tobytes() + pk.mask.tobytes() + str(pk.seed).encode() + runs.tobytes() + str(n_rec).encode())
+    return _chunked(key, len(runs), lambda a, b: _robot_kernel_call(pk, W, checks, runs[a:b], n_rec), threads,
+                    chunk, label, chunk_dir, progress)
+
+
+def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
+    """call(a, b) -> dict of arrays for runs a..b-1, on a thread pool; with chunk_dir each chunk is
+    kept (atomically) under a hash of `key`, so that a rerun with the same inputs resumes."""
     threads = threads or os.cpu_count() or 1
-    pieces = [(i, min(i + chunk, len(runs))) for i in range(0, len(runs), chunk)]
+    pieces = [(i, min(i + chunk, n)) for i in range(0, n, chunk)]
     tag = None
     if chunk_dir:
-        # Chunks are only reused for the very same parameters and runs.
-        h = hashlib.sha256(pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes()
-                           + pk.rho0.tobytes() + pk.mask.tobytes() + str(pk.seed).encode()
-                           + inits.tobytes() + runs.tobytes() + str(n_rec).encode()).hexdigest()[:16]
-        tag = os.path.join(chunk_dir, f"{label}-{h}")
+        tag = os.path.join(chunk_dir, f"{label.replace(' ', '_')}-{hashlib.sha256(key).hexdigest()[:16]}")
         os.makedirs(tag, exist_ok=True)
     results = [None] * len(pieces)
-    prog = Progress(len(runs), label) if progress else None
+    prog = Progress(n, label) if progress else None
     todo = []
     for ci, (a, b) in enumerate(pieces):
         path = tag and os.path.join(tag, f"{ci:06d}.npz")
@@ -121,7 +160,7 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
 
     def work(item):
         ci, a, b, path = item
-        res = _kernel_call(pk, runs[a:b], inits[a:b], n_rec)
+        res = call(a, b)
         if path:
             atomic_save(path, **res)
         return ci, res

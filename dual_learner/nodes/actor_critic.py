@@ -18,7 +18,8 @@ class ActorCriticNode(LearnerNode):
         self.weight_names = [f"w_{k + 1}" for k in range(n)]
         if saved is None:
             return ActorCritic(self.cfg)
-        return ActorCritic(self.cfg, w=saved["w"], v=saved["v"], s=float(saved["s"]))
+        return ActorCritic(self.cfg, w=saved["w"], v=saved["v"], s=float(saved["s"]),
+                           arrivals=int(saved["arrivals"]) if "arrivals" in saved else 0)
 
     def active(self, obs):
         return obs.trial >= self.learner.start
@@ -27,7 +28,7 @@ class ActorCriticNode(LearnerNode):
         return self.learner.w
 
     def state(self):
-        return {"w": self.learner.w, "v": self.learner.v, "s": self.learner.s}
+        return {"w": self.learner.w, "v": self.learner.v, "s": self.learner.s, "arrivals": self.learner.arrivals}
 
 
 def main(args=None):

@@ -117,12 +117,13 @@ class SchemaNode(Node):
         self.add_on_set_parameters_callback(self._validate)
 
     def follow_run_end(self):
-        """With cartpole_sim.shutdown_on_done, leave when the run summary comes: the whole graph
+        """With the simulator's shutdown_on_done, leave when the run summary comes: the whole graph
         shuts down with its run. The delay lets the node finish the run's last step and lets late
         subscribers get what it keeps."""
-        if not self.cfg["cartpole_sim"]["shutdown_on_done"]:
+        sim = self.cfg[config_mod.sim_section(self.cfg)]
+        if not sim["shutdown_on_done"]:
             return
-        delay = self.cfg["cartpole_sim"]["shutdown_delay"]
+        delay = sim["shutdown_delay"]
 
         def leave(_msg):
             from rclpy.clock import Clock as RClock, ClockType

@@ -1,0 +1,238 @@
+"""The compiled mobile-robot learning run (Sec. 5.2): learning trials from the start point with a
+random heading, each followed (by the rule check_after) by the success test, trials at fixed
+headings with exploration and learning off that must all reach the goal."""
+import math
+
+import numpy as np
+from numba import njit
+
+from ..core.ico import ico_output
+from ..core.learners import ac_act, ac_learn, ac_observe, decay_scale, ico_learn
+from ..core.mixer import mix
+from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
+from ..core.robot import (END_BLUE, END_GOAL, END_INVALID, END_NONE, END_WALL, advance, bearing, drive,
+                          proximity, reflex_of, reward_step, touches_wall, trial_end)
+from .kernel import DIVERGED, SUCCESS, TRIAL_LIMIT, copy, pick
+from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CRITIC_RAW, DECAY, DT, EXPL, GAMMA, ICO_ON,
+                   ICO_RAW, ICO_START, LAM, LEARN_CHECK, MU, PRUNE, RULE, SIG_RATE, TD_CLIP, TD_TERM, THRESH,
+                   VMAX, VMIN, W_BASE, W_BX, W_BY, W_CHECK_AFTER, W_GX, W_GY, W_HALF, W_HEAD, W_HRANGE,
+                   W_MAX_STEPS, W_MAX_TRIALS, W_RADIUS, W_REFLEX_GAIN, W_RESET_D, W_REWARD_D, W_REWARD_MODE, W_SENSE,
+                   W_SPEED, W_STOP, W_SX, W_SY, W_UCLIP, XI, ZETA, ZETA_ALONE)
+
+# Columns of the per-learning-trial record.
+R_STEPS, R_END, R_TOTAL, R_CHECKS, R_RHO, R_W = 0, 1, 2, 3, 4, 6
+R_COLS = 8
+# Columns of a trajectory trace.
+T_T, T_X, T_Y, T_A, T_PHI_G, T_PHI_B, T_U = range(7)
+T_COLS = 7
+
+
+@njit(cache=True, inline="always")
+def sense(x, y, a, W, raw, sc, x0):
+    """phi_G, phi_B [rad] into raw, phi / pi into sc, the two reflexes into x0; returns (D_G, D_B)."""
+    pg = bearing(x, y, a, W[W_GX], W[W_GY])
+    pb = bearing(x, y, a, W[W_BX], W[W_BY])
+    dg = proximity(x, y, W[W_GX], W[W_GY], W[W_SENSE])
+    db = proximity(x, y, W[W_BX], W[W_BY], W[W_SENSE])
+    raw[0] = pg
+    raw[1] = pb
+    sc[0] = pg / math.pi
+    sc[1] = pb / math.pi
+    x0[0] = reflex_of(pg, dg, W[W_REWARD_D], W[W_REFLEX_GAIN])
+    x0[1] = reflex_of(pb, db, W[W_REWARD_D], W[W_REFLEX_GAIN])
+    return dg, db
+
+
+@njit(cache=True)
+def start_heading(W, seed, run, trial):
+    """A learning trial's start heading, uniform within +-heading_range of the mean."""
+    u1, _ = uniform_pair(stream_key(seed, run, STREAM_INITIAL), trial)
+    return W[W_HEAD] + W[W_HRANGE] * (2.0 * u1 - 1.0)
+
+
+@njit(cache=True, nogil=True)
+def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, heading, rho, w, v,
+                total, arrivals, s_sig, ico_act, ac_active, check, scratch, trace):
+    """One trial from the start point at `heading`. check: exploration and ICO learning off, and the
+    actor-critic learns only if learn_in_check. trace (steps x T_COLS, or 0 rows) receives the path.
+    Returns (end, steps, total, s_sig, arrived): arrived if the trial ended at a terminal step with
+    positive reward (a goal arrival, which lowers the exploration)."""
+    y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n = scratch
+    dt = P[DT]
+    ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
+    prune = P[PRUNE]
+    learn_ac = (not check) or P[LEARN_CHECK] != 0.0
+    scale = 0.0 if check else decay_scale(arrivals, P[DECAY])
+    speed, base, uclip, half, radius = W[W_SPEED], W[W_BASE], W[W_UCLIP], W[W_HALF], W[W_RADIUS]
+    max_steps = int(W[W_MAX_STEPS])
+    n_tr = trace.shape[0]
+    x, y, a = W[W_SX], W[W_SY], heading
+    dg_prev, db_prev = sense(x, y, a, W, raw, sc, x0)
+    reward_mode = int(W[W_REWARD_MODE])
+    V = 0.0
+    inv_z = 0.0
+    if ac_active:
+        pick(raw, sc, critic_raw, uc)
+        inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e_old, y_old)
+    e_filt = 0.0
+    steps = 0
+    end = END_NONE
+    arrived = False
+    while True:
+        pick(raw, sc, ico_raw, z)
+        pick(raw, sc, actor_raw, ua)
+        o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
+        o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
+        if ac_active:
+            o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, P[XI], P[VMAX], P[VMIN],
+                                                 int(P[EXPL]), P[BETA], scale)
+        u = mix(o_ico, o_rl, ico_act, ac_active, P[ZETA], P[ZETA_ALONE] != 0.0)
+        if steps < n_tr:
+            trace[steps, T_T] = steps * dt
+            trace[steps, T_X] = x
+            trace[steps, T_Y] = y
+            trace[steps, T_A] = a
+            trace[steps, T_PHI_G] = raw[0]
+            trace[steps, T_PHI_B] = raw[1]
+            trace[steps, T_U] = u
+        if not math.isfinite(u):
+            end = END_INVALID
+            break
+        vf, om = drive(u, speed, base, uclip)
+        x, y, a = advance(x, y, a, vf, om, dt)
+        total += 1
+        steps += 1
+        dg, db = sense(x, y, a, W, raw, sc, x0_n)
+        end = trial_end(dg, db, touches_wall(x, y, half, radius), steps, max_steps, W[W_RESET_D])
+        R = reward_step(dg, db, dg_prev, db_prev, W[W_REWARD_D], reward_mode)
+        dg_prev, db_prev = dg, db
+        terminal = end == END_GOAL or end == END_BLUE or end == END_WALL
+        arrived = terminal and R > 0.0
+        if ac_active:
+            pick(raw, sc, critic_raw, uc)
+            _, V, s_sig, inv_z = ac_learn(
+                v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
+                R, terminal, V, eps, n, sigma, s_sig, int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]),
+                P[TD_CLIP], P[SIG_RATE], P[XI], learn_ac)
+            copy(e_new, e_old)
+        if ico_act and not check:
+            ico_learn(rho, z, x0, x0_n, mask, P[MU], int(P[RULE]), P[THRESH])
+        copy(x0_n, x0)
+        if end != END_NONE:
+            break
+    if steps < n_tr:
+        trace[steps, T_T] = steps * dt
+        trace[steps, T_X] = x
+        trace[steps, T_Y] = y
+        trace[steps, T_A] = a
+        trace[steps, T_PHI_G] = raw[0]
+        trace[steps, T_PHI_B] = raw[1]
+        trace[steps, T_U] = 0.0
+    return end, steps, total, s_sig, arrived
+
+
+@njit(cache=True)
+def make_scratch(n_centres, Mb):
+    return (np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_centres), np.empty(n_centres),
+            np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.zeros(2), np.zeros(2))
+
+
+@njit(cache=True, nogil=True)
+def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, run, rho, w, v, rec):
+    """One learning run. rec (max_trials x R_COLS, or 0 rows) receives the per-learning-trial record.
+    Returns (status, learning trials at the first passed success test (0: none), total steps,
+    learning trials, goal arrivals)."""
+    Mb = v.shape[0]
+    scratch = make_scratch(centres.shape[0], Mb)
+    no_trace = np.empty((0, 7))
+    key = stream_key(seed, run, STREAM_EXPLORATION)
+    ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
+    check_after = int(W[W_CHECK_AFTER])
+    max_trials = int(W[W_MAX_TRIALS])
+    n_rec = rec.shape[0]
+    total = 0
+    arrivals = 0
+    s_sig = 0.0
+    n_all = 0  # learning and check trials: the start_trial gates count both, as the graph's do
+    first_pass = 0
+    trial = 0
+    while trial < max_trials:
+        ico_act = ico_on and n_all >= P[ICO_START]
+        ac_active = ac_on and n_all >= P[AC_START]
+        end, steps, total, s_sig, arrived = robot_trial(
+            P, W, centres, inv_widths, offsets, counts, rho0, mask, key, start_heading(W, seed, run, trial), rho, w,
+            v, total, arrivals, s_sig, ico_act, ac_active, False, scratch, no_trace)
+        trial += 1
+        n_all += 1
+        if ac_active and arrived:
+            arrivals += 1
+        bad = end == END_INVALID
+        for k in range(rho.shape[0]):
+            bad = bad or not (math.isfinite(rho[k]) and math.isfinite(w[k]))
+        passed = -1
+        if not bad and first_pass == 0 and (check_after == 1 or (check_after == 0 and end == END_GOAL)):
+            passed = 0
+            for j in range(checks.shape[0]):
+                ico_act = ico_on and n_all >= P[ICO_START]
+                ac_active = ac_on and n_all >= P[AC_START]
+                c_end, _, total, s_sig, _ = robot_trial(
+                    P, W, centres, inv_widths, offsets, counts, rho0, mask, key, W[W_HEAD] + checks[j], rho, w, v,
+                    total, arrivals, s_sig, ico_act, ac_active, True, scratch, no_trace)
+                n_all += 1
+                if c_end != END_GOAL:
+                    break
+                passed += 1
+            if passed == checks.shape[0]:
+                first_pass = trial
+        if trial - 1 < n_rec:
+            r = rec[trial - 1]
+            r[R_STEPS] = steps
+            r[R_END] = end
+            r[R_TOTAL] = total
+            r[R_CHECKS] = passed
+            for k in range(2):
+                r[R_RHO + k] = rho[k]
+                r[R_W + k] = w[k]
+        if bad:
+            return DIVERGED, first_pass, total, trial, arrivals
+        if first_pass > 0 and W[W_STOP] != 0.0:
+            return SUCCESS, first_pass, total, trial, arrivals
+    return (SUCCESS if first_pass > 0 else TRIAL_LIMIT), first_pass, total, trial, arrivals
+
+
+@njit(cache=True, nogil=True)
+def run_many_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, status,
+                   first, steps, trials, arrivals, weights, recs):
+    """Runs runs[i] into row i; weights[i] receives (rho, w); recs is (n, max_trials or 0, R_COLS)."""
+    Mb = 1
+    for d in range(counts.shape[0]):
+        Mb *= counts[d]
+    for i in range(runs.shape[0]):
+        rho = np.zeros(2)
+        w = np.zeros(2)
+        v = np.zeros(Mb)
+        st, fp, to, tr, ar = run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed,
+                                       runs[i], rho, w, v, recs[i])
+        status[i] = st
+        first[i] = fp
+        steps[i] = to
+        trials[i] = tr
+        arrivals[i] = ar
+        weights[i, :2] = rho
+        weights[i, 2:] = w
+
+
+@njit(cache=True)
+def rollout_robot(P, W, centres, inv_widths, offsets, counts, rho0, mask, rho, w, heading, use_ico, use_rl,
+                  trace):
+    """Fixed weights, no exploration, no learning (Figs. 17-20): one trial from the start at
+    `heading` [rad]; trace receives the path. Returns (end, steps)."""
+    Mb = 1
+    for d in range(counts.shape[0]):
+        Mb *= counts[d]
+    Q = P.copy()
+    Q[LEARN_CHECK] = 0.0
+    end, steps, _, _, _ = robot_trial(Q, W, centres, inv_widths, offsets, counts, rho0, mask, np.uint64(0), heading,
+                                   rho.copy(), w.copy(), np.zeros(Mb), 0, 0, 0.0, use_ico, use_rl, True,
+                                   make_scratch(centres.shape[0], Mb), trace)
+    return end, steps

@@ -1,0 +1,194 @@
+"""The paper's mobile-robot experiments (Sec. 5.2: Figs. 13-20) on the batch engine; each writes
+its data, figures and a machine-readable summary.json into an output folder."""
+import math
+import os
+import time
+
+import numpy as np
+
+from .core.robot import END_GOAL, END_NAMES
+from .engine.kernel import STATUS_NAMES, SUCCESS
+from .engine.pack import W_MAX_STEPS, pack, pack_world
+from .engine.robot_kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
+from .engine.sweep import atomic_json, atomic_save, run_robot_batch
+from .experiments import LEARNERS, learner_cfg
+
+# Fig. 20's learned weights (rho_G, rho_B, w_G, w_B) and the paper's converged ratio.
+FIG20_WEIGHTS = (0.245, 0.036, 0.224, 0.117)
+PAPER_RATIO = (2.9, 0.6)
+
+
+def weight_ratio(wts):
+    """(rho_G + w_G) / (rho_B + w_B) for rows (rho_G, rho_B, w_G, w_B)."""
+    wts = np.asarray(wts, float).reshape(-1, 4)
+    return (wts[:, 0] + wts[:, 2]) / (wts[:, 1] + wts[:, 3])
+
+
+def geometry(cfg):
+    r = cfg["robot_sim"]
+    return {"arena_size_m": r["arena_size"], "start_m": r["start"], "start_heading_deg": r["start_heading_deg"],
+            "heading_range_deg": r["heading_range_deg"], "goal_m": r["goal"], "blue_m": r["blue"],
+            "reward_radius_m": (1 - r["reward_d"]) * r["sense_range"],
+            "reset_radius_m": (1 - r["reset_d"]) * r["sense_range"],
+            "goal_bearing_from_start_deg": _bearing_deg(r["start"], r["goal"], r["start_heading_deg"]),
+            "blue_bearing_from_start_deg": _bearing_deg(r["start"], r["blue"], r["start_heading_deg"]),
+            "objects_apart_m": math.dist(r["goal"], r["blue"]),
+            "start_to_goal_m": math.dist(r["start"], r["goal"])}
+
+
+def _bearing_deg(p, q, heading_deg):
+    """phi of q seen from p at the given heading (positive: to the right)."""
+    b = math.degrees(math.atan2(q[1] - p[1], q[0] - p[0]))
+    return (heading_deg - b + 180.0) % 360.0 - 180.0
+
+
+def fig13(cfg, out):
+    """The arena, drawn like Fig. 13c, with straight-line paths from the start headings."""
+    from .plots import plot_arena
+    g = geometry(cfg)
+    plot_arena(cfg, os.path.join(out, "fig13_arena.png"), title="Arena (Fig. 13c)")
+    atomic_json(os.path.join(out, "summary.json"), {"geometry": g})
+    return {"geometry": g}
+
+
+def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
+    """Success rate over `runs` runs of at most max_trials trials, mean trials to success, and the
+    weight ratio over the successful combined runs."""
+    summary = {"runs": runs, "max_trials": cfg["robot_sim"]["max_trials"], "geometry": geometry(cfg),
+               "success_test": {"headings_deg": cfg["robot_sim"]["check_headings_deg"],
+                                "after": cfg["robot_sim"]["check_after"]},
+               "paper_ratio": PAPER_RATIO, "learners": {}}
+    data = {}
+    for name in learners:
+        t0 = time.monotonic()
+        res = run_robot_batch(learner_cfg(cfg, name), np.arange(runs), record_trials=True, threads=threads,
+                              label=f"fig14 {name}", chunk=max(1, runs // (4 * (threads or os.cpu_count() or 1))),
+                              chunk_dir=os.path.join(out, "chunks"))
+        ok = res["status"] == SUCCESS
+        st = res["success_trial"]
+        ends = res["recs"][:, :, R_END][res["recs"][:, :, R_STEPS] > 0].astype(int)
+        s = {"success_rate": float(ok.mean()),
+             "mean_trials_to_success": float(st[ok].mean()) if ok.any() else None,
+             "sd_trials_to_success": float(st[ok].std()) if ok.any() else None,
+             "trials_to_success": [int(t) if o else None for t, o in zip(st, ok)],
+             "diverged_runs": int((res["status"] == 2).sum()),
+             "goal_arrivals_mean": float(res["arrivals"].mean()),
+             "trial_ends": {END_NAMES[e]: int((ends == e).sum()) for e in range(1, 5)},
+             "total_steps": int(res["steps"].sum()),
+             "wall_time_s": round(time.monotonic() - t0, 1)}
+        if ok.any():
+            r = weight_ratio(res["weights"][ok])
+            s["weight_ratio"] = {"mean": float(np.mean(r)), "sd": float(np.std(r)), "median": float(np.median(r)),
+                                 "n": int(ok.sum())}
+            s["mean_weights_at_success"] = dict(zip(("rho_G", "rho_B", "w_G", "w_B"),
+                                                    res["weights"][ok].mean(axis=0).tolist()))
+        summary["learners"][name] = s
+        data[name] = res
+        atomic_save(os.path.join(out, f"fig14_{name}.npz"), **{k: v for k, v in res.items()})
+    from .plots import plot_fig14
+    plot_fig14(summary, os.path.join(out, "fig14.png"))
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary
+
+
+def record_run(cfg, run=0):
+    """One run to max_trials (no stop at success) with the weights after every learning trial."""
+    c = cfg.with_overrides({"robot_sim.stop_on_success": False})
+    res = run_robot_batch(c, [run], record_trials=True, progress=False)
+    n = int(res["trials"][0])
+    rec = res["recs"][0, :n]
+    return {"status": STATUS_NAMES[int(res["status"][0])], "success_trial": int(res["success_trial"][0]),
+            "trials": n, "steps": int(res["steps"][0]), "cum_steps": rec[:, R_TOTAL],
+            "rho": rec[:, R_RHO:R_RHO + 2], "w": rec[:, R_W:R_W + 2], "ends": rec[:, R_END],
+            "checks": rec[:, R_CHECKS], "final": res["weights"][0]}
+
+
+def first_successful_run(cfg, candidates=50):
+    """The first run index in which the combined learner passes the success test (0 if none)."""
+    res = run_robot_batch(learner_cfg(cfg, "combined"), np.arange(candidates), progress=False)
+    ok = np.nonzero(res["status"] == SUCCESS)[0]
+    return int(ok[0]) if ok.size else 0
+
+
+def fig15(cfg, out, run=0):
+    """Weights against time of one combined run and of each learner alone."""
+    runs = {name: record_run(learner_cfg(cfg, name), run) for name in LEARNERS}
+    summary = {"run": run, "learners": {}}
+    for name, r in runs.items():
+        summary["learners"][name] = {
+            "status": r["status"], "first_success_trial": r["success_trial"] or None, "trials": r["trials"],
+            "steps": r["steps"], "final": dict(zip(("rho_G", "rho_B", "w_G", "w_B"), r["final"].tolist())),
+            "final_ratio": float(weight_ratio(r["final"])[0]),
+            "goal_trials": int((r["ends"] == END_GOAL).sum())}
+    from .plots import plot_robot_weights
+    plot_robot_weights(runs, os.path.join(out, "fig15.png"))
+    atomic_save(os.path.join(out, "fig15.npz"), **{f"{n}_{k}": np.asarray(v) for n, r in runs.items()
+                                                   for k, v in r.items() if isinstance(v, np.ndarray)})
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary, runs
+
+
+def trajectories(cfg, rho, w, headings_deg, use_ico=True, use_rl=True):
+    """Paths from the start at each heading (relative to the mean), exploration and learning off.
+    Returns [(end name, trace (steps+1, T_COLS))]."""
+    pk = pack(cfg, cartpole=False)
+    W, _ = pack_world(cfg)
+    n = int(W[W_MAX_STEPS]) + 1
+    out = []
+    for h in headings_deg:
+        tr = np.zeros((n, T_COLS))
+        end, steps = rollout_robot(pk.P, W, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask,
+                                   np.asarray(rho, float), np.asarray(w, float),
+                                   math.radians(cfg["robot_sim"]["start_heading_deg"] + h), use_ico, use_rl, tr)
+        out.append((END_NAMES[int(end)], tr[:steps + 1]))
+    return out
+
+
+CONTROLLERS = {"all weights": (True, True), "ICO zeroed (actor alone)": (False, True),
+               "actor zeroed (ICO alone)": (True, False)}
+
+
+def fig17_20(cfg, out, run=0, n_headings=11, recorded=None):
+    """Trajectories with the weights of one combined run at several times (Figs. 17-19) and at its
+    end (Fig. 20), with all weights, the ICO part off and the actor part off."""
+    r = recorded or record_run(cfg, run)
+    headings = np.linspace(-cfg["robot_sim"]["heading_range_deg"], cfg["robot_sim"]["heading_range_deg"], n_headings)
+    marks = {"fig17_3e4_steps": 3e4, "fig19_state_I_7.5e4_steps": 7.5e4, "fig18_2e5_steps": 2e5}
+    picks = {}
+    for key, step in marks.items():
+        i = int(np.searchsorted(r["cum_steps"], step))
+        if i < r["trials"]:
+            picks[key] = i
+    picks["fig20_final"] = r["trials"] - 1
+    summary = {"run": run, "headings_deg": headings.tolist(), "states": {}}
+    panels = {}
+    for key, i in picks.items():
+        wts = np.concatenate([r["rho"][i], r["w"][i]])
+        st = {"after_trial": i + 1, "at_step": int(r["cum_steps"][i]),
+              "weights": dict(zip(("rho_G", "rho_B", "w_G", "w_B"), wts.tolist())),
+              "ratio": float(weight_ratio(wts)[0]), "controllers": {}}
+        for cname, (ui, ur) in CONTROLLERS.items():
+            paths = trajectories(cfg, wts[:2], wts[2:], headings, ui, ur)
+            panels[(key, cname)] = paths
+            ends = [e for e, _ in paths]
+            st["controllers"][cname] = {"ends": ends, "goal_rate": ends.count("goal") / len(ends),
+                                        "mean_path_s_to_goal": _mean_time(paths)}
+        summary["states"][key] = st
+    # The paper's own Fig. 20 weights in this arena.
+    st = {"weights": dict(zip(("rho_G", "rho_B", "w_G", "w_B"), FIG20_WEIGHTS)), "controllers": {}}
+    for cname, (ui, ur) in CONTROLLERS.items():
+        paths = trajectories(cfg, FIG20_WEIGHTS[:2], FIG20_WEIGHTS[2:], headings, ui, ur)
+        panels[("paper_fig20_weights", cname)] = paths
+        ends = [e for e, _ in paths]
+        st["controllers"][cname] = {"ends": ends, "goal_rate": ends.count("goal") / len(ends),
+                                    "mean_path_s_to_goal": _mean_time(paths)}
+    summary["states"]["paper_fig20_weights"] = st
+    from .plots import plot_trajectories
+    plot_trajectories(cfg, panels, summary, os.path.join(out, "fig17_20.png"))
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary
+
+
+def _mean_time(paths):
+    t = [tr[-1, 0] for e, tr in paths if e == "goal"]
+    return float(np.mean(t)) if t else None

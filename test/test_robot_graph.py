@@ -1,0 +1,83 @@
+"""The robot graph (robot_sim, ico_learner, actor_critic, mixer as processes) through the harness."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from nav_msgs.msg import Odometry  # noqa: E402
+from sensor_msgs.msg import JointState, LaserScan  # noqa: E402
+from std_msgs.msg import String  # noqa: E402
+
+from dual_learner.engine.sweep import run_robot_batch  # noqa: E402
+from dual_learner.engine.robot_kernel import R_RHO, R_STEPS, R_W  # noqa: E402
+from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
+
+from .conftest import CONFIG  # noqa: E402
+from .test_graph import readme_topics  # noqa: E402
+
+ROBOT = os.path.join(CONFIG, "robot.yaml")
+# Four learning trials of at most 4 s, the success test after every one (one heading).
+SHORT = {"robot_sim.max_trials": 4, "robot_sim.max_trial_time": 4.0, "robot_sim.check_after": "every",
+         "robot_sim.check_headings_deg": [0.0], "robot_sim.stop_on_success": False, "/**.run": 2}
+
+
+def _by_stamp(msgs):
+    return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
+
+
+def test_robot_graph_equals_engine(ros_graph):
+    g = ros_graph(ROBOT, overrides=SHORT)
+    assert g.namespace == "/robot" and g.nodes[0] == "robot_sim"
+    trials = g.record("trial_summary", String)
+    rho = g.record("ico_weights", JointState)
+    w = g.record("rl_weights", JointState)
+    odom = g.record("odom", Odometry)
+    ir = g.record("ir", LaserScan)
+    # The running graph's topics are the README's.
+    table = readme_topics("/robot")
+    assert len(table) >= 11
+    g.wait_for(lambda: all(t in g.topics() for t in table), 60, "every documented topic")
+    seen = g.topics()
+    for topic, typ in table.items():
+        assert seen[topic] == [typ], topic
+    assert {t for t in seen if t.startswith("/robot/") or t == "/clock"} == set(table)
+    g.wait_for(lambda: g.run_summary() is not None, 240, "run end")
+    run = g.run_summary()
+    g.wait_for(lambda: len(trials) == run["all_trials"] and len(rho) == len(w) == run["all_trials"], 30,
+               "all summaries")
+    log = [json.loads(m.data) for m in trials]
+    r = run_robot_batch(g.cfg, [2], record_trials=True, progress=False)
+    learning = [i for i, t in enumerate(log) if not t["check_trial"]]
+    assert len(learning) == 4 and run["trials"] == 4 and run["total_steps"] == int(r["steps"][0])
+    assert [log[i]["steps"] for i in learning] == r["recs"][0, :, R_STEPS].astype(int).tolist()
+    # Bitwise equal weights after every learning trial: pymunk moves the robot as the engine does.
+    graph_w = np.array([list(a.position) + list(b.position) for a, b in zip(_by_stamp(rho), _by_stamp(w))])
+    assert np.array_equal(graph_w[learning], r["recs"][0, :, R_RHO:R_W + 2])
+    # The robot's state in the conventional messages.
+    assert odom and ir
+    o = odom[-1]
+    assert o.header.frame_id == "odom" and o.child_frame_id == "base_link"
+    assert abs(o.pose.pose.position.x) < 3.0 and abs(o.pose.pose.position.y) < 3.0
+    assert o.twist.twist.linear.x == pytest.approx(g.cfg["robot_sim"]["speed"])
+    s = ir[-1]
+    assert len(s.ranges) == len(s.intensities) == 8 and all(-1.0 <= v <= 1.0 for v in s.intensities)
+    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 30, "the graph shut down")
+    assert all(p.returncode == 0 for p in g.procs.values())
+
+
+def test_robot_sim_refuses_bad_geometry(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open(ROBOT).read().replace("goal: [-1.4, 1.2]", "goal: [-3.4, 1.2]"))
+    env = dict(os.environ, ROS_DOMAIN_ID="78", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.robot_sim", "--ros-args", "--params-file",
+                        str(bad)], capture_output=True, text=True, timeout=60, env=env)
+    assert r.returncode == 2
+    assert "robot_sim.goal" in r.stderr and "outside the arena" in r.stderr and str(bad) in r.stderr
+    # A robot file given to the cart-pole simulator is refused too.
+    r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.cartpole_sim", "--ros-args", "--params-file",
+                        ROBOT], capture_output=True, text=True, timeout=60, env=env)
+    assert r.returncode == 2 and "task" in r.stderr
