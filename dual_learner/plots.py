@@ -10,10 +10,10 @@ import numpy as np  # noqa: E402
 TITLES = {"combined": "combinatorial", "actor_critic": "actor-critic alone", "ico": "ICO alone"}
 
 
-def _save(fig, path):
+def _save(fig, path, dpi=110):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)
 
@@ -213,7 +213,7 @@ def plot_trajectories(cfg, panels, summary, path):
             where = f"after trial {st['after_trial']} ({st['at_step']} steps)" if "after_trial" in st else "paper's Fig. 20"
             ax.set_title(f"{key}: {cn}\n{where}, goal {100 * rate:.0f} %\nrho=({wt['rho_G']:.3f}, {wt['rho_B']:.3f}) "
                          f"w=({wt['w_G']:.3f}, {wt['w_B']:.3f})", fontsize=6.5)
-    _save(fig, path)
+    _save(fig, path, dpi=80)
 
 
 def plot_robot_demo(cfg, rho, w, trials, trace, path):

@@ -124,7 +124,7 @@ def fig15(cfg, out, run=0):
     plot_robot_weights(runs, os.path.join(out, "fig15.png"))
     atomic_save(os.path.join(out, "fig15.npz"), **{f"{n}_{k}": np.asarray(v) for n, r in runs.items()
                                                    for k, v in r.items() if isinstance(v, np.ndarray)})
-    atomic_json(os.path.join(out, "summary.json"), summary)
+    _merge_summary(out, "fig15", summary)
     return summary, runs
 
 
@@ -159,6 +159,8 @@ def fig17_20(cfg, out, run=0, n_headings=11, recorded=None):
         i = int(np.searchsorted(r["cum_steps"], step))
         if i < r["trials"]:
             picks[key] = i
+    if r["success_trial"]:
+        picks["at_first_success"] = r["success_trial"] - 1
     picks["fig20_final"] = r["trials"] - 1
     summary = {"run": run, "headings_deg": headings.tolist(), "states": {}}
     panels = {}
@@ -185,8 +187,20 @@ def fig17_20(cfg, out, run=0, n_headings=11, recorded=None):
     summary["states"]["paper_fig20_weights"] = st
     from .plots import plot_trajectories
     plot_trajectories(cfg, panels, summary, os.path.join(out, "fig17_20.png"))
-    atomic_json(os.path.join(out, "summary.json"), summary)
+    _merge_summary(out, "fig17_20", summary)
     return summary
+
+
+def _merge_summary(out, key, summary):
+    """Figs. 15 and 17-20 share one folder and one summary.json, a section each."""
+    import json
+    path = os.path.join(out, "summary.json")
+    doc = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            doc = json.load(f)
+    doc[key] = summary
+    atomic_json(path, doc)
 
 
 def _mean_time(paths):

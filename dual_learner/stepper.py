@@ -54,6 +54,7 @@ class CartPoleSim:
 
     def _start_trial(self):
         xd, thd = initial_velocities(self.P, self.seed, self.run, self.trial)
+        self.obs_trial = self.trial  # the trial's index on all its observations, the last included
         self.state = (self.P[L.INIT_X], xd, self.P[L.INIT_TH], thd)
         self.steps = 0
         self.reward = 0.0
@@ -67,7 +68,7 @@ class CartPoleSim:
         observe(x, xd, th, thd, self.P, raw, sc)
         x0 = np.array([reflex(x, th, self.P[L.REF_X], self.P[L.REF_TH])])
         return Observation(raw, sc, x0, self.reward, self.first, self.terminal, self.last, self.checking,
-                           self.trial, self.total)
+                           self.obs_trial, self.total)
 
     def force(self, o_com):
         return self.P[L.GAIN] * o_com
@@ -333,6 +334,7 @@ class RobotSim:
         self.body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.body)
         self.heading0 = heading
+        self.obs_trial = self.trial
         self.steps = 0
         self.reward = 0.0
         self.first = True
@@ -353,7 +355,7 @@ class RobotSim:
 
     def observation(self):
         return Observation(self.raw.copy(), self.scaled.copy(), self.x0.copy(), self.reward, self.first,
-                           self.terminal, self.last, self.checking, self.trial, self.total)
+                           self.terminal, self.last, self.checking, self.obs_trial, self.total)
 
     def velocity(self, u):
         """(forward speed, yaw rate) for the command u."""

@@ -81,3 +81,15 @@ def test_robot_sim_refuses_bad_geometry(tmp_path):
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.cartpole_sim", "--ros-args", "--params-file",
                         ROBOT], capture_output=True, text=True, timeout=60, env=env)
     assert r.returncode == 2 and "task" in r.stderr
+
+
+def test_robot_graph_free_running(ros_graph):
+    g = ros_graph(ROBOT, overrides={"robot_sim.mode": "free", "robot_sim.real_time_factor": 5.0,
+                                    "robot_sim.max_trials": 2, "robot_sim.max_trial_time": 1.0,
+                                    "robot_sim.check_after": "never"})
+    trials = g.record("trial_summary", String)
+    g.wait_for(lambda: g.run_summary() is not None, 120, "run end")
+    g.wait_for(lambda: len(trials) == 2, 30, "two trial summaries")
+    log = [json.loads(m.data) for m in trials]
+    assert [t["trial"] for t in log] == [0, 1] and not any(t["check_trial"] for t in log)
+    assert "re-sending" not in g.log("robot_sim")

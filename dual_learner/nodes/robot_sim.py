@@ -28,7 +28,7 @@ class RobotSimNode(SimNode):
     def trace_row(self):
         """(trial, check trial, t, x, y, heading, phi_G, phi_B, u) of every step of every trial."""
         x, y, a = self.sim.pose
-        return [self.sim.trial, float(self.sim.checking), self.sim.steps * self.sim.dt, x, y, a,
+        return [self.sim.obs_trial, float(self.sim.checking), self.sim.steps * self.sim.dt, x, y, a,
                 self.sim.raw[0], self.sim.raw[1], 0.0]
 
     def applied(self, value):
