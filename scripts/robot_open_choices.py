@@ -2,7 +2,6 @@
 trials to success and weight ratio for the three learners (50 runs each by default). Prints a
 markdown table; writes it and the raw numbers to --out."""
 import argparse
-import json
 import os
 import sys
 import time
@@ -39,7 +38,7 @@ def main(argv=None):
     ap.add_argument("--out", default="results/robot_open_choices")
     args = ap.parse_args(argv)
     base = config.load(args.config)
-    rows, raw = [], {}
+    raw = {}
     lines = ["| variant | combined: success, trials | actor-critic | ICO | combined ratio (rho_G + w_G)/(rho_B + w_B) |",
              "|---|---|---|---|---|"]
     t0 = time.monotonic()
