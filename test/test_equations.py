@@ -102,6 +102,9 @@ def test_td_error_variants():
     assert td.td_error(-1.0, -0.2, -0.4, g, True, td.TERMINAL_ZERO, 0.0) == pytest.approx(-0.8)
     assert td.td_error(-1.0, -0.2, -0.4, g, True, td.TERMINAL_BOOTSTRAP, 0.0) == pytest.approx(-1.18)
     assert td.td_error(-1.0, 0.5, 0.0, g, True, td.TERMINAL_ZERO, 1.0) == -1.0
+    # Absorbing: the terminal state keeps its reward forever, R / (1 - gamma) = 20 R here.
+    assert td.td_error(1.0, 3.0, 7.0, g, True, td.TERMINAL_ABSORBING, 0.0) == pytest.approx(17.0)
+    assert td.td_error(1.0, 3.0, 7.0, g, False, td.TERMINAL_ABSORBING, 0.0) == pytest.approx(1.0 + 0.95 * 7.0 - 3.0)
 
 
 def test_mixer_eq10():

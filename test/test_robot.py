@@ -211,3 +211,31 @@ def test_wrong_task_refused():
     p = subprocess.run([sys.executable, "-m", "dual_learner.cli", "fig14", "--config", "paper", "--out", "/tmp/x"],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "task" in p.stderr
+
+
+def test_goal_arrivals_lower_the_exploration(robot_cfg):
+    # The actor-critic counts trials that end at a terminal step with positive reward (not in check
+    # trials) and scales its exploration by exp(-arrivals / noise_decay).
+    from dual_learner.stepper import ActorCritic, Observation
+    ac = ActorCritic(robot_cfg)
+    z = np.zeros(2)
+
+    def obs(first, last, terminal, reward, check, step):
+        return Observation(z, z, z, reward, first, terminal, last, check, 0, step)
+
+    for check, expected in ((False, 1), (True, 1), (False, 2)):
+        ac.on_observation(obs(True, False, False, 0.0, check, 0))
+        ac.on_observation(obs(False, True, True, 1.0, check, 1))
+        assert ac.arrivals == expected
+    ac.on_observation(obs(True, False, False, 0.0, False, 0))
+    ac.on_observation(obs(False, True, False, 1.0, False, 1))  # the time limit: no arrival
+    assert ac.arrivals == 2
+    # The same noise draw, scaled by exp(-2 / 20), with the learned weights and values reset.
+    ac.w[:] = 0.0
+    ac.v[:] = 0.0
+    o = ac.on_observation(obs(True, False, False, 0.0, False, 5))
+    fresh = ActorCritic(robot_cfg)
+    o0 = fresh.on_observation(obs(True, False, False, 0.0, False, 5))
+    V0 = fresh.S[0]
+    assert V0 == 0.0 and o0 != 0.0
+    assert o == pytest.approx(o0 * math.exp(-2 / robot_cfg["actor_critic"]["noise_decay"]))
