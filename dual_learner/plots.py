@@ -159,6 +159,7 @@ def plot_arena(cfg, path, title=None):
 def plot_fig14(summary, path):
     names = list(summary["learners"])
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 3.2))
+    fig.subplots_adjust(wspace=0.35)
     rates = [100 * summary["learners"][n]["success_rate"] for n in names]
     trials = [summary["learners"][n]["mean_trials_to_success"] or 0 for n in names]
     sds = [summary["learners"][n]["sd_trials_to_success"] or 0 for n in names]
