@@ -162,6 +162,43 @@ def test_fused_update_equals_update_then_value():
     assert V == pytest.approx((v + 0.25 * y0) @ y1, rel=1e-12)
 
 
+@pytest.mark.parametrize("prune", [0.0, 0.004])
+@pytest.mark.parametrize("centres", [
+    [[-1.6, 0, 1.6], [-2.3, 0, 2.3], [-0.15, -0.06, -0.01, 0.01, 0.06, 0.15], [-1.3, 0, 1.3]],
+    [[-3, -1, 1, 3], [-3, -1, 1, 3]],
+    [[-1, 0, 1], [-1, 1], [-2, 0, 2]],
+])
+def test_kept_factors_equal_recomputed(centres, prune):
+    """The learner step keeps x''s factors for the next step (value_of, then keep_factors) instead
+    of forming them again: v and V(x') must be bitwise those of update_value_of, over a chain of
+    states (the cart-pole, robot and an odd-dimensional grid)."""
+    g = critic.Grid(centres)
+    rng = np.random.default_rng(11)
+    n = critic.scratch_size(g.counts)
+    v_ref = rng.normal(size=g.M)
+    v_kept = v_ref.copy()
+    e_old, e_new = np.empty(g.centres.size), np.empty(g.centres.size)
+    f_old_ref, f_new_ref, f_old, f_new = (np.empty(n) for _ in range(4))
+    u = rng.normal(size=g.D)
+    z_old = critic.exponentials(u, g.centres, g.inv_widths, g.offsets, g.counts, e_old)
+    critic.value_of(v_kept, e_old, z_old, g.offsets, g.counts, prune, f_old)
+    for _ in range(20):
+        u = u + 0.3 * rng.normal(size=g.D)
+        z_new = critic.exponentials(u, g.centres, g.inv_widths, g.offsets, g.counts, e_new)
+        V_ref = critic.value_of(v_ref, e_new, z_new, g.offsets, g.counts, prune, f_new_ref)
+        V_kept = critic.value_of(v_kept, e_new, z_new, g.offsets, g.counts, prune, f_new)
+        gl = rng.normal()
+        V_ref = critic.update_value_of(v_ref, e_old, z_old, gl, e_new, z_new, V_ref, g.offsets, g.counts, prune,
+                                       f_old_ref, f_new_ref)
+        V_kept = critic.update_value_kept(v_kept, e_old, z_old, gl, e_new, z_new, V_kept, g.offsets, g.counts,
+                                          prune, f_old, f_new)
+        critic.keep_factors(f_new, f_old, g.counts, prune)
+        assert V_kept == V_ref
+        assert np.array_equal(v_kept, v_ref)
+        e_old[:] = e_new
+        z_old = z_new
+
+
 def test_critic_general_dimensions():
     """The two-dimensional robot critic (4 x 4) through the general path."""
     g = critic.Grid([[-3, -1, 1, 3], [-3, -1, 1, 3]])

@@ -7,7 +7,10 @@ on the index of j along d, so a_j is a product of per-dimension factors: sum_d n
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, uint64
+
+# Unsigned indices in the hot loops: numba adds a negative-index check to every signed index it
+# cannot prove non-negative, which keeps LLVM from simplifying these short loops.
 
 
 class Grid:
@@ -70,9 +73,10 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
     Z = 1.0
     for d in range(counts.shape[0]):
         s = 0.0
-        o = offsets[d]
-        for i in range(counts[d]):
-            q = (u[d] - centres[o + i]) * inv_widths[o + i]
+        o = uint64(offsets[d])
+        ud = u[d]
+        for i in range(uint64(counts[d])):
+            q = (ud - centres[o + i]) * inv_widths[o + i]
             v = math.exp(-q * q)
             e[o + i] = v
             s += v
@@ -83,7 +87,26 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
 @njit(cache=True, inline="always")
 def outer_dims(e, scale, offsets, counts, d0, d1, out, base):
     """out[base + j] = scale * prod_{d0 <= d < d1} e_{d, i_d(j)}, row-major over dims d0..d1-1.
-    Returns the number of entries."""
+    Returns the number of entries. Products are formed left to right, (scale * e_0) * e_1 * ...,
+    whichever branch runs."""
+    nd = d1 - d0
+    if nd == 1:
+        o = uint64(offsets[d0])
+        ub = uint64(base)
+        for k in range(uint64(counts[d0])):
+            out[ub + k] = scale * e[o + k]
+        return counts[d0]
+    if nd == 2:
+        # The common case (both blocks of the cart-pole grid, the robot's grid): no in-place pass.
+        o0, o1 = uint64(offsets[d0]), uint64(offsets[d0 + 1])
+        n0, n1 = uint64(counts[d0]), uint64(counts[d0 + 1])
+        ub = uint64(base)
+        for i in range(n0):
+            si = scale * e[o0 + i]
+            row = ub + i * n1
+            for k in range(n1):
+                out[row + k] = si * e[o1 + k]
+        return counts[d0] * counts[d0 + 1]
     L = 1
     out[base] = scale
     for d in range(d0, d1):
@@ -114,6 +137,31 @@ def factors(e, inv_z, offsets, counts, f):
     A = outer_dims(e, inv_z, offsets, counts, 0, s, f, 0)
     B = outer_dims(e, 1.0, offsets, counts, s, D, f, A)
     return A, B
+
+
+@njit(cache=True, inline="always")
+def blocks(counts):
+    """(A, B) of `factors` without forming them."""
+    s = split(counts)
+    A = 1
+    B = 1
+    for d in range(counts.shape[0]):
+        if d < s:
+            A *= counts[d]
+        else:
+            B *= counts[d]
+    return A, B
+
+
+@njit(cache=True, inline="always")
+def keep_factors(f_new, f_old, counts, prune):
+    """After `value_of` of x' into f_new, f_old := what `value_of` would write for x' (the
+    factors, or with pruning all M activations): x' is the next step's x, and its factors need
+    not be formed again."""
+    A, B = blocks(counts)
+    n = A * B if prune > 0.0 else A + B
+    for j in range(n):
+        f_old[j] = f_new[j]
 
 
 def scratch_size(counts):
@@ -148,7 +196,8 @@ def value_of(v, e, inv_z, offsets, counts, prune, f):
     if prune > 0.0:
         outer(e, inv_z, offsets, counts, prune, f)
         return value(v, f)
-    A, B = factors(e, inv_z, offsets, counts, f)
+    Ai, Bi = factors(e, inv_z, offsets, counts, f)
+    A, B = uint64(Ai), uint64(Bi)
     t = A + B
     for b in range(B):
         f[t + b] = 0.0
@@ -158,11 +207,11 @@ def value_of(v, e, inv_z, offsets, counts, prune, f):
         for b in range(B):
             f[t + b] += fa * v[base + b]
     s0 = s1 = 0.0
-    b = 0
-    while b + 2 <= B:
+    b = uint64(0)
+    while b + uint64(2) <= B:
         s0 += f[t + b] * f[A + b]
-        s1 += f[t + b + 1] * f[A + b + 1]
-        b += 2
+        s1 += f[t + b + uint64(1)] * f[A + b + uint64(1)]
+        b += uint64(2)
     if b < B:
         s0 += f[t + b] * f[A + b]
     return s0 + s1
@@ -188,10 +237,22 @@ def update_value_of(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, co
     if prune > 0.0:
         outer(e_old, inv_z_old, offsets, counts, prune, f_old)
         outer(e_new, inv_z_new, offsets, counts, prune, f_new)
+    else:
+        factors(e_old, inv_z_old, offsets, counts, f_old)
+    return update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, counts,
+                             prune, f_old, f_new)
+
+
+@njit(cache=True, inline="always")
+def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, counts, prune, f_old, f_new):
+    """`update_value_of` with f_old already holding what `value_of` of x wrote (and, with
+    pruning, f_new what `value_of` of x' wrote): the same arithmetic, without forming them again."""
+    if prune > 0.0:
         for j in range(v.shape[0]):
             v[j] += g * f_old[j]
         return value(v, f_new)
-    A, B = factors(e_old, inv_z_old, offsets, counts, f_old)
+    Ai, Bi = blocks(counts)
+    A, B = uint64(Ai), uint64(Bi)
     for a in range(A):
         ga = g * f_old[a]
         base = a * B

@@ -6,7 +6,7 @@ from numba import njit
 
 from .actor import (EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma,
                     learned_sigma_update, lowpass)
-from .critic import exponentials, update_value_of, value_of
+from .critic import exponentials, keep_factors, update_value_kept, value_of
 from .ico import ico_update
 from .noise import normal
 from .td import td_error
@@ -42,8 +42,9 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
              counts, prune, ua, R, terminal, V, eps, n, sigma, s, exploration,
              alpha, lam, gamma, terminal_rule, td_clip, sigma_rate, xi, learn):
     """Critic factors of x' (into e_new), TD error (Eq. 9), actor (Eq. 5) and critic (Eq. 8)
-    updates. e_old, inv_z_old hold the factors of x. Returns (delta, V(x') after the update, s,
-    1/Z of x'); y_old, y_new are scratch."""
+    updates. e_old, inv_z_old hold the factors of x, and y_old what `ac_observe` (or the previous
+    call) wrote for x; on return y_old holds that for x', the next call's x. Returns (delta,
+    V(x') after the update, s, 1/Z of x'); y_new is scratch."""
     inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new)
     delta = td_error(R, V, V_next, gamma, terminal, terminal_rule, td_clip)
     if learn:
@@ -51,8 +52,9 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
             actor_update(w, ua, alpha, delta, eps)
         elif sigma > 0.0 and eps != 0.0:
             s = learned_sigma_update(w, ua, s, n, sigma, alpha, sigma_rate, xi, delta)
-        V_next = update_value_of(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, V_next, offsets,
-                                 counts, prune, y_old, y_new)
+        V_next = update_value_kept(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, V_next, offsets,
+                                   counts, prune, y_old, y_new)
+    keep_factors(y_new, y_old, counts, prune)
     return delta, V_next, s, inv_z_new
 
 
