@@ -47,6 +47,8 @@ def plot_fig7(curves, summary, max_trials, path):
             if st["mean_trials_to_success"] is not None:
                 ax.axvline(st["mean_trials_to_success"], color=line.get_color(), ls="--", lw=0.8)
         ax.set_xscale("symlog", linthresh=10)
+        # symlog pads below 0 by default: no negative trial counts on the axis.
+        ax.set_xlim(0, max_trials)
         ax.set_title(f"x = {p['x_m']} m, theta = {p['theta_deg']} deg")
         ax.set_xlabel("trials")
         ax.set_ylabel("success rate [%]")

@@ -1,0 +1,36 @@
+"""The report's figures and data are part of the repository: every relative link and every
+`docs/results/...` path named in README.md and docs/REPORT.md must exist in the checkout."""
+import os
+import re
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DOCS = ["README.md", os.path.join("docs", "REPORT.md")]
+
+
+def _links(path):
+    text = open(os.path.join(ROOT, path), encoding="utf-8").read()
+    base = os.path.dirname(os.path.join(ROOT, path))
+    out = []
+    for target in re.findall(r"\]\(([^)\s]+)\)", text):
+        if re.match(r"[a-z]+:", target) or target.startswith("#"):
+            continue
+        out.append(os.path.normpath(os.path.join(base, target.split("#")[0])))
+    # Paths written out in the text (commands' output folders in docs/results are committed).
+    for target in re.findall(r"(docs/results/[\w./-]+)", text):
+        out.append(os.path.normpath(os.path.join(ROOT, target.rstrip("/."))))
+    return out
+
+
+@pytest.mark.parametrize("doc", DOCS)
+def test_linked_files_exist(doc):
+    links = _links(doc)
+    missing = [os.path.relpath(p, ROOT) for p in links if not os.path.exists(p)]
+    assert not missing, f"{doc} names files that are not in the repository: {missing}"
+
+
+def test_report_links_its_figures():
+    # The check above must have something to check: the report shows its figures.
+    pngs = [p for p in _links(DOCS[1]) if p.endswith(".png")]
+    assert len(pngs) >= 5
