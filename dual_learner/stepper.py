@@ -226,8 +226,6 @@ def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_ol
             ua_prev, reward, terminal, S[S_V], S[S_EPS], S[S_N], S[S_SIGMA], S[S_SIG], int(P[L.EXPL]),
             P[L.ALPHA], P[L.LAM], P[L.GAMMA], int(P[L.TD_TERM]), P[L.TD_CLIP], P[L.SIG_RATE], P[L.XI],
             (not check) or P[L.LEARN_CHECK] != 0.0)
-        for i in range(e_old.shape[0]):
-            e_old[i] = e_new[i]
     S[S_PREV] = 0.0
     if last:
         if terminal and reward > 0.0 and not check:

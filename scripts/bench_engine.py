@@ -108,9 +108,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--config", default=os.path.join(os.path.dirname(__file__), "..", "config", "paper.yaml"))
     ap.add_argument("--runs", type=int, default=4)
+    ap.add_argument("--engine-only", type=int, metavar="N", default=0,
+                    help="print only the engine's rate, N times (to compare two checkouts run alternately)")
     args = ap.parse_args()
     cfg = config.load(args.config)
     warm_up()
+    for _ in range(args.engine_only):
+        print(f"engine, combined learner, 1 thread : {engine_rate(cfg, args.runs) / 1e6:8.3f} M steps/s per core")
+    if args.engine_only:
+        return
     eng = engine_rate(cfg, args.runs)
     npy = numpy_rate(cfg)
     gym = gym_rate()

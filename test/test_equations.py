@@ -169,7 +169,7 @@ def test_fused_update_equals_update_then_value():
     [[-1, 0, 1], [-1, 1], [-2, 0, 2]],
 ])
 def test_kept_factors_equal_recomputed(centres, prune):
-    """The learner step keeps x''s factors for the next step (value_of, then keep_factors) instead
+    """The learner step keeps x''s factors for the next step (value_of, then keep_next) instead
     of forming them again: v and V(x') must be bitwise those of update_value_of, over a chain of
     states (the cart-pole, robot and an odd-dimensional grid)."""
     g = critic.Grid(centres)
@@ -192,10 +192,9 @@ def test_kept_factors_equal_recomputed(centres, prune):
                                        f_old_ref, f_new_ref)
         V_kept = critic.update_value_kept(v_kept, e_old, z_old, gl, e_new, z_new, V_kept, g.offsets, g.counts,
                                           prune, f_old, f_new)
-        critic.keep_factors(f_new, f_old, g.counts, prune)
+        critic.keep_next(e_new, f_new, e_old, f_old, g.counts, prune)
         assert V_kept == V_ref
         assert np.array_equal(v_kept, v_ref)
-        e_old[:] = e_new
         z_old = z_new
 
 

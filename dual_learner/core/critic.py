@@ -88,15 +88,8 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
 def outer_dims(e, scale, offsets, counts, d0, d1, out, base):
     """out[base + j] = scale * prod_{d0 <= d < d1} e_{d, i_d(j)}, row-major over dims d0..d1-1.
     Returns the number of entries. Products are formed left to right, (scale * e_0) * e_1 * ...,
-    whichever branch runs."""
-    nd = d1 - d0
-    if nd == 1:
-        o = uint64(offsets[d0])
-        ub = uint64(base)
-        for k in range(uint64(counts[d0])):
-            out[ub + k] = scale * e[o + k]
-        return counts[d0]
-    if nd == 2:
+    in either branch."""
+    if d1 - d0 == 2:
         # The common case (both blocks of the cart-pole grid, the robot's grid): no in-place pass.
         o0, o1 = uint64(offsets[d0]), uint64(offsets[d0 + 1])
         n0, n1 = uint64(counts[d0]), uint64(counts[d0 + 1])
@@ -154,10 +147,11 @@ def blocks(counts):
 
 
 @njit(cache=True, inline="always")
-def keep_factors(f_new, f_old, counts, prune):
-    """After `value_of` of x' into f_new, f_old := what `value_of` would write for x' (the
-    factors, or with pruning all M activations): x' is the next step's x, and its factors need
-    not be formed again."""
+def keep_next(e_new, f_new, e_old, f_old, counts, prune):
+    """x' becomes the next step's x: e_old := e_new, and f_old := what `value_of` of x' wrote
+    into f_new (the factors, or with pruning all M activations), so they are not formed again."""
+    for k in range(e_old.shape[0]):
+        e_old[k] = e_new[k]
     A, B = blocks(counts)
     n = A * B if prune > 0.0 else A + B
     for j in range(n):

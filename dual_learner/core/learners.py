@@ -6,7 +6,7 @@ from numba import njit
 
 from .actor import (EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma,
                     learned_sigma_update, lowpass)
-from .critic import exponentials, keep_factors, update_value_kept, value_of
+from .critic import exponentials, keep_next, update_value_kept, value_of
 from .ico import ico_update
 from .noise import normal
 from .td import td_error
@@ -43,8 +43,8 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
              alpha, lam, gamma, terminal_rule, td_clip, sigma_rate, xi, learn):
     """Critic factors of x' (into e_new), TD error (Eq. 9), actor (Eq. 5) and critic (Eq. 8)
     updates. e_old, inv_z_old hold the factors of x, and y_old what `ac_observe` (or the previous
-    call) wrote for x; on return y_old holds that for x', the next call's x. Returns (delta,
-    V(x') after the update, s, 1/Z of x'); y_new is scratch."""
+    call) wrote for x; on return e_old and y_old hold those of x', the next call's x. Returns
+    (delta, V(x') after the update, s, 1/Z of x'); e_new, y_new are scratch."""
     inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new)
     delta = td_error(R, V, V_next, gamma, terminal, terminal_rule, td_clip)
     if learn:
@@ -54,7 +54,7 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
             s = learned_sigma_update(w, ua, s, n, sigma, alpha, sigma_rate, xi, delta)
         V_next = update_value_kept(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, V_next, offsets,
                                    counts, prune, y_old, y_new)
-    keep_factors(y_new, y_old, counts, prune)
+    keep_next(e_new, y_new, e_old, y_old, counts, prune)
     return delta, V_next, s, inv_z_new
 
 

@@ -141,7 +141,6 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
                     v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets,
                     counts, prune, ua, R, fail, V, eps, n, sigma, s_sig, expl, alpha, lam, gamma,
                     td_term, td_clip, sig_rate, xi, True)
-                copy(e_new, e_old)
             x0_n[0] = reflex(x, th, ref_x, ref_th)
             if ico_act and not checking:
                 ico_learn(rho, z, x0, x0_n, mask, mu, rule, thresh)

@@ -114,7 +114,6 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
                 v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
                 R, terminal, V, eps, n, sigma, s_sig, int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]),
                 P[TD_CLIP], P[SIG_RATE], P[XI], learn_ac)
-            copy(e_new, e_old)
         if ico_act and not check:
             ico_learn(rho, z, x0, x0_n, mask, P[MU], int(P[RULE]), P[THRESH])
         copy(x0_n, x0)
