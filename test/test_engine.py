@@ -82,7 +82,7 @@ def test_divergence_reason(paper_cfg):
     w = np.zeros(4)
     v = np.zeros(162)
     st, tr, steps = run_one(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, 1, 0,
-                            0.0, 0.1, rho, w, v, np.zeros((0, REC_COLS)))
+                            0.0, 0.1, rho, w, v, np.zeros((0, REC_COLS)), 0)
     assert st == DIVERGED and tr == 1
 
 
@@ -107,3 +107,45 @@ def test_resume_from_chunks(paper_cfg, tmp_path):
     b = run_batch(cfg, INITS, np.arange(6), chunk=2, chunk_dir=str(tmp_path), label="t", progress=False)
     assert np.array_equal(b["steps"][:2], a["steps"][:2] + 1000)
     assert np.array_equal(b["steps"][2:], a["steps"][2:])
+
+
+def test_progress_rate_ignores_resumed_runs():
+    import io
+    from dual_learner.engine.sweep import Progress
+    out = io.StringIO()
+    p = Progress(100, "t", stream=out)
+    p.resume(90)
+    p.t0 -= 10.0  # 10 s for the 5 new runs below: 2 s a run, so 5 runs left take ~10 s
+    p.add(5)
+    line = out.getvalue().strip().splitlines()[-1]
+    assert "95/100 runs (90 resumed)" in line
+    assert "~10 s left" in line
+
+
+def test_shape_code_round_trip_and_limits():
+    from dual_learner.engine.borrow import shape_code, shape_of
+    assert shape_of(shape_code([3, 3, 6, 3])) == [3, 3, 6, 3]
+    assert shape_of(shape_code([255])) == [255]
+    assert shape_code([256, 2]) == 0 and shape_code([1] * 8) == 0 and shape_code([]) == 0
+
+
+def test_static_grid_shape_equals_runtime_shape(paper_cfg):
+    """The kernel compiled for the grid's shape and the one reading it at run time perform the
+    same arithmetic: every output bitwise equal."""
+    from dual_learner.engine.borrow import shape_code
+    from dual_learner.engine.kernel import REC_COLS, run_many
+    from dual_learner.engine.pack import pack
+    cfg = paper_cfg.with_overrides({"cartpole_sim.max_trials": 30})
+    pk = pack(cfg)
+    inits = np.radians(np.array([[0.0, 0.0], [0.0, 5.0], [0.0, -9.0]]))
+    inits[:, 0] = [1.0, -1.8, 2.1]
+    out = []
+    for code in (shape_code(pk.counts), 0):
+        res = [np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros((3, 8)),
+               np.zeros((3, 30, REC_COLS))]
+        run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
+                 np.arange(3, dtype=np.int64), inits, *res, code)
+        out.append(res)
+    assert out[0][2].sum() > 1000
+    for a, b in zip(*out):
+        assert np.array_equal(a, b)

@@ -3,7 +3,7 @@ trial limit (Sec. 5.1), built from the core's equations."""
 import math
 
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 from ..core.cartpole import failed, reflex, rk4, scale
 from ..core.actor import actor_output
@@ -11,6 +11,7 @@ from ..core.ico import ico_output
 from ..core.learners import ac_act, ac_learn, ac_observe, ico_learn
 from ..core.mixer import mix
 from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
+from .borrow import borrowed, static_counts, static_offsets
 from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
                    GAMMA, ICO_ON, ICO_RAW, ICO_START, INIT_PER_TRIAL, INIT_SD_THD, INIT_SD_XD,
                    INIT_UNIFORM, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
@@ -39,9 +40,14 @@ def observe(x, xd, th, thd, P, raw, scaled):
 
 @njit(cache=True, inline="always")
 def pick(raw, scaled, use_raw, out):
-    src = raw if use_raw else scaled
-    for k in range(out.shape[0]):
-        out[k] = src[k]
+    # Branch per element, not `src = raw if use_raw else scaled`: binding an array in a branch
+    # costs two atomic reference-count operations per call, which refcount pruning cannot remove.
+    if use_raw:
+        for k in range(out.shape[0]):
+            out[k] = raw[k]
+    else:
+        for k in range(out.shape[0]):
+            out[k] = scaled[k]
 
 
 @njit(cache=True, inline="always")
@@ -64,24 +70,37 @@ def initial_velocities(P, seed, run, trial):
 
 @njit(cache=True, nogil=True)
 def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-            rho, w, v, rec):
+            rho, w, v, rec, code):
     """One learning run from (x_init [m], th_init [rad]); rho, w, v are the starting weights and
     receive the final ones. rec (n_trials x REC_COLS, or 0 rows) receives the per-trial record.
-    Returns (status, trials, total_steps)."""
+    Returns (status, trials, total_steps). code: the grid's shape_code (engine.borrow), or 0."""
+    literally(code)
     Mb = v.shape[0]
-    # Scratch for the critic's factors (outer and inner blocks), old and new state.
-    y_old = np.empty(3 * Mb + 1)
-    y_new = np.empty(3 * Mb + 1)
-    e_old = np.empty(centres.shape[0])
-    e_new = np.empty(centres.shape[0])
+    # Scratch for the critic's factors (outer and inner blocks), old and new state; the inputs
+    # (raw, scaled, ICO, actor, critic); the reflex now and next. Allocated here and kept alive
+    # here, so that _run may use views of them without an owner.
+    n_e = centres.shape[0]
+    return _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
+                rho, w, v, rec, np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_e),
+                np.empty(n_e), np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4),
+                np.zeros(1), np.zeros(1), code)
+
+
+@njit(cache=True, nogil=True)
+def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
+         rho, w, v, rec, y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, code):
+    # Every array as a view without an owner (engine.borrow): no atomic reference counting in
+    # the step loop. The caller keeps each array alive. With a shape code, the grid's counts
+    # and offsets are constants.
+    literally(code)
+    offsets, counts = static_offsets(code, offsets), static_counts(code, counts)
+    P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
+    rho0, mask, rho, w, v, rec = (borrowed(rho0), borrowed(mask), borrowed(rho), borrowed(w),
+                                  borrowed(v), borrowed(rec))
+    y_old, y_new, e_old, e_new = borrowed(y_old), borrowed(y_new), borrowed(e_old), borrowed(e_new)
+    raw, sc, z, ua, uc = borrowed(raw), borrowed(sc), borrowed(z), borrowed(ua), borrowed(uc)
+    x0, x0_n = borrowed(x0), borrowed(x0_n)
     inv_z = 0.0
-    raw = np.empty(4)
-    sc = np.empty(4)
-    z = np.empty(4)
-    ua = np.empty(4)
-    uc = np.empty(4)
-    x0 = np.zeros(1)
-    x0_n = np.zeros(1)
     key = stream_key(seed, run, STREAM_EXPLORATION)
     dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P]
     gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
@@ -175,9 +194,10 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
 
 @njit(cache=True, nogil=True)
 def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
-             status, trials, steps, weights, recs):
+             status, trials, steps, weights, recs, code):
     """Runs i = 0..n-1 from inits[i] = (x, theta [rad]) with run index runs[i]; weights[i] receives
-    (rho, w); recs is (n, n_trials, REC_COLS) or (n, 0, REC_COLS)."""
+    (rho, w); recs is (n, n_trials, REC_COLS) or (n, 0, REC_COLS). code: shape_code(counts)."""
+    literally(code)
     Mb = 1
     for d in range(counts.shape[0]):
         Mb *= counts[d]
@@ -186,7 +206,7 @@ def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, in
         w = np.zeros(4)
         v = np.zeros(Mb)
         st, tr, to = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i],
-                             inits[i, 0], inits[i, 1], rho, w, v, recs[i])
+                             inits[i, 0], inits[i, 1], rho, w, v, recs[i], code)
         status[i] = st
         trials[i] = tr
         steps[i] = to

@@ -11,6 +11,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 
 import numpy as np
 
+from .borrow import shape_code
 from .kernel import REC_COLS, run_many
 from .pack import pack
 
@@ -48,9 +49,14 @@ class Progress:
     def __init__(self, total, label, stream=sys.stderr):
         self.total, self.label, self.stream = total, label, stream
         self.done = 0
+        self.resumed = 0  # runs loaded from kept chunks: not counted in the rate
         self.t0 = time.monotonic()
         self.tty = hasattr(stream, "isatty") and stream.isatty()
         self.last = 0.0
+
+    def resume(self, n):
+        self.done += n
+        self.resumed += n
 
     def add(self, n):
         self.done += n
@@ -59,8 +65,10 @@ class Progress:
             return
         self.last = now
         el = now - self.t0
-        left = el / self.done * (self.total - self.done) if self.done else float("nan")
-        msg = f"{self.label}: {self.done}/{self.total} runs, {el:.0f} s elapsed, ~{left:.0f} s left"
+        new = self.done - self.resumed
+        left = el / new * (self.total - self.done) if new else float("nan")
+        kept = f" ({self.resumed} resumed)" if self.resumed else ""
+        msg = f"{self.label}: {self.done}/{self.total} runs{kept}, {el:.0f} s elapsed, ~{left:.0f} s left"
         self.stream.write(("\r" + msg + "   ") if self.tty else msg + "\n")
         if self.tty and self.done >= self.total:
             self.stream.write("\n")
@@ -76,7 +84,7 @@ def _kernel_call(pk, runs, inits, n_rec):
     recs = np.zeros((n, n_rec, REC_COLS))
     run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
              np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
-             status, trials, steps, weights, recs)
+             status, trials, steps, weights, recs, shape_code(pk.counts))
     return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs)
 
 
@@ -154,7 +162,7 @@ def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
             with np.load(path) as z:
                 results[ci] = {k: z[k] for k in z.files}
             if prog:
-                prog.add(b - a)
+                prog.resume(b - a)
         else:
             todo.append((ci, a, b, path))
 
