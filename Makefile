@@ -37,6 +37,7 @@ test: $(STAMP)
 	$(PY) -m pytest -q test
 
 bench: $(STAMP)
+	$(PY) -m pip install --quiet -e ".[bench]"
 	$(PY) scripts/bench_engine.py
 
 bench-graph: $(STAMP)

@@ -20,6 +20,8 @@ setup(
         "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python"],
         "test": ["pytest", "scipy", "colcon-common-extensions"],
+        # make bench compares the engine with Gymnasium's CartPole-v1 env.step.
+        "bench": ["gymnasium"],
     },
     zip_safe=True,
     maintainer="dual_learner maintainers",

@@ -17,11 +17,14 @@ from dual_learner import config  # noqa: E402
 from dual_learner.engine.sweep import run_batch, warm_up  # noqa: E402
 
 
-def engine_rate(cfg, runs=4):
-    """Single-thread steps/s of the compiled kernel on full learning runs."""
-    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False)
+def engine_rate(cfg, runs=4, static_shape=True):
+    """Single-thread steps/s of the compiled kernel on full learning runs (static_shape=False: the
+    kernel that reads the critic grid's shape at run time)."""
+    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False,
+                  static_shape=static_shape)
     t = time.perf_counter()
-    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False)
+    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False,
+                  static_shape=static_shape)
     return r["steps"].sum() / (time.perf_counter() - t)
 
 
@@ -118,9 +121,12 @@ def main():
     if args.engine_only:
         return
     eng = engine_rate(cfg, args.runs)
+    dyn = engine_rate(cfg, args.runs, static_shape=False)
+    eng = 0.5 * (eng + engine_rate(cfg, args.runs))  # measured either side of the baseline
     npy = numpy_rate(cfg)
     gym = gym_rate()
     print(f"engine, combined learner, 1 thread : {eng / 1e6:8.3f} M steps/s per core")
+    print(f"engine, grid shape read at run time: {dyn / 1e6:8.3f} M steps/s   static / run-time shape = {eng / dyn:.2f}x")
     print(f"plain numpy, same step, 1 run      : {npy / 1e6:8.4f} M steps/s   engine / numpy = {eng / npy:,.0f}x")
     if gym is None:
         print("gymnasium CartPole-v1 env.step     : not installed (pip install gymnasium)")

@@ -75,7 +75,7 @@ class Progress:
         self.stream.flush()
 
 
-def _kernel_call(pk, runs, inits, n_rec):
+def _kernel_call(pk, runs, inits, n_rec, static_shape=True):
     n = len(runs)
     status = np.zeros(n, np.int64)
     trials = np.zeros(n, np.int64)
@@ -84,17 +84,19 @@ def _kernel_call(pk, runs, inits, n_rec):
     recs = np.zeros((n, n_rec, REC_COLS))
     run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
              np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
-             status, trials, steps, weights, recs, shape_code(pk.counts))
+             status, trials, steps, weights, recs, shape_code(pk.counts) if static_shape else 0)
     return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs)
 
 
 def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25, label="runs",
-              chunk_dir=None, progress=True):
+              chunk_dir=None, progress=True, static_shape=True):
     """Learning runs from inits_deg[i] = (x [m], theta [deg]) with run indices runs[i].
 
     Returns arrays: status (see kernel.STATUS_NAMES), trials, steps, weights (n, 8: rho then w)
     and, with record_trials, recs (n, max_trials, 9: steps, rho, w after each trial; rows past
-    the last trial are 0). chunk_dir keeps finished chunks so that a rerun resumes."""
+    the last trial are 0). chunk_dir keeps finished chunks so that a rerun resumes.
+    static_shape=False runs the kernel that reads the critic grid's shape at run time (the same
+    results; for benchmarks)."""
     inits_deg = np.asarray(inits_deg, dtype=float).reshape(-1, 2)
     runs = np.asarray(runs, dtype=np.int64)
     if len(inits_deg) != len(runs):
@@ -106,7 +108,7 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
     key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
            + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
-    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, runs[a:b], inits[a:b], n_rec), threads, chunk,
+    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, runs[a:b], inits[a:b], n_rec, static_shape), threads, chunk,
                     label, chunk_dir, progress)
 
 
