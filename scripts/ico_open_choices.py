@@ -3,7 +3,6 @@
 One change at a time to the paper preset; each variant is a reduced Fig. 6 sweep of ICO alone.
 Writes OUT/ico_open_choices.json and prints a Markdown table."""
 import argparse
-import json
 import os
 import sys
 import time

@@ -2,9 +2,10 @@
 
 Array views without an owner. Each array that numba's inliner binds to a parameter name is
 reference counted: an atomic increment and decrement of its owner's counter per call. The
-cart-pole step made about 84 of them, a third of its time. A view with no owner (meminfo NULL) turns each into a null test.
-It must not outlive the array it views: take views only of arrays that the caller keeps alive for
-the whole call (arguments, or arrays allocated by an enclosing function).
+cart-pole step made about 84 of them, a third of its time. A view with no owner (meminfo NULL)
+turns each into a null test. It must not outlive the array it views: take views only of arrays
+that the caller keeps alive for the whole call (arguments, or arrays allocated by an enclosing
+function).
 
 The critic grid's shape as a compile-time constant (see shape_code).
 """

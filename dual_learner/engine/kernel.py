@@ -40,14 +40,9 @@ def observe(x, xd, th, thd, P, raw, scaled):
 
 @njit(cache=True, inline="always")
 def pick(raw, scaled, use_raw, out):
-    # Branch per element, not `src = raw if use_raw else scaled`: binding an array in a branch
-    # costs two atomic reference-count operations per call, which refcount pruning cannot remove.
-    if use_raw:
-        for k in range(out.shape[0]):
-            out[k] = raw[k]
-    else:
-        for k in range(out.shape[0]):
-            out[k] = scaled[k]
+    src = raw if use_raw else scaled
+    for k in range(out.shape[0]):
+        out[k] = src[k]
 
 
 @njit(cache=True, inline="always")
