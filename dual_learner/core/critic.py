@@ -9,6 +9,9 @@ import math
 import numpy as np
 from numba import njit, uint64
 
+from .libm import exp
+from .simd import WIDTH, axpy4
+
 # Unsigned indices in the hot loops: numba adds a negative-index check to every signed index it
 # cannot prove non-negative, which keeps LLVM from simplifying these short loops.
 
@@ -77,7 +80,7 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
         ud = u[d]
         for i in range(uint64(counts[d])):
             q = (ud - centres[o + i]) * inv_widths[o + i]
-            v = math.exp(-q * q)
+            v = exp(-q * q)
             e[o + i] = v
             s += v
         Z *= s
@@ -195,11 +198,17 @@ def value_of(v, e, inv_z, offsets, counts, prune, f):
     t = A + B
     for b in range(B):
         f[t + b] = 0.0
+    W = uint64(WIDTH)
     for a in range(A):
         fa = f[a]
         base = a * B
-        for b in range(B):
+        b = uint64(0)
+        while b + W <= B:
+            axpy4(f, t + b, fa, v, base + b)
+            b += W
+        while b < B:
             f[t + b] += fa * v[base + b]
+            b += uint64(1)
     s0 = s1 = 0.0
     b = uint64(0)
     while b + uint64(2) <= B:
@@ -247,11 +256,17 @@ def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, 
         return value(v, f_new)
     Ai, Bi = blocks(counts)
     A, B = uint64(Ai), uint64(Bi)
+    W = uint64(WIDTH)
     for a in range(A):
         ga = g * f_old[a]
         base = a * B
-        for b in range(B):
+        b = uint64(0)
+        while b + W <= B:
+            axpy4(v, base + b, ga, f_old, A + b)
+            b += W
+        while b < B:
             v[base + b] += ga * f_old[A + b]
+            b += uint64(1)
     return V_new + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
 
 
