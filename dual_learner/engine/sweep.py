@@ -9,6 +9,7 @@ import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 
+import numba
 import numpy as np
 
 from .borrow import shape_code
@@ -82,10 +83,25 @@ def _kernel_call(pk, runs, inits, n_rec, static_shape=True):
     steps = np.zeros(n, np.int64)
     weights = np.zeros((n, 8))
     recs = np.zeros((n, n_rec, REC_COLS))
-    run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
-             np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
-             status, trials, steps, weights, recs, shape_code(pk.counts) if static_shape else 0)
+    args = (pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
+            np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
+            status, trials, steps, weights, recs, shape_code(pk.counts) if static_shape else 0)
+    _entry(run_many, args)(*args)
     return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs)
+
+
+_ENTRIES = {}
+
+
+def _entry(dispatcher, args):
+    """The compiled function for these arguments, the last one a literal (the shape code).
+    Numba's dispatcher resolves a literal argument on its slow path, about 25 ms a call; the
+    entry point found once per signature is called directly."""
+    sig = tuple(numba.typeof(a) for a in args[:-1]) + (numba.types.literal(args[-1]),)
+    fn = _ENTRIES.get((dispatcher, sig))
+    if fn is None:
+        fn = _ENTRIES.setdefault((dispatcher, sig), dispatcher.compile(sig))
+    return fn
 
 
 def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25, label="runs",
