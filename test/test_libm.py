@@ -1,0 +1,85 @@
+"""The inlined exp and the four-wide multiply-add reproduce what they replace, bit for bit."""
+import math
+from decimal import Decimal, localcontext
+
+import numpy as np
+import pytest
+from numba import njit
+
+from dual_learner.core.libm import T, exp
+from dual_learner.core.simd import axpy4
+
+
+def _has_fma():
+    try:
+        with open("/proc/cpuinfo") as f:
+            flags = f.read()
+    except OSError:
+        return False
+    return " fma" in flags and " avx2" in flags
+
+
+@njit(cache=True)
+def _inline_exp(xs, out):
+    for i in range(xs.shape[0]):
+        out[i] = exp(xs[i])
+
+
+@njit(cache=True)
+def _libm_exp(xs, out):
+    for i in range(xs.shape[0]):
+        out[i] = math.exp(xs[i])
+
+
+def test_exp_table_is_two_to_the_i_over_128():
+    # s_i (1 + tail_i) = 2^(i/128) to far better than double precision (checked in decimal).
+    with localcontext() as ctx:
+        ctx.prec = 40
+        _check_table()
+
+
+def _check_table():
+    for i in (0, 1, 37, 64, 127):
+        s = Decimal(float((T[2 * i + 1] + np.uint64(i << 45)).view(np.float64)))
+        tail = Decimal(float(T[2 * i].view(np.float64)))
+        exact = Decimal(2) ** (Decimal(i) / 128)
+        assert abs(s * (1 + tail) / exact - 1) < Decimal("1e-30")
+        assert abs(s / exact - 1) < Decimal(2) ** -53  # s_i: 2^(i/128) rounded
+
+
+@pytest.mark.skipif(not _has_fma(), reason="glibc's FMA build of exp is the one reproduced")
+def test_exp_equals_libm_bitwise():
+    rng = np.random.default_rng(7)
+    special = [0.0, -0.0, 1e-300, -1e-17, 2.0 ** -54, -2.0 ** -54, 2.0 ** -53, 511.99, -511.99,
+               512.0, -512.0, -745.2, -745.13, -708.5, 709.7, 710.0, np.inf, -np.inf, np.nan,
+               5e-324]
+    xs = np.concatenate([
+        -rng.random(1_000_000) * 30.0,           # the critic's -q^2
+        -rng.random(200_000) ** 2 * 800.0,
+        rng.normal(0.0, 5.0, 200_000),
+        np.array(special)])
+    a, b = np.empty_like(xs), np.empty_like(xs)
+    _inline_exp(xs, a)
+    _libm_exp(xs, b)
+    same = (a.view(np.uint64) == b.view(np.uint64)) | (np.isnan(a) & np.isnan(b))
+    assert same.all(), xs[~same][:5]
+
+
+@njit(cache=True)
+def _axpy_blocks(y, yo, a, x, xo, n):
+    for k in range(0, n, 4):
+        axpy4(y, yo + k, a, x, xo + k)
+
+
+def test_axpy4_equals_the_scalar_loop_bitwise():
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=40)
+    y = rng.normal(size=30)
+    a = rng.normal()
+    want = y.copy()
+    want[5:25] = want[5:25] + a * x[11:31]
+    got = y.copy()
+    _axpy_blocks(got, 5, a, x, 11, 20)
+    assert got.view(np.uint64).tolist() == want.view(np.uint64).tolist()
+    # Entries outside the 20 written are untouched.
+    assert (got[:5] == y[:5]).all() and (got[25:] == y[25:]).all()
