@@ -4,7 +4,6 @@ a_j = exp(-sum_d ((u_d - c_{j,d}) / sigma_{j,d})^2). On a grid, c_{j,d} and sigm
 on the index of j along d, so a_j is a product of per-dimension factors: sum_d n_d exponentials and
 ~M products replace M * D exponentials, and sum_j a_j = prod_d sum_i e_{d,i}.
 """
-import math
 
 import numpy as np
 from numba import njit, uint64
