@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dual_learner.core.libm import T, exp
+from dual_learner.core.libm import T, exp, exp4
 from dual_learner.core.simd import axpy4
 
 
@@ -23,6 +23,12 @@ def _has_fma():
 def _inline_exp(xs, out):
     for i in range(xs.shape[0]):
         out[i] = exp(xs[i])
+
+
+@njit(cache=True)
+def _four_wide_exp(xs):
+    for i in range(0, xs.shape[0] - 3, 4):
+        exp4(xs, i)
 
 
 @njit(cache=True)
@@ -58,11 +64,16 @@ def test_exp_equals_libm_bitwise():
         -rng.random(200_000) ** 2 * 800.0,
         rng.normal(0.0, 5.0, 200_000),
         np.array(special)])
+    rng.shuffle(xs)  # the rare arguments land in every lane of exp4
+    xs = np.concatenate([xs, -np.ones(-len(xs) % 4)])
     a, b = np.empty_like(xs), np.empty_like(xs)
     _inline_exp(xs, a)
     _libm_exp(xs, b)
-    same = (a.view(np.uint64) == b.view(np.uint64)) | (np.isnan(a) & np.isnan(b))
-    assert same.all(), xs[~same][:5]
+    c = xs.copy()
+    _four_wide_exp(c)
+    for got in (a, c):
+        same = (got.view(np.uint64) == b.view(np.uint64)) | (np.isnan(got) & np.isnan(b))
+        assert same.all(), xs[~same][:5]
 
 
 @njit(cache=True)

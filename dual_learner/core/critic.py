@@ -8,7 +8,7 @@ on the index of j along d, so a_j is a product of per-dimension factors: sum_d n
 import numpy as np
 from numba import njit, uint64
 
-from .libm import exp
+from .libm import exp, exp4
 from .simd import WIDTH, axpy4
 
 # Unsigned indices in the hot loops: numba adds a negative-index check to every signed index it
@@ -72,16 +72,28 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
     """e_{d,i} = exp(-((u_d - c_{d,i}) / sigma_{d,i})^2); returns 1 / Z, Z = prod_d sum_i e_{d,i}
     = sum_j a_j. Far outside the grid every exponential underflows and 1/Z is taken as 0: no
     basis speaks for such a state."""
-    Z = 1.0
-    for d in range(counts.shape[0]):
-        s = 0.0
+    D = counts.shape[0]
+    for d in range(D):
         o = uint64(offsets[d])
         ud = u[d]
         for i in range(uint64(counts[d])):
             q = (ud - centres[o + i]) * inv_widths[o + i]
-            v = exp(-q * q)
-            e[o + i] = v
-            s += v
+            e[o + i] = -q * q
+    # All the dimensions' exponentials in one pass, four at a time.
+    n = uint64(offsets[D - 1] + counts[D - 1])
+    j = uint64(0)
+    while j + uint64(4) <= n:
+        exp4(e, j)
+        j += uint64(4)
+    while j < n:
+        e[j] = exp(e[j])
+        j += uint64(1)
+    Z = 1.0
+    for d in range(D):
+        s = 0.0
+        o = uint64(offsets[d])
+        for i in range(uint64(counts[d])):
+            s += e[o + i]
         Z *= s
     return 1.0 / Z if Z > 0.0 else 0.0
 

@@ -14,6 +14,7 @@ from decimal import Decimal, localcontext
 import numpy as np
 from llvmlite import ir
 from numba import njit, types
+from numba.core import cgutils
 from numba.extending import intrinsic
 
 TABLE_BITS = 7
@@ -102,3 +103,77 @@ def exp(x):
     r2 = r * r
     tmp = fma(r2 * r2, fma(r, C5, C4), fma(fma(r, C3, C2), r2, tail + r))
     return fma(scale, tmp, scale)
+
+
+def _vconst(vt, v):
+    return ir.Constant(vt, [v] * vt.count)
+
+
+@intrinsic
+def _exp4(typingctx, y, off, table):
+    """y[off:off + 4] = exp(y[off:off + 4]): `exp` on four lanes at once (the same operations in
+    each lane, so the same bits); lanes outside the fast range are redone by libm."""
+    if not (isinstance(y, types.Array) and y.dtype == types.float64):
+        return None
+    sig = types.void(y, off, table)
+
+    def codegen(context, builder, signature, args):
+        ty, toff, tt = signature.args
+        d, i64 = ir.DoubleType(), ir.IntType(64)
+        vd, vi = ir.VectorType(d, 4), ir.VectorType(i64, 4)
+        data = context.make_array(ty)(context, builder, args[0]).data
+        p = builder.gep(data, [context.cast(builder, args[1], toff, types.intp)])
+        vp = builder.bitcast(p, vd.as_pointer())
+        tab = context.make_array(tt)(context, builder, args[2]).data
+        fma4 = cgutils.get_or_insert_function(builder.module, ir.FunctionType(vd, [vd, vd, vd]),
+                                              "llvm.fma.v4f64")
+
+        def f(a, b, c):
+            return builder.call(fma4, [a, b, c])
+
+        def c(v):
+            return _vconst(vd, v)
+
+        x = builder.load(vp, align=8)
+        xi = builder.bitcast(x, vi)
+        abstop = builder.and_(builder.lshr(xi, _vconst(vi, 52)), _vconst(vi, 0x7FF))
+        special = builder.icmp_unsigned(">=", builder.sub(abstop, _vconst(vi, 0x3C9)),
+                                        _vconst(vi, 0x3F))
+        kd = f(x, c(INVLN2N), c(SHIFT))
+        ki = builder.bitcast(kd, vi)
+        kd = builder.fsub(kd, c(SHIFT))
+        r = f(kd, c(NEGLN2LON), f(kd, c(NEGLN2HIN), x))
+        idx = builder.shl(builder.and_(ki, _vconst(vi, N - 1)), _vconst(vi, 1))
+        tail = ir.Constant(vd, ir.Undefined)
+        sb = ir.Constant(vi, ir.Undefined)
+        for k in range(4):
+            lane = ir.Constant(ir.IntType(32), k)
+            ik = builder.extract_element(idx, lane)
+            tk = builder.load(builder.gep(tab, [ik]))
+            sk = builder.load(builder.gep(tab, [builder.add(ik, ir.Constant(i64, 1))]))
+            tail = builder.insert_element(tail, builder.bitcast(tk, d), lane)
+            sb = builder.insert_element(sb, sk, lane)
+        scale = builder.bitcast(builder.add(sb, builder.shl(ki, _vconst(vi, 52 - TABLE_BITS))), vd)
+        r2 = builder.fmul(r, r)
+        tmp = f(builder.fmul(r2, r2), f(r, c(C5), c(C4)),
+                f(f(r, c(C3), c(C2)), r2, builder.fadd(tail, r)))
+        builder.store(f(scale, tmp, scale), vp, align=8)
+        # Rare lanes (|x| < 2^-54, |x| >= 512, inf, NaN): libm, as the scalar exp does.
+        any_special = builder.icmp_unsigned("!=", builder.bitcast(
+            builder.zext(special, ir.VectorType(ir.IntType(8), 4)), ir.IntType(32)),
+            ir.Constant(ir.IntType(32), 0))
+        with cgutils.if_unlikely(builder, any_special):
+            exp1 = builder.module.declare_intrinsic("llvm.exp", [d], ir.FunctionType(d, [d]))
+            for k in range(4):
+                lane = ir.Constant(ir.IntType(32), k)
+                with builder.if_then(builder.extract_element(special, lane)):
+                    builder.store(builder.call(exp1, [builder.extract_element(x, lane)]),
+                                  builder.gep(p, [ir.Constant(i64, k)]))
+        return context.get_dummy_value()
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def exp4(y, off):
+    """y[off:off + 4] = exp(y[off:off + 4]), each value equal to `exp`'s."""
+    _exp4(y, off, T)
