@@ -18,13 +18,7 @@ def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, bet
 
     Returns (o_rl, eps, n, e_filt, sigma): n is the draw used (after the low-pass filter),
     scale multiplies the exploration (0 switches it off, the robot's decay lowers it)."""
-    return ac_act_drawn(normal(key, counter), V, w, ua, e_filt, s, xi, v_max, v_min, exploration,
-                        beta, scale)
-
-
-@njit(cache=True, inline="always")
-def ac_act_drawn(n, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, beta, scale):
-    """`ac_act` with the standard-normal draw n given (the kernel draws them ahead in blocks)."""
+    n = normal(key, counter)
     if beta < 1.0:
         e_filt = lowpass(e_filt, n, beta)
         n = e_filt

@@ -56,13 +56,6 @@ def normal(key, counter):
 
 
 @njit(cache=True)
-def fill_normals(key, start, out):
-    """out[i] = normal(key, start + i)."""
-    for i in range(out.shape[0]):
-        out[i] = normal(key, start + i)
-
-
-@njit(cache=True)
 def normals(seed, run, stream, start, count):
     """Array form, for tests and for nodes that want a block of draws."""
     key = stream_key(seed, run, stream)

@@ -8,10 +8,9 @@ from numba import literally, njit
 from ..core.cartpole import failed, reflex, rk4, scale
 from ..core.actor import actor_output
 from ..core.ico import ico_output
-from ..core.learners import ac_act_drawn, ac_learn, ac_observe, ico_learn
+from ..core.learners import ac_act, ac_learn, ac_observe, ico_learn
 from ..core.mixer import mix
-from ..core.noise import (STREAM_EXPLORATION, STREAM_INITIAL, fill_normals, normal, stream_key,
-                          uniform_pair)
+from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from .borrow import borrowed, static_counts, static_offsets
 from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
                    GAMMA, ICO_ON, ICO_RAW, ICO_START, INIT_PER_TRIAL, INIT_SD_THD, INIT_SD_XD,
@@ -24,9 +23,6 @@ STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diver
 # Columns of the per-trial record.
 REC_STEPS, REC_RHO, REC_W = 0, 1, 5
 REC_COLS = 9
-# Exploration draws are made this many steps ahead: the calls to log and cos then stay out of the
-# step's chain of dependent operations, which the CPU can no longer overlap across a call.
-DRAW_BLOCK = 64
 
 
 @njit(cache=True, inline="always")
@@ -82,12 +78,12 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
     return _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
                 rho, w, v, rec, np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_e),
                 np.empty(n_e), np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4),
-                np.zeros(1), np.zeros(1), np.empty(DRAW_BLOCK), code)
+                np.zeros(1), np.zeros(1), code)
 
 
 @njit(cache=True, nogil=True)
 def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-         rho, w, v, rec, y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, draws, code):
+         rho, w, v, rec, y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, code):
     # Every array as a view without an owner (engine.borrow): no atomic reference counting in
     # the step loop. The caller keeps each array alive. With a shape code, the grid's counts
     # and offsets are constants.
@@ -98,10 +94,9 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
                                   borrowed(v), borrowed(rec))
     y_old, y_new, e_old, e_new = borrowed(y_old), borrowed(y_new), borrowed(e_old), borrowed(e_new)
     raw, sc, z, ua, uc = borrowed(raw), borrowed(sc), borrowed(z), borrowed(ua), borrowed(uc)
-    x0, x0_n, draws = borrowed(x0), borrowed(x0_n), borrowed(draws)
+    x0, x0_n = borrowed(x0), borrowed(x0_n)
     inv_z = 0.0
     key = stream_key(seed, run, STREAM_EXPLORATION)
-    drawn = -DRAW_BLOCK  # draws[i] = normal(key, drawn + i)
     dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P]
     gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
     max_steps = int(P[MAX_STEPS])
@@ -142,12 +137,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
             o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
             if ac_active:
-                if total - drawn >= DRAW_BLOCK:
-                    drawn = total
-                    fill_normals(key, drawn, draws)
-                o_rl, eps, n, e_filt, sigma = ac_act_drawn(draws[total - drawn], V, w, ua, e_filt,
-                                                           s_sig, xi, vmax, vmin, expl, beta,
-                                                           explore)
+                o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, xi, vmax,
+                                                     vmin, expl, beta, explore)
             F = gain * mix(o_ico, o_rl, ico_act, ac_active, zeta, zeta_alone)
             if not math.isfinite(F):
                 diverged = True
