@@ -71,7 +71,7 @@ def nearest_widths(c):
 def exponentials(u, centres, inv_widths, offsets, counts, e):
     """e_{d,i} = exp(-((u_d - c_{d,i}) / sigma_{d,i})^2); returns 1 / Z, Z = prod_d sum_i e_{d,i}
     = sum_j a_j. Far outside the grid every exponential underflows and 1/Z is taken as 0: no
-    basis speaks for such a state."""
+    basis speaks for such a state. e holds sum(counts) entries (written without bounds checks)."""
     D = counts.shape[0]
     for d in range(D):
         o = uint64(offsets[d])
