@@ -36,8 +36,11 @@ test: $(STAMP)
 	rm -rf $(NUMBA_CACHE_DIR)
 	$(PY) -m pytest -q test
 
-bench: $(STAMP)
+$(VENV)/.bench-installed: $(STAMP)
 	$(PY) -m pip install --quiet -e ".[bench]"
+	touch $@
+
+bench: $(VENV)/.bench-installed
 	$(PY) scripts/bench_engine.py
 
 bench-graph: $(STAMP)

@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit, uint64
 
 from .libm import exp, exp4
-from .simd import WIDTH, axpy4
+from .simd import axpy
 
 # Unsigned indices in the hot loops: numba adds a negative-index check to every signed index it
 # cannot prove non-negative, which keeps LLVM from simplifying these short loops.
@@ -79,7 +79,8 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
         for i in range(uint64(counts[d])):
             q = (ud - centres[o + i]) * inv_widths[o + i]
             e[o + i] = -q * q
-    # All the dimensions' exponentials in one pass, four at a time.
+    # All the dimensions' exponentials in one pass, four at a time; n = sum(counts), a constant
+    # with a static grid shape (centres.shape[0] is not).
     n = uint64(offsets[D - 1] + counts[D - 1])
     j = uint64(0)
     while j + uint64(4) <= n:
@@ -209,17 +210,8 @@ def value_of(v, e, inv_z, offsets, counts, prune, f):
     t = A + B
     for b in range(B):
         f[t + b] = 0.0
-    W = uint64(WIDTH)
     for a in range(A):
-        fa = f[a]
-        base = a * B
-        b = uint64(0)
-        while b + W <= B:
-            axpy4(f, t + b, fa, v, base + b)
-            b += W
-        while b < B:
-            f[t + b] += fa * v[base + b]
-            b += uint64(1)
+        axpy(f, t, f[a], v, a * B, B)
     s0 = s1 = 0.0
     b = uint64(0)
     while b + uint64(2) <= B:
@@ -267,17 +259,8 @@ def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, 
         return value(v, f_new)
     Ai, Bi = blocks(counts)
     A, B = uint64(Ai), uint64(Bi)
-    W = uint64(WIDTH)
     for a in range(A):
-        ga = g * f_old[a]
-        base = a * B
-        b = uint64(0)
-        while b + W <= B:
-            axpy4(v, base + b, ga, f_old, A + b)
-            b += W
-        while b < B:
-            v[base + b] += ga * f_old[A + b]
-            b += uint64(1)
+        axpy(v, a * B, g * f_old[a], f_old, A, B)
     return V_new + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
 
 

@@ -6,7 +6,7 @@ lane performs the scalar loop's operations (one multiply, one add, no fusion), s
 are bit for bit those of the scalar loop.
 """
 from llvmlite import ir
-from numba import types
+from numba import njit, types, uint64
 from numba.extending import intrinsic
 
 WIDTH = 4
@@ -43,3 +43,16 @@ def axpy4(typingctx, y, y_off, a, x, x_off):
         builder.store(builder.fadd(yv, builder.fmul(av, xv)), yp, align=8)
         return context.get_dummy_value()
     return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def axpy(y, y_off, a, x, x_off, n):
+    """y[y_off + k] += a * x[x_off + k] for k < n (unsigned offsets and n): four at a time, then
+    one at a time; every entry by the same multiply and add."""
+    k = uint64(0)
+    while k + uint64(WIDTH) <= n:
+        axpy4(y, y_off + k, a, x, x_off + k)
+        k += uint64(WIDTH)
+    while k < n:
+        y[y_off + k] += a * x[x_off + k]
+        k += uint64(1)
