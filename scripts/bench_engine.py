@@ -1,7 +1,8 @@
-"""Engine speed and memory (not a test): combined-learner cart-pole steps per second per core,
-beside a plain-numpy version of the same step and Gymnasium's CartPole-v1 env.step (if
-installed), all measured in this one process; and the peak memory of a full-scale Fig. 6 sweep
-(25 x 49 grid x 25 runs x 3 learners; trials shortened, which leaves the memory unchanged)."""
+"""Engine speed and memory (not a test): combined-learner cart-pole steps per second per core
+(the engine's default four-lane kernel, and beside it the one-run-at-a-time kernel), a
+plain-numpy version of the same step and Gymnasium's CartPole-v1 env.step (if installed), all
+measured in this one process; and the peak memory of a full-scale Fig. 6 sweep (25 x 49 grid x
+25 runs x 3 learners; trials shortened, which leaves the memory unchanged)."""
 import argparse
 import math
 import os
@@ -17,14 +18,14 @@ from dual_learner import config  # noqa: E402
 from dual_learner.engine.sweep import run_batch, warm_up  # noqa: E402
 
 
-def engine_rate(cfg, runs=4, static_shape=True):
-    """Single-thread steps/s of the compiled kernel on full learning runs (static_shape=False: the
-    kernel that reads the critic grid's shape at run time)."""
-    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False,
-                  static_shape=static_shape)
+def engine_rate(cfg, runs=16, static_shape=True, kernel="auto"):
+    """Single-thread steps/s of the compiled kernel on full learning runs, one chunk (kernel
+    "scalar": one run at a time; static_shape=False: that kernel reading the critic grid's shape
+    at run time). Idle lanes at the end of the batch count against the four-lane kernel."""
+    kw = dict(threads=1, progress=False, static_shape=static_shape, kernel=kernel, chunk=runs)
+    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), **kw)
     t = time.perf_counter()
-    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), threads=1, progress=False,
-                  static_shape=static_shape)
+    r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), **kw)
     return r["steps"].sum() / (time.perf_counter() - t)
 
 
@@ -110,7 +111,7 @@ def sweep_peak_memory(cfg, threads):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--config", default=os.path.join(os.path.dirname(__file__), "..", "config", "paper.yaml"))
-    ap.add_argument("--runs", type=int, default=4)
+    ap.add_argument("--runs", type=int, default=16, help="learning runs per measurement (one chunk)")
     ap.add_argument("--engine-only", type=int, metavar="N", default=0,
                     help="print only the engine's rate, N times (to compare two checkouts run alternately)")
     args = ap.parse_args()
@@ -121,12 +122,15 @@ def main():
     if args.engine_only:
         return
     eng = engine_rate(cfg, args.runs)
+    one = engine_rate(cfg, args.runs, kernel="scalar")
     dyn = engine_rate(cfg, args.runs, static_shape=False)
-    eng = 0.5 * (eng + engine_rate(cfg, args.runs))  # measured either side of the baseline
+    eng = 0.5 * (eng + engine_rate(cfg, args.runs))  # measured either side of the baselines
+    one = 0.5 * (one + engine_rate(cfg, args.runs, kernel="scalar"))
     npy = numpy_rate(cfg)
     gym = gym_rate()
     print(f"engine, combined learner, 1 thread : {eng / 1e6:8.3f} M steps/s per core")
-    print(f"engine, grid shape read at run time: {dyn / 1e6:8.3f} M steps/s   static / run-time shape = {eng / dyn:.2f}x")
+    print(f"one run at a time (scalar kernel)  : {one / 1e6:8.3f} M steps/s   four lanes / one = {eng / one:.2f}x")
+    print(f"scalar, grid shape read at run time: {dyn / 1e6:8.3f} M steps/s   static / run-time shape = {one / dyn:.2f}x")
     print(f"plain numpy, same step, 1 run      : {npy / 1e6:8.4f} M steps/s   engine / numpy = {eng / npy:,.0f}x")
     if gym is None:
         print("gymnasium CartPole-v1 env.step     : not installed (pip install gymnasium)")

@@ -1,4 +1,5 @@
-"""The inlined exp and the four-wide multiply-add reproduce what they replace, bit for bit."""
+"""The inlined exp, sin and cos and the four-wide multiply-add reproduce what they replace, bit for
+bit."""
 import math
 from decimal import Decimal, localcontext
 
@@ -6,7 +7,8 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dual_learner.core.libm import T, exp, exp4
+from dual_learner.core import lanes
+from dual_learner.core.libm import SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, exp, exp4, sin
 from dual_learner.core.simd import axpy4
 
 
@@ -94,3 +96,77 @@ def test_axpy4_equals_the_scalar_loop_bitwise():
     assert got.view(np.uint64).tolist() == want.view(np.uint64).tolist()
     # Entries outside the 20 written are untouched.
     assert (got[:5] == y[:5]).all() and (got[25:] == y[25:]).all()
+
+
+def test_sincos_table_is_sin_and_cos_of_i_over_128():
+    # Each entry's double plus remainder equals sin or cos of i/128 to ~2^-100 (checked in decimal);
+    # the double is the correctly rounded value; only the listed remainders are off their
+    # correctly rounded value, and by a few units in their last place.
+    with localcontext() as ctx:
+        ctx.prec = 50
+        corrected = {(i, c) for i, c, _ in SC_CORRECTIONS}
+        for i in (1, 2, 23, 40, 64, 75, 109):
+            x = Decimal(i) / 128
+            s, c = _series(x)
+            for col, exact in ((0, s), (2, c)):
+                hi, lo = Decimal(float(SC_TABLE[SC_STRIDE * i + col])), Decimal(float(SC_TABLE[SC_STRIDE * i + col + 1]))
+                assert abs(hi + lo - exact) < Decimal(2) ** -95
+                assert float(exact) == float(hi)
+                if (i, col + 1) not in corrected:
+                    assert float(exact - hi) == float(lo)
+
+
+def _series(x):
+    s, c, t = Decimal(0), Decimal(0), Decimal(1)
+    for n in range(40):
+        if n % 2 == 0:
+            c += t if n % 4 == 0 else -t
+        else:
+            s += t if n % 4 == 1 else -t
+        t = t * x / (n + 1)
+    return s, c
+
+
+@njit(cache=True)
+def _inline_sincos(xs, s, c):
+    for i in range(xs.shape[0]):
+        s[i] = sin(xs[i])
+        c[i] = cos(xs[i])
+
+
+@njit(cache=True)
+def _lanes_sincos(xs, s, c):
+    for i in range(0, xs.shape[0] - 3, 4):
+        v = lanes.load(xs, i)
+        lanes.store(s, i, sin(v))
+        lanes.store(c, i, cos(v))
+
+
+@njit(cache=True)
+def _libm_sincos(xs, s, c):
+    for i in range(xs.shape[0]):
+        s[i] = math.sin(xs[i])
+        c[i] = math.cos(xs[i])
+
+
+@pytest.mark.skipif(not _has_fma(), reason="glibc's FMA build of sin and cos is the one reproduced")
+def test_sin_cos_equal_libm_bitwise():
+    rng = np.random.default_rng(11)
+    edges = [0.0, -0.0, 5e-324, 1e-300, 2.0 ** -27, -2.0 ** -27, 2.0 ** -26, 0.126, -0.126,
+             np.nextafter(0.126, 0.0), 0.85546875, np.nextafter(0.85546875, 0.0), -0.855, 3.0, -1e10,
+             np.inf, -np.inf, np.nan] + [(i + 0.5) / 128 for i in range(110)]
+    xs = np.concatenate([
+        rng.normal(0.0, 0.05, 400_000),           # the cart-pole's angles, RK4 stages
+        rng.uniform(-0.86, 0.86, 400_000),        # every table entry, both signs
+        rng.uniform(-4.0, 4.0, 50_000),           # outside the range: libm's own result
+        np.array(edges)])
+    rng.shuffle(xs)
+    xs = np.concatenate([xs, np.zeros(-len(xs) % 4)])
+    want_s, want_c = np.empty_like(xs), np.empty_like(xs)
+    _libm_sincos(xs, want_s, want_c)
+    for fn in (_inline_sincos, _lanes_sincos):
+        got_s, got_c = np.empty_like(xs), np.empty_like(xs)
+        fn(xs, got_s, got_c)
+        for got, want in ((got_s, want_s), (got_c, want_c)):
+            same = (got.view(np.uint64) == want.view(np.uint64)) | (np.isnan(got) & np.isnan(want))
+            assert same.all(), (fn.__name__, xs[~same][:5])

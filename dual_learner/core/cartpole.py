@@ -4,6 +4,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .libm import cos, sin
+
 
 @njit(cache=True, inline="always")
 def sgn(v):
@@ -12,9 +14,10 @@ def sgn(v):
 
 @njit(cache=True, inline="always")
 def accelerations(xd, th, thd, F, g, M, m, l, mu_c, mu_p):
-    """(x_dd, th_dd) of Eq. 11-12; theta > 0 leans towards +x, F > 0 pushes to +x."""
-    s = math.sin(th)
-    c = math.cos(th)
+    """(x_dd, th_dd) of Eq. 11-12; theta > 0 leans towards +x, F > 0 pushes to +x. The state
+    and F may be floats or `lanes` Lanes (four runs at once); sin and cos equal libm's."""
+    s = sin(th)
+    c = cos(th)
     Mm = M + m
     fc = mu_c * sgn(xd)
     th_dd = (g * s + c * ((-F - m * l * thd * thd * s + fc) / Mm) - mu_p * thd / (m * l)) / (

@@ -8,6 +8,7 @@ on the index of j along d, so a_j is a product of per-dimension factors: sum_d n
 import numpy as np
 from numba import njit, uint64
 
+from . import lanes
 from .libm import exp, exp4
 from .simd import axpy
 
@@ -287,3 +288,86 @@ def value(v, y):
         s0 += v[j] * y[j]
         j += 1
     return (s0 + s1) + (s2 + s3)
+
+
+# Four learning runs side by side (engine.lanes): the same arithmetic in the same order as
+# `exponentials`, `value_of` (prune = 0) and `update_value_kept` (prune = 0), one run per lane.
+# Per-basis arrays hold the four lanes of entry j at [4 j, 4 j + 4). The grid has four
+# dimensions, split into two blocks of two (as `split` does).
+
+
+@njit(cache=True, inline="always")
+def exponentials_lanes(uL, centres, inv_widths, offsets, counts, eL):
+    """`exponentials` of the inputs uL[4 d: 4 d + 4] into eL; returns 1/Z as Lanes."""
+    D = counts.shape[0]
+    for d in range(D):
+        o = uint64(offsets[d])
+        ud = lanes.load(uL, uint64(4) * uint64(d))
+        for i in range(uint64(counts[d])):
+            q = (ud - centres[o + i]) * inv_widths[o + i]
+            lanes.store(eL, uint64(4) * (o + i), -q * q)
+    n = uint64(offsets[D - 1] + counts[D - 1])
+    for j in range(n):
+        exp4(eL, uint64(4) * j)
+    Z = lanes.splat(1.0)
+    for d in range(D):
+        s = lanes.splat(0.0)
+        o = uint64(offsets[d])
+        for i in range(uint64(counts[d])):
+            s = s + lanes.load(eL, uint64(4) * (o + i))
+        Z = Z * s
+    return lanes.where(Z > 0.0, 1.0 / Z, 0.0)
+
+
+@njit(cache=True, inline="always")
+def _block_lanes(eL, scale, o0, n0, o1, n1, fL, base):
+    """`outer_dims` of one two-dimension block: fL[base + i n1 + k] = (scale e_{o0+i}) e_{o1+k}."""
+    for i in range(n0):
+        si = scale * lanes.load(eL, uint64(4) * (o0 + i))
+        row = base + i * n1
+        for k in range(n1):
+            lanes.store(fL, uint64(4) * (row + k), si * lanes.load(eL, uint64(4) * (o1 + k)))
+
+
+@njit(cache=True, inline="always")
+def value_of_lanes(vL, eL, inv_z, offsets, counts, fL):
+    """`value_of` (prune = 0) in each lane: factors into fL[:A + B], returns V as Lanes."""
+    c0, c1, c2, c3 = uint64(counts[0]), uint64(counts[1]), uint64(counts[2]), uint64(counts[3])
+    A, B = c0 * c1, c2 * c3
+    _block_lanes(eL, inv_z, uint64(offsets[0]), c0, uint64(offsets[1]), c1, fL, uint64(0))
+    _block_lanes(eL, lanes.splat(1.0), uint64(offsets[2]), c2, uint64(offsets[3]), c3, fL, A)
+    s0 = lanes.splat(0.0)
+    s1 = lanes.splat(0.0)
+    for b in range(B):
+        # t_b = sum_a f_a v_{aB+b}, accumulated over a in order, as value_of's axpy does.
+        t = lanes.splat(0.0)
+        for a in range(A):
+            t = t + lanes.load(fL, uint64(4) * a) * lanes.load(vL, uint64(4) * (a * B + b))
+        p = t * lanes.load(fL, uint64(4) * (A + b))
+        if b % uint64(2) == uint64(0):
+            s0 = s0 + p
+        else:
+            s1 = s1 + p
+    return s0 + s1
+
+
+@njit(cache=True, inline="always")
+def update_value_lanes(vL, eL_old, inv_z_old, g, eL_new, inv_z_new, V_new, offsets, counts, fL_old):
+    """`update_value_kept` (prune = 0) in each lane, g = lambda delta as Lanes; fL_old holds
+    what value_of_lanes wrote for x. Returns V(x') after the update."""
+    A = uint64(counts[0]) * uint64(counts[1])
+    B = uint64(counts[2]) * uint64(counts[3])
+    for a in range(A):
+        ga = g * lanes.load(fL_old, uint64(4) * a)
+        for b in range(B):
+            j = uint64(4) * (a * B + b)
+            lanes.store(vL, j, lanes.load(vL, j) + ga * lanes.load(fL_old, uint64(4) * (A + b)))
+    p = inv_z_old * inv_z_new
+    for d in range(4):
+        o = uint64(offsets[d])
+        s = lanes.splat(0.0)
+        for i in range(uint64(counts[d])):
+            j = uint64(4) * (o + i)
+            s = s + lanes.load(eL_old, j) * lanes.load(eL_new, j)
+        p = p * s
+    return V_new + g * p

@@ -168,3 +168,185 @@ def exp(x):
 def exp4(y, off):
     """y[off:off + 4] = exp(y[off:off + 4]), each value equal to `exp`'s."""
     _exp4(y, off, T)
+
+
+# glibc's sin and cos for |x| < 0.855469 (s_sin.c: TAYLOR_SIN, do_sin, do_cos), with the fused
+# multiply-adds of its x86-64 FMA build and its coefficients (usncs.h), both read from the
+# installed libm. The table holds sin and cos of i/128, each as a double and a remainder, built
+# here from the series; glibc's table (__sincostab) has the same entries except 18 remainders,
+# which differ in their last bits (SC_CORRECTIONS, read by comparing with the installed libm's
+# table). Lanes outside that range (tiny |x|, |x| >= 0.855469, inf, NaN) go to libm.
+SC_BIG = float.fromhex("0x1.8p45")
+TAYLOR_LIMIT = float.fromhex("0x1.020c49ba5e354p-3")  # 0.126
+SN3, SN5 = float.fromhex("-0x1.5555555555515p-3"), float.fromhex("0x1.11110e829872fp-7")
+CS2, CS4, CS6 = (float.fromhex("0x1.0p-1"), float.fromhex("-0x1.5555555555535p-5"),
+                 float.fromhex("0x1.6c16bedd9e239p-10"))
+S1, S2, S3, S4, S5 = (float.fromhex("-0x1.5555555555555p-3"), float.fromhex("0x1.1111111110ecep-7"),
+                      float.fromhex("-0x1.a01a019db08b8p-13"), float.fromhex("0x1.71de27b9a7ed9p-19"),
+                      float.fromhex("-0x1.addffc2fcdf59p-26"))
+# (entry, column, difference of glibc's value from the correctly rounded one in units of the
+# last place); columns: sin, sin remainder, cos, cos remainder.
+SC_CORRECTIONS = ((2, 1, 1), (10, 1, 1), (23, 1, 39), (26, 3, 1), (27, 1, 1), (33, 1, 1), (34, 1, 1),
+                  (36, 1, 1), (40, 1, -2), (44, 3, 1), (70, 3, 1), (75, 1, 1), (75, 3, -2), (79, 3, 1),
+                  (85, 1, 1), (90, 1, -2), (94, 1, 1), (107, 1, 1))
+SC_ENTRIES = 110  # |x| < 0.855469 rounds to i/128 with i <= 109
+SC_STRIDE = 4
+
+
+def _taylor(x, terms=40):
+    """(sin x, cos x) of a Decimal x by their series (|x| < 1)."""
+    s, c, t = Decimal(0), Decimal(0), Decimal(1)
+    for n in range(terms):
+        if n % 2 == 0:
+            c += t if n % 4 == 0 else -t
+        else:
+            s += t if n % 4 == 1 else -t
+        t = t * x / Decimal(n + 1)
+    return s, c
+
+
+def _sincos_table():
+    out = np.zeros(SC_STRIDE * SC_ENTRIES)
+    with localcontext() as ctx:
+        ctx.prec = 60
+        for i in range(SC_ENTRIES):
+            s, c = _taylor(Decimal(i) / Decimal(128))
+            sh, ch = float(s), float(c)
+            out[SC_STRIDE * i: SC_STRIDE * i + 4] = sh, float(s - Decimal(sh)), ch, float(c - Decimal(ch))
+    bits = out.view(np.int64)
+    for i, col, ulps in SC_CORRECTIONS:
+        bits[SC_STRIDE * i + col] += ulps
+    return out
+
+
+SC_TABLE = _sincos_table()
+
+
+def _sincos_ir(builder, x, tab, want_sin):
+    """glibc's sin (want_sin) or cos of x (a double or a vector of doubles): (result, special)."""
+    d, i64 = ir.DoubleType(), ir.IntType(64)
+    lanes = x.type.count if isinstance(x.type, ir.VectorType) else 0
+    fd = ir.VectorType(d, lanes) if lanes else d
+    fi = ir.VectorType(i64, lanes) if lanes else i64
+    suffix = f"{'v%d' % lanes if lanes else ''}f64"
+    fma_fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(fd, [fd, fd, fd]), f"llvm.fma.{suffix}")
+    fabs_fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(fd, [fd]), f"llvm.fabs.{suffix}")
+    csgn_fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(fd, [fd, fd]),
+                                             f"llvm.copysign.{suffix}")
+
+    def fma(a, b, c):
+        return builder.call(fma_fn, [a, b, c])
+
+    def c(v):
+        return _const(fd, v)
+
+    def ci(v):
+        return _const(fi, v)
+
+    hi = builder.and_(builder.lshr(builder.bitcast(x, fi), ci(32)), ci(0x7FFFFFFF))
+    low_edge = 0x3E500000 if want_sin else 0x3E400000
+    out_range = builder.or_(builder.icmp_unsigned("<", hi, ci(low_edge)),
+                            builder.icmp_unsigned(">=", hi, ci(0x3FEB6000)))
+    a = builder.call(fabs_fn, [x])
+    u = builder.fadd(a, c(SC_BIG))
+    xr = builder.fsub(a, builder.fsub(u, c(SC_BIG)))
+    k = builder.and_(builder.bitcast(u, fi), ci(0xFFFFFFFF))
+    k = builder.select(out_range, ci(0), k)
+    base = builder.mul(k, ci(SC_STRIDE))
+
+    def entry(j):
+        if lanes:
+            v = ir.Constant(fd, ir.Undefined)
+            for q in range(lanes):
+                lane = ir.Constant(ir.IntType(32), q)
+                i = builder.add(builder.extract_element(base, lane), ir.Constant(i64, j))
+                v = builder.insert_element(v, builder.load(builder.gep(tab, [i])), lane)
+            return v
+        return builder.load(builder.gep(tab, [builder.add(base, ir.Constant(i64, j))]))
+
+    sn, ssn, cs, ccs = (entry(j) for j in range(4))
+    if want_sin:
+        # do_sin(x, 0): dx = -0.0 where x <= 0.
+        dx = builder.select(builder.fcmp_ordered("<=", x, c(0.0)), c(-0.0), c(0.0))
+        xx = builder.fmul(xr, xr)
+        s = builder.fadd(xr, fma(builder.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), dx))
+        cc = fma(xr, dx, builder.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2))))
+        cor = fma(s, cs, fma(builder.fneg(cc), sn, fma(s, ccs, ssn)))
+        table = builder.call(csgn_fn, [builder.fadd(sn, cor), x])
+        # TAYLOR_SIN(x * x, x, 0) below 0.126.
+        x2 = builder.fmul(x, x)
+        p = fma(x2, fma(x2, fma(x2, fma(x2, c(S5), c(S4)), c(S3)), c(S2)), c(S1))
+        taylor = builder.fadd(x, fma(x2, fma(x, p, c(-0.0)), c(0.0)))
+        small = builder.fcmp_ordered("<", a, c(TAYLOR_LIMIT))
+        res = builder.select(small, taylor, table)
+        special = out_range
+    else:
+        # do_cos(x, 0): dx = -0.0 where x < 0.
+        dx = builder.select(builder.fcmp_ordered("<", x, c(0.0)), c(-0.0), c(0.0))
+        xr = builder.fadd(xr, dx)
+        xx = builder.fmul(xr, xr)
+        s = fma(builder.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), xr)
+        cc = builder.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2)))
+        ns = builder.fneg(s)
+        cor = fma(ns, sn, fma(builder.fneg(cc), cs, fma(ns, ssn, ccs)))
+        res = builder.fadd(cs, cor)
+        special = out_range
+    return res, special
+
+
+def _libm_call(builder, name, v):
+    d = ir.DoubleType()
+    return builder.call(builder.module.declare_intrinsic(f"llvm.{name}", [d], ir.FunctionType(d, [d])), [v])
+
+
+def _sincos_intrinsic(want_sin):
+    name = "sin" if want_sin else "cos"
+
+    @intrinsic
+    def _one(typingctx, x, table):
+        from .lanes import lanes_t
+        if x == lanes_t:
+            sig = lanes_t(x, table)
+        elif isinstance(x, types.Float):
+            sig = types.float64(x, table)
+        else:
+            return None
+
+        def codegen(context, builder, signature, args):
+            v = args[0] if x == lanes_t else context.cast(builder, args[0], signature.args[0], types.float64)
+            res, special = _sincos_ir(builder, v, _table_ptr(context, builder, signature.args[1], args[1]),
+                                      want_sin)
+            out = cgutils.alloca_once_value(builder, res)
+            if x != lanes_t:
+                with cgutils.if_unlikely(builder, special):
+                    builder.store(_libm_call(builder, name, v), out)
+                return builder.load(out)
+            n = v.type.count
+            any_special = builder.icmp_unsigned("!=", builder.bitcast(
+                builder.zext(special, ir.VectorType(ir.IntType(8), n)), ir.IntType(8 * n)),
+                ir.Constant(ir.IntType(8 * n), 0))
+            with cgutils.if_unlikely(builder, any_special):
+                for q in range(n):
+                    lane = ir.Constant(ir.IntType(32), q)
+                    with builder.if_then(builder.extract_element(special, lane)):
+                        cur = builder.load(out)
+                        redo = _libm_call(builder, name, builder.extract_element(v, lane))
+                        builder.store(builder.insert_element(cur, redo, lane), out)
+            return builder.load(out)
+        return sig, codegen
+    return _one
+
+
+_sin, _cos = _sincos_intrinsic(True), _sincos_intrinsic(False)
+
+
+@njit(cache=True, inline="always")
+def sin(x):
+    """sin(x), equal to glibc's (FMA build) for every x; x a float or `lanes` Lanes."""
+    return _sin(x, SC_TABLE)
+
+
+@njit(cache=True, inline="always")
+def cos(x):
+    """cos(x), equal to glibc's (FMA build) for every x; x a float or `lanes` Lanes."""
+    return _cos(x, SC_TABLE)

@@ -14,7 +14,10 @@ import numpy as np
 
 from .borrow import shape_code
 from .kernel import REC_COLS, run_many
+from .lane_kernel import eligible, run_lanes
 from .pack import pack
+
+KERNELS = ("auto", "lanes", "scalar")
 
 
 def _atomic(path, mode, write, suffix):
@@ -76,7 +79,19 @@ class Progress:
         self.stream.flush()
 
 
-def _kernel_call(pk, runs, inits, n_rec, static_shape=True):
+def _kernel_for(pk, kernel, static_shape):
+    """run_lanes where it covers the configuration (kernel "auto"), else run_many."""
+    if kernel not in KERNELS:
+        raise ValueError(f"kernel must be one of {KERNELS}, not {kernel!r}")
+    code = shape_code(pk.counts) if static_shape else 0
+    covered = eligible(pk.P, pk.counts, code, pk.rho0)
+    if kernel == "lanes" and not covered:
+        raise ValueError("the four-lane kernel does not cover this configuration (see engine.lane_kernel)")
+    return (run_lanes if covered and kernel != "scalar" else run_many), code
+
+
+def _kernel_call(pk, runs, inits, n_rec, static_shape=True, kernel="auto"):
+    fn, code = _kernel_for(pk, kernel, static_shape)
     n = len(runs)
     status = np.zeros(n, np.int64)
     trials = np.zeros(n, np.int64)
@@ -85,8 +100,8 @@ def _kernel_call(pk, runs, inits, n_rec, static_shape=True):
     recs = np.zeros((n, n_rec, REC_COLS))
     args = (pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
             np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
-            status, trials, steps, weights, recs, shape_code(pk.counts) if static_shape else 0)
-    _entry(run_many, args)(*args)
+            status, trials, steps, weights, recs, code)
+    _entry(fn, args)(*args)
     return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs)
 
 
@@ -105,14 +120,15 @@ def _entry(dispatcher, args):
 
 
 def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25, label="runs",
-              chunk_dir=None, progress=True, static_shape=True):
+              chunk_dir=None, progress=True, static_shape=True, kernel="auto"):
     """Learning runs from inits_deg[i] = (x [m], theta [deg]) with run indices runs[i].
 
     Returns arrays: status (see kernel.STATUS_NAMES), trials, steps, weights (n, 8: rho then w)
     and, with record_trials, recs (n, max_trials, 9: steps, rho, w after each trial; rows past
     the last trial are 0). chunk_dir keeps finished chunks so that a rerun resumes.
-    static_shape=False runs the kernel that reads the critic grid's shape at run time (the same
-    results; for benchmarks)."""
+    static_shape=False runs the kernel that reads the critic grid's shape at run time, and
+    kernel="scalar" the one-run-at-a-time kernel where the four-lane one would run (the same
+    results in every case; for tests and benchmarks)."""
     inits_deg = np.asarray(inits_deg, dtype=float).reshape(-1, 2)
     runs = np.asarray(runs, dtype=np.int64)
     if len(inits_deg) != len(runs):
@@ -121,10 +137,11 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
         raise ValueError("no runs requested: the grid is empty")
     inits = np.column_stack([inits_deg[:, 0], np.radians(inits_deg[:, 1])])
     pk = pack(cfg)
+    _kernel_for(pk, kernel, static_shape)  # a bad choice fails before any work
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
     key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
            + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
-    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, runs[a:b], inits[a:b], n_rec, static_shape), threads, chunk,
+    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, runs[a:b], inits[a:b], n_rec, static_shape, kernel), threads, chunk,
                     label, chunk_dir, progress)
 
 
@@ -210,4 +227,5 @@ def warm_up():
     """Compile (or load from cache) the kernels once, before timing anything."""
     from .. import config
     cfg = config.defaults().with_overrides({"cartpole_sim.max_trials": 1, "cartpole_sim.max_trial_steps": 10})
-    run_batch(cfg, [(0.0, 0.0)], [0], progress=False)
+    for kernel in ("auto", "scalar"):
+        run_batch(cfg, [(0.0, 0.0)], [0], progress=False, kernel=kernel)

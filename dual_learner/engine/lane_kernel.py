@@ -1,0 +1,332 @@
+"""Four cart-pole learning runs side by side in one thread, one per SIMD lane.
+
+The runs are independent, so their RK4 steps and critic updates can share vector instructions.
+Each lane performs exactly the operations of `kernel._run` for its run, in the same order: the
+core's RK4 on `core.lanes` values, the critic's `*_lanes` forms, and the step's other equations
+(observation, reflex, Eq. 1-5, 9, 10) restated below on Lanes, where a branch of the scalar code
+becomes a lane-by-lane select. So every result is bitwise that of `kernel.run_many`;
+`test/test_lanes.py` checks it. The exploration noise is drawn lane by lane (`core.noise`), and
+the ends of trials and runs are handled lane by lane. A lane whose run ends takes the next run
+of the batch; at the end of a batch lanes stand idle (at rest, in the upright state).
+
+Covered: learners switched on from the first trial, Doya's exploration (Eq. 4), no critic
+pruning, one reflex, a four-dimensional critic grid with a static shape. `eligible` says whether a configuration is; the sweep runs the
+others with `kernel.run_many`.
+"""
+import math
+
+import numpy as np
+from numba import literally, njit
+
+from ..core import lanes
+from ..core.actor import EXPLORATION_DOYA
+from ..core.cartpole import reflex, rk4
+from ..core.critic import exponentials_lanes, update_value_lanes, value_of_lanes
+from ..core.ico import RULE_AUTHORS, RULE_LITERAL
+from ..core.noise import STREAM_EXPLORATION, normal, stream_key
+from ..core.td import TERMINAL_ABSORBING, TERMINAL_ZERO
+from .borrow import borrowed, static_counts, static_offsets
+from .kernel import DIVERGED, REC_RHO, REC_STEPS, REC_W, SUCCESS, TRIAL_LIMIT, initial_velocities
+from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
+                   GAMMA, ICO_ON, ICO_RAW, ICO_START, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
+                   MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, TD_CLIP, TD_TERM, TH_LIM,
+                   THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE)
+
+W = lanes.WIDTH
+
+
+def eligible(P, counts, code, rho0):
+    """Whether run_lanes covers this configuration (else use kernel.run_many)."""
+    return (code != 0 and len(counts) == 4 and P[ICO_START] == 0.0 and P[AC_START] == 0.0
+            and not P[PRUNE] > 0.0 and int(P[EXPL]) == EXPLORATION_DOYA and len(rho0) == 1)
+
+
+@njit(cache=True, nogil=True)
+def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
+              status, trials, steps, weights, recs, code):
+    """`kernel.run_many` with the same arguments and results, four runs at a time."""
+    literally(code)
+    Mb = 1
+    for d in range(counts.shape[0]):
+        Mb *= counts[d]
+    n_e = centres.shape[0]
+    AB = counts[0] * counts[1] + counts[2] * counts[3]
+    # Scratch, allocated and kept alive here so that _lanes may use views without an owner.
+    _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
+           steps, weights, recs, np.zeros(W * Mb), np.zeros(W * n_e), np.zeros(W * n_e),
+           np.zeros(W * n_e), np.zeros(W * AB), np.zeros(W * AB), np.zeros(W * AB), np.zeros(W * 4),
+           np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64), code)
+
+
+# Rows of the per-lane integers.
+I_RUN, I_TRIAL, I_STEPS, I_TOTAL, I_CHECK = range(5)
+ENDS_FAILED, ENDS_DIVERGED, ENDS_LIMIT = 1, 2, 3
+
+
+@njit(cache=True, inline="always")
+def _scale(v, half_range, clip):
+    """cartpole.scale on Lanes."""
+    z = v / half_range
+    if clip:
+        return lanes.where(z > 1.0, 1.0, lanes.where(z < -1.0, -1.0, z))
+    return z
+
+
+@njit(cache=True, inline="always")
+def _reflex(x, th, ref_x, ref_th):
+    """cartpole.reflex on Lanes."""
+    pos = lanes.where(x < -ref_x, 1.0, th > ref_th)
+    neg = lanes.where(x > ref_x, 1.0, th < -ref_th)
+    return lanes.where(pos, 1.0, lanes.where(neg, -1.0, 0.0))
+
+
+@njit(cache=True, nogil=True)
+def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
+           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, uL, rhoA, wA, ist, keys,
+           code):
+    literally(code)
+    offsets, counts = static_offsets(code, offsets), static_counts(code, counts)
+    P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
+    rho0, mask, runs, inits = borrowed(rho0), borrowed(mask), borrowed(runs), borrowed(inits)
+    status, trials, steps, weights, recs = (borrowed(status), borrowed(trials), borrowed(steps),
+                                            borrowed(weights), borrowed(recs))
+    vL, e_old, e_new, e_tmp = borrowed(vL), borrowed(e_old), borrowed(e_new), borrowed(e_tmp)
+    f_old, f_new, f_tmp, uL = borrowed(f_old), borrowed(f_new), borrowed(f_tmp), borrowed(uL)
+    rhoA, wA, ist, keys = borrowed(rhoA), borrowed(wA), borrowed(ist), borrowed(keys)
+    n_runs = runs.shape[0]
+    n_rec = recs.shape[1]
+    n_e = centres.shape[0]
+    Mb = vL.shape[0] // W
+    AB = f_old.shape[0] // W
+    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P]
+    gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
+    r_x, r_xd, r_th, r_thd, clip = P[R_X], P[R_XD], P[R_TH], P[R_THD], P[CLIP] != 0.0
+    max_steps = int(P[MAX_STEPS])
+    max_trials = int(P[MAX_TRIALS])
+    ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
+    ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
+    mu, rule, thresh = P[MU], int(P[RULE]), P[THRESH]
+    alpha, lam, gamma, xi, vmax, vmin = P[ALPHA], P[LAM], P[GAMMA], P[XI], P[VMAX], P[VMIN]
+    beta = P[BETA]
+    td_term, td_clip = int(P[TD_TERM]), P[TD_CLIP]
+    zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
+    two_trial = P[TWO_TRIAL] != 0.0
+    r0 = rho0[0]
+    zero = lanes.splat(0.0)
+    # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
+    # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
+    # a lane with a run. Idle lanes rest at the upright state with F = 0, which they keep.
+    x, xd, th, thd = zero, zero, zero, zero
+    s0, s1, s2, s3 = zero, zero, zero, zero
+    x0, V, inv_z, e_filt, explore, notcheck, active = zero, zero, zero, zero, zero, zero, zero
+    nxt = 0
+    n_active = 0
+    starting = zero
+    for k in range(W):
+        ist[I_RUN, k] = -1
+        ist[I_STEPS, k] = -1  # -1: start a trial
+    while True:
+        # Free lanes take the next run; lanes between trials start one.
+        starting = zero
+        for k in range(W):
+            if ist[I_RUN, k] < 0 and nxt < n_runs:
+                i = nxt
+                nxt += 1
+                n_active += 1
+                ist[I_RUN, k] = i
+                ist[I_TRIAL, k] = 0
+                ist[I_TOTAL, k] = 0
+                ist[I_CHECK, k] = 0
+                ist[I_STEPS, k] = -1
+                keys[k] = stream_key(seed, runs[i], STREAM_EXPLORATION)
+                for q in range(4):
+                    rhoA[q, k] = 0.0
+                    wA[q, k] = 0.0
+                for j in range(Mb):
+                    vL[W * j + k] = 0.0
+                active = lanes.with_lane(active, k, 1.0)
+            if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
+                i = ist[I_RUN, k]
+                xd0, thd0 = initial_velocities(P, seed, runs[i], ist[I_TRIAL, k])
+                x = lanes.with_lane(x, k, inits[i, 0])
+                xd = lanes.with_lane(xd, k, xd0)
+                th = lanes.with_lane(th, k, inits[i, 1])
+                thd = lanes.with_lane(thd, k, thd0)
+                x0 = lanes.with_lane(x0, k, reflex(inits[i, 0], inits[i, 1], ref_x, ref_th))
+                V = lanes.with_lane(V, k, 0.0)
+                e_filt = lanes.with_lane(e_filt, k, 0.0)
+                check = ist[I_CHECK, k] != 0
+                explore = lanes.with_lane(explore, k, 0.0 if check else 1.0)
+                notcheck = lanes.with_lane(notcheck, k, 0.0 if check else 1.0)
+                ist[I_STEPS, k] = 0
+                starting = lanes.with_lane(starting, k, 1.0)
+        if n_active == 0:
+            break
+        if lanes.any_set(starting):
+            s0, s1 = _scale(x, r_x, clip), _scale(xd, r_xd, clip)
+            s2, s3 = _scale(th, r_th, clip), _scale(thd, r_thd, clip)
+            if ac_on:
+                # ac_observe of the new trials' first states, kept only in their lanes.
+                lanes.store(uL, 0, x if critic_raw else s0)
+                lanes.store(uL, W, xd if critic_raw else s1)
+                lanes.store(uL, 2 * W, th if critic_raw else s2)
+                lanes.store(uL, 3 * W, thd if critic_raw else s3)
+                iz = exponentials_lanes(uL, centres, inv_widths, offsets, counts, e_tmp)
+                Vs = value_of_lanes(vL, e_tmp, iz, offsets, counts, f_tmp)
+                for j in range(n_e):
+                    lanes.store(e_old, W * j, lanes.where(starting, lanes.load(e_tmp, W * j),
+                                                          lanes.load(e_old, W * j)))
+                for j in range(AB):
+                    lanes.store(f_old, W * j, lanes.where(starting, lanes.load(f_tmp, W * j),
+                                                          lanes.load(f_old, W * j)))
+                inv_z = lanes.where(starting, iz, inv_z)
+                V = lanes.where(starting, Vs, V)
+        # Inputs of ICO (z) and of the actor (ua).
+        z0, z1 = (x, xd) if ico_raw else (s0, s1)
+        z2, z3 = (th, thd) if ico_raw else (s2, s3)
+        a0, a1 = (x, xd) if actor_raw else (s0, s1)
+        a2, a3 = (th, thd) if actor_raw else (s2, s3)
+        rho_0, rho_1 = lanes.load(rhoA[0], 0), lanes.load(rhoA[1], 0)
+        rho_2, rho_3 = lanes.load(rhoA[2], 0), lanes.load(rhoA[3], 0)
+        w0, w1, w2, w3 = lanes.load(wA[0], 0), lanes.load(wA[1], 0), lanes.load(wA[2], 0), lanes.load(wA[3], 0)
+        # O_ICO (Eq. 1), exploration (Eq. 4) and O_RL (Eq. 3), O_COM (Eq. 10): ico.ico_output,
+        # learners.ac_act, mixer.mix.
+        o_ico = zero
+        if ico_on:
+            o_ico = (((((zero + r0 * x0) + rho_0 * z0) + rho_1 * z1) + rho_2 * z2) + rho_3 * z3)
+        o_rl = zero
+        eps = zero
+        if ac_on:
+            n = zero
+            for k in range(W):
+                if ist[I_RUN, k] >= 0:
+                    n = lanes.with_lane(n, k, normal(keys[k], ist[I_TOTAL, k]))
+            if beta < 1.0:
+                e_filt = (1.0 - beta) * e_filt + beta * n
+                n = e_filt
+            f = (vmax - V) / (vmax - vmin)
+            sigma = xi * lanes.where(f < 0.0, 0.0, lanes.where(f > 1.0, 1.0, f))
+            eps = explore * sigma * n
+            o_rl = (((eps + w0 * a0) + w1 * a1) + w2 * a2) + w3 * a3
+        if ico_on and ac_on:
+            o = zeta * ((zero + o_ico) + o_rl)
+        else:
+            o = zero + o_ico if ico_on else zero + o_rl
+            if zeta_alone:
+                o = zeta * o
+        F = gain * o
+        # A lane whose F is not finite ends its run before the step (as kernel._run).
+        stepping = lanes.where(active, lanes.finite(F), 0.0)
+        F = lanes.where(stepping, F, 0.0)
+        xn, xdn, thn, thdn = rk4(x, xd, th, thd, F, dt, g, Mc, m, l, mu_c, mu_p)
+        x, xd = lanes.where(stepping, xn, x), lanes.where(stepping, xdn, xd)
+        th, thd = lanes.where(stepping, thn, th), lanes.where(stepping, thdn, thd)
+        fail = lanes.where(lanes.fabs(x) > x_lim, 1.0, lanes.fabs(th) > th_lim)
+        s0, s1 = _scale(x, r_x, clip), _scale(xd, r_xd, clip)
+        s2, s3 = _scale(th, r_th, clip), _scale(thd, r_thd, clip)
+        if ac_on:
+            # learners.ac_learn: factors of x', TD error (Eq. 9), actor (Eq. 5), critic (Eq. 8).
+            lanes.store(uL, 0, x if critic_raw else s0)
+            lanes.store(uL, W, xd if critic_raw else s1)
+            lanes.store(uL, 2 * W, th if critic_raw else s2)
+            lanes.store(uL, 3 * W, thd if critic_raw else s3)
+            iz_new = exponentials_lanes(uL, centres, inv_widths, offsets, counts, e_new)
+            V_next = value_of_lanes(vL, e_new, iz_new, offsets, counts, f_new)
+            R = lanes.where(fail, -1.0, 0.0)
+            delta = R + gamma * V_next - V
+            if td_term == TERMINAL_ZERO:
+                delta = lanes.where(fail, R - V, delta)
+            elif td_term == TERMINAL_ABSORBING:
+                delta = lanes.where(fail, R / (1.0 - gamma) - V, delta)
+            if td_clip > 0.0:
+                delta = lanes.where(delta > td_clip, td_clip, lanes.where(delta < -td_clip, -td_clip, delta))
+            ga = alpha * delta * eps
+            lanes.store(wA[0], 0, lanes.where(stepping, w0 + ga * a0, w0))
+            lanes.store(wA[1], 0, lanes.where(stepping, w1 + ga * a1, w1))
+            lanes.store(wA[2], 0, lanes.where(stepping, w2 + ga * a2, w2))
+            lanes.store(wA[3], 0, lanes.where(stepping, w3 + ga * a3, w3))
+            V = update_value_lanes(vL, e_old, inv_z, lam * delta, e_new, iz_new, V_next, offsets, counts,
+                                   f_old)
+            inv_z = iz_new
+            for j in range(n_e):
+                lanes.store(e_old, W * j, lanes.load(e_new, W * j))
+            for j in range(AB):
+                lanes.store(f_old, W * j, lanes.load(f_new, W * j))
+        x0n = _reflex(x, th, ref_x, ref_th)
+        if ico_on:
+            # ico.ico_update (Eq. 2) where the rule lets it learn, outside two-trial checks.
+            dx0 = x0n - x0
+            if rule == RULE_LITERAL:
+                learn = dx0 > thresh
+            else:
+                learn = lanes.where(lanes.fabs(x0n) > lanes.fabs(x0), lanes.fabs(dx0) > thresh, 0.0)
+            learn = lanes.where(learn, lanes.where(notcheck, stepping, 0.0), 0.0)
+            if lanes.any_set(learn):
+                for q in range(4):
+                    if mask[0, q] == 0:
+                        continue
+                    zq = z0 if q == 0 else (z1 if q == 1 else (z2 if q == 2 else z3))
+                    rq = lanes.load(rhoA[q], 0)
+                    if rule == RULE_AUTHORS:
+                        up = rq + mu * lanes.fabs(dx0) * lanes.fabs(zq)
+                    else:
+                        up = rq + mu * zq * dx0
+                    lanes.store(rhoA[q], 0, lanes.where(learn, up, rq))
+        x0 = x0n
+        fin = lanes.where(lanes.where(lanes.finite(x), lanes.finite(xd), 0.0),
+                          lanes.where(lanes.finite(th), lanes.finite(thd), 0.0), 0.0)
+        # Ends of trials and runs (per lane).
+        for k in range(W):
+            if ist[I_RUN, k] < 0:
+                continue
+            if lanes.lane(stepping, k) == 0.0:
+                ends = ENDS_DIVERGED
+            else:
+                ist[I_TOTAL, k] += 1
+                ist[I_STEPS, k] += 1
+                if lanes.lane(fin, k) == 0.0:
+                    ends = ENDS_DIVERGED
+                elif lanes.lane(fail, k) != 0.0:
+                    ends = ENDS_FAILED
+                elif ist[I_STEPS, k] >= max_steps:
+                    ends = ENDS_LIMIT
+                else:
+                    continue
+            i = ist[I_RUN, k]
+            trial = ist[I_TRIAL, k]
+            if trial < n_rec:
+                recs[i, trial, REC_STEPS] = ist[I_STEPS, k]
+                for q in range(4):
+                    recs[i, trial, REC_RHO + q] = rhoA[q, k]
+                    recs[i, trial, REC_W + q] = wA[q, k]
+            trial += 1
+            ist[I_TRIAL, k] = trial
+            ist[I_STEPS, k] = -1
+            diverged = ends == ENDS_DIVERGED
+            for q in range(4):
+                if not (math.isfinite(rhoA[q, k]) and math.isfinite(wA[q, k])):
+                    diverged = True
+            result = -1
+            if diverged:
+                result = DIVERGED
+            elif ends == ENDS_LIMIT:
+                if two_trial and ist[I_CHECK, k] == 0:
+                    ist[I_CHECK, k] = 1
+                else:
+                    result = SUCCESS
+            else:
+                ist[I_CHECK, k] = 0
+            if result < 0 and trial >= max_trials:
+                result = TRIAL_LIMIT
+            if result >= 0:
+                status[i] = result
+                trials[i] = trial
+                steps[i] = ist[I_TOTAL, k]
+                for q in range(4):
+                    weights[i, q] = rhoA[q, k]
+                    weights[i, 4 + q] = wA[q, k]
+                ist[I_RUN, k] = -1
+                n_active -= 1
+                active = lanes.with_lane(active, k, 0.0)
+                x, xd = lanes.with_lane(x, k, 0.0), lanes.with_lane(xd, k, 0.0)
+                th, thd = lanes.with_lane(th, k, 0.0), lanes.with_lane(thd, k, 0.0)

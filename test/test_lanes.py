@@ -1,0 +1,119 @@
+"""Four runs in SIMD lanes: the four-lane kernel gives bitwise the one-run-at-a-time kernel's
+results, and Lanes arithmetic is the scalar arithmetic lane by lane."""
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+
+from dual_learner.core import lanes
+from dual_learner.engine.borrow import shape_code
+from dual_learner.engine.kernel import DIVERGED, SUCCESS, TRIAL_LIMIT
+from dual_learner.engine.lane_kernel import eligible
+from dual_learner.engine.pack import pack
+from dual_learner.engine.sweep import run_batch
+from dual_learner.experiments import learner_cfg
+
+INITS = [(1.0, -1.0), (-1.8, -5.0), (2.1, 11.0), (0.0, 0.0), (-2.2, 8.0), (0.5, 3.0), (1.5, -9.0)]
+
+CASES = {
+    "combined": {},
+    "two_trial_rule": {"cartpole_sim.success_rule": "two_trial", "cartpole_sim.max_trial_steps": 800},
+    "onset_bootstrap_clip_filter": {"ico_learner.rule": "onset", "actor_critic.td_terminal": "bootstrap",
+                                    "actor_critic.td_clip": 0.5, "actor_critic.noise_filter": 0.3},
+    "literal_absorbing_scaled": {"ico_learner.rule": "literal", "actor_critic.td_terminal": "absorbing",
+                                 "cartpole_sim.input_clip": False, "actor_critic.critic_inputs": "scaled",
+                                 "actor_critic.actor_inputs": "scaled", "ico_learner.inputs": "raw",
+                                 "mixer.zeta_alone": False, "cartpole_sim.init_noise_per_trial": True,
+                                 "cartpole_sim.init_noise": "uniform", "cartpole_sim.friction": False},
+    "diverging": {"actor_critic.alpha": 1.0, "actor_critic.xi": 1e3, "actor_critic.v_max": 100.0},
+}
+
+
+def _cfg(paper_cfg, over, learner="combined"):
+    base = {"cartpole_sim.max_trial_steps": 2000, "cartpole_sim.max_trials": 25}
+    base.update(over)
+    return learner_cfg(paper_cfg.with_overrides(base), learner)
+
+
+def _same(a, b):
+    for k in a:
+        assert a[k].dtype == b[k].dtype and np.array_equal(a[k].view(np.uint8), b[k].view(np.uint8)), k
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_lanes_equal_one_run_at_a_time(paper_cfg, case):
+    cfg = _cfg(paper_cfg, CASES[case])
+    assert eligible(pack(cfg).P, pack(cfg).counts, shape_code(pack(cfg).counts), pack(cfg).rho0)
+    inits = INITS + INITS[:3]  # 10 runs: lanes take new runs, and stand idle at the end
+    kw = dict(record_trials=True, threads=1, progress=False)
+    a = run_batch(cfg, inits, np.arange(len(inits)), kernel="lanes", **kw)
+    b = run_batch(cfg, inits, np.arange(len(inits)), kernel="scalar", **kw)
+    _same(a, b)
+    if case == "diverging":
+        assert (a["status"] == DIVERGED).any()
+    else:
+        assert (a["status"] == SUCCESS).any() or (a["status"] == TRIAL_LIMIT).any()
+        assert len(set(a["steps"].tolist())) > 3  # the runs differ: no lane copies another
+
+
+@pytest.mark.parametrize("learner", ["actor_critic", "ico"])
+def test_lanes_equal_for_each_learner_alone(paper_cfg, learner):
+    cfg = _cfg(paper_cfg, {}, learner)
+    a = run_batch(cfg, INITS, np.arange(len(INITS)), kernel="lanes", record_trials=True, progress=False)
+    b = run_batch(cfg, INITS, np.arange(len(INITS)), kernel="scalar", record_trials=True, progress=False)
+    _same(a, b)
+
+
+def test_single_run_and_uncovered_configurations(paper_cfg, authors_cfg):
+    cfg = _cfg(paper_cfg, {})
+    a = run_batch(cfg, INITS[:1], [3], kernel="lanes", progress=False)
+    b = run_batch(cfg, INITS[:1], [3], kernel="scalar", progress=False)
+    _same(a, b)
+    # The authors' pruned critic and learned sigma, and a learner switched on late, are not
+    # covered: "auto" runs them one at a time, "lanes" refuses before any work.
+    late = _cfg(paper_cfg, {"actor_critic.start_trial": 5})
+    for c in (_cfg(authors_cfg, {}), late):
+        pk = pack(c)
+        assert not eligible(pk.P, pk.counts, shape_code(pk.counts), pk.rho0)
+        with pytest.raises(ValueError, match="four-lane"):
+            run_batch(c, INITS[:2], [0, 1], kernel="lanes", progress=False)
+        _same(run_batch(c, INITS[:2], [0, 1], progress=False),
+              run_batch(c, INITS[:2], [0, 1], kernel="scalar", progress=False))
+    with pytest.raises(ValueError, match="kernel"):
+        run_batch(cfg, INITS[:1], [0], kernel="vector", progress=False)
+
+
+@njit(cache=True)
+def _lane_ops(a, b, out):
+    x, y = lanes.load(a, 0), lanes.load(b, 0)
+    res = (x + y, x - y, x * y, x / y, -x, 2.5 * x, x - 1.5, 3.0 / y, x > y, x < 0.0, x >= y, x <= 0.5,
+           lanes.where(x > y, x, y), lanes.fabs(x), lanes.finite(x))
+    for i in range(len(res)):
+        lanes.store(out, 4 * i, res[i])
+    return lanes.any_set(x > 1e300)
+
+
+def _scalar_ops(x, y):
+    """The same operations on float64 scalars (numpy: IEEE results for 0, inf, NaN operands)."""
+    x, y = np.float64(x), np.float64(y)
+    return [x + y, x - y, x * y, x / y, -x, 2.5 * x, x - 1.5, 3.0 / y, float(x > y), float(x < 0.0),
+            float(x >= y), float(x <= 0.5), x if x > y else y, abs(x), float(np.isfinite(x))]
+
+
+def test_lane_arithmetic_is_scalar_arithmetic():
+    rng = np.random.default_rng(5)
+    special = [0.0, -0.0, math.inf, -math.inf, math.nan, 5e-324, 1e308]
+    for _ in range(50):
+        a = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), 4)
+        b = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), 4)
+        out = np.empty(4 * 15)
+        big = _lane_ops(a, b, out)
+        assert big == bool((a > 1e300).any())
+        got = out.reshape(15, 4)
+        for k in range(4):
+            with np.errstate(all="ignore"):
+                want = np.array(_scalar_ops(float(a[k]), float(b[k])))
+            for i in range(15):
+                g, w = got[i, k], want[i]
+                assert (math.isnan(g) and math.isnan(w)) or np.float64(g).view(np.uint64) == np.float64(w).view(np.uint64), (i, a[k], b[k], g, w)
