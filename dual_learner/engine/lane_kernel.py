@@ -7,7 +7,7 @@ core's RK4 on `core.lanes` values, the critic's `*_lanes` forms, and the step's 
 becomes a lane-by-lane select. So every result is bitwise that of `kernel.run_many`;
 `test/test_lanes.py` checks it. The exploration noise is drawn lane by lane (`core.noise`), and
 the ends of trials and runs are handled lane by lane. A lane whose run ends takes the next run
-of the batch; at the end of a batch lanes stand idle (at rest, in the upright state).
+of the batch; at the end of a batch lanes stand idle.
 
 Covered: learners switched on from the first trial, Doya's exploration (Eq. 4), no critic
 pruning, one reflex, a four-dimensional critic grid with a static shape. `eligible` says whether a configuration is; the sweep runs the
@@ -61,6 +61,7 @@ def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, i
 # Rows of the per-lane integers.
 I_RUN, I_TRIAL, I_STEPS, I_TOTAL, I_CHECK = range(5)
 ENDS_FAILED, ENDS_DIVERGED, ENDS_LIMIT = 1, 2, 3
+PARK = (0.1, 0.1, 0.01, 0.1)
 
 
 @njit(cache=True, inline="always")
@@ -115,8 +116,9 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     zero = lanes.splat(0.0)
     # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
     # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
-    # a lane with a run. Idle lanes rest at the upright state with F = 0, which they keep.
-    x, xd, th, thd = zero, zero, zero, zero
+    # a lane with a run. Idle lanes keep a parked state (not stepped; its values avoid the
+    # arguments, such as sin(0) and exp(-0), that send exp, sin and cos to libm).
+    x, xd, th, thd = lanes.splat(PARK[0]), lanes.splat(PARK[1]), lanes.splat(PARK[2]), lanes.splat(PARK[3])
     s0, s1, s2, s3 = zero, zero, zero, zero
     x0, V, inv_z, e_filt, explore, notcheck, active = zero, zero, zero, zero, zero, zero, zero
     nxt = 0
@@ -328,5 +330,5 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                 ist[I_RUN, k] = -1
                 n_active -= 1
                 active = lanes.with_lane(active, k, 0.0)
-                x, xd = lanes.with_lane(x, k, 0.0), lanes.with_lane(xd, k, 0.0)
-                th, thd = lanes.with_lane(th, k, 0.0), lanes.with_lane(thd, k, 0.0)
+                x, xd = lanes.with_lane(x, k, PARK[0]), lanes.with_lane(xd, k, PARK[1])
+                th, thd = lanes.with_lane(th, k, PARK[2]), lanes.with_lane(thd, k, PARK[3])
