@@ -1,6 +1,4 @@
 """Cart-pole of Sec. 5.1: Eq. 11-12, RK4, reflex, reward, failure, input scaling."""
-import math
-
 import numpy as np
 from numba import njit
 

@@ -191,6 +191,18 @@ def where(typingctx, cond, a, b):
     return lanes_t(cond, a, b), codegen
 
 
+def _fabs_ir(builder, v):
+    fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), "llvm.fabs.v4f64")
+    return builder.call(fn, [v])
+
+
+def any_ir(builder, bits):
+    """i1: whether any lane of a vector of i1 is set."""
+    n = bits.type.count
+    packed = builder.bitcast(builder.zext(bits, ir.VectorType(ir.IntType(8), n)), ir.IntType(8 * n))
+    return builder.icmp_unsigned("!=", packed, ir.Constant(ir.IntType(8 * n), 0))
+
+
 @intrinsic
 def fabs(typingctx, v):
     """|v| lane by lane."""
@@ -198,8 +210,7 @@ def fabs(typingctx, v):
         return None
 
     def codegen(context, builder, sig, args):
-        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), "llvm.fabs.v4f64")
-        return builder.call(fn, [args[0]])
+        return _fabs_ir(builder, args[0])
     return lanes_t(v), codegen
 
 
@@ -210,9 +221,8 @@ def finite(typingctx, v):
         return None
 
     def codegen(context, builder, sig, args):
-        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), "llvm.fabs.v4f64")
         inf = ir.Constant(_VEC, [float("inf")] * WIDTH)
-        return builder.uitofp(builder.fcmp_ordered("<", builder.call(fn, [args[0]]), inf), _VEC)
+        return builder.uitofp(builder.fcmp_ordered("<", _fabs_ir(builder, args[0]), inf), _VEC)
     return lanes_t(v), codegen
 
 
@@ -223,7 +233,5 @@ def any_set(typingctx, m):
         return None
 
     def codegen(context, builder, sig, args):
-        ne = builder.fcmp_unordered("!=", args[0], ir.Constant(_VEC, [0.0] * WIDTH))
-        packed = builder.bitcast(builder.zext(ne, ir.VectorType(ir.IntType(8), WIDTH)), ir.IntType(8 * WIDTH))
-        return builder.icmp_unsigned("!=", packed, ir.Constant(ir.IntType(8 * WIDTH), 0))
+        return any_ir(builder, builder.fcmp_unordered("!=", args[0], ir.Constant(_VEC, [0.0] * WIDTH)))
     return types.boolean(m), codegen

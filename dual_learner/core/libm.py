@@ -1,4 +1,5 @@
-"""glibc's exp, inlined into the compiled kernels, bit for bit.
+"""glibc's exp, sin and cos, inlined into the compiled kernels, bit for bit, on floats and on
+`lanes` Lanes.
 
 Numba calls libm's exp through a wrapper and a PLT jump, and the call keeps LLVM from scheduling
 the critic's exponentials together. This is the same algorithm as glibc's (the table-driven exp
@@ -15,6 +16,8 @@ from llvmlite import ir
 from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
+
+from . import lanes
 
 TABLE_BITS = 7
 N = 1 << TABLE_BITS
@@ -54,120 +57,119 @@ def _const(ty, v):
     return ir.Constant(ty, v)
 
 
+class _Ops:
+    """IR helpers for a double or a vector of doubles x (one lane each): the types, constants,
+    LLVM's fma, fabs and copysign of that shape, and table loads lane by lane."""
+
+    def __init__(self, builder, x):
+        self.b = builder
+        self.lanes = x.type.count if isinstance(x.type, ir.VectorType) else 0
+        d, i64 = ir.DoubleType(), ir.IntType(64)
+        self.fd = ir.VectorType(d, self.lanes) if self.lanes else d
+        self.fi = ir.VectorType(i64, self.lanes) if self.lanes else i64
+        self.suffix = f"{'v%d' % self.lanes if self.lanes else ''}f64"
+
+    def call(self, name, *args):
+        fn = cgutils.get_or_insert_function(self.b.module, ir.FunctionType(self.fd, [self.fd] * len(args)),
+                                            f"llvm.{name}.{self.suffix}")
+        return self.b.call(fn, list(args))
+
+    def fma(self, a, b, c):
+        return self.call("fma", a, b, c)
+
+    def c(self, v):
+        return _const(self.fd, v)
+
+    def ci(self, v):
+        return _const(self.fi, v)
+
+    def gather(self, tab, idx):
+        """tab[idx] in each lane (idx: i64 of x's shape)."""
+        b = self.b
+        if not self.lanes:
+            return b.load(b.gep(tab, [idx]))
+        v = ir.Constant(ir.VectorType(tab.type.pointee, self.lanes), ir.Undefined)
+        for q in range(self.lanes):
+            lane = ir.Constant(ir.IntType(32), q)
+            v = b.insert_element(v, b.load(b.gep(tab, [b.extract_element(idx, lane)])), lane)
+        return v
+
+
 def _exp_ir(builder, x, tab):
     """glibc's exp on x (a double, or a vector of doubles, one lane each): returns (result,
     special), special marking the lanes outside the fast range (|x| < 2^-54, |x| >= 512, inf,
     NaN), whose result is to be taken from libm instead."""
-    d, i64 = ir.DoubleType(), ir.IntType(64)
-    lanes = x.type.count if isinstance(x.type, ir.VectorType) else 0
-    fd = ir.VectorType(d, lanes) if lanes else d
-    fi = ir.VectorType(i64, lanes) if lanes else i64
-    fma_fn = cgutils.get_or_insert_function(
-        builder.module, ir.FunctionType(fd, [fd, fd, fd]), f"llvm.fma.{'v%d' % lanes if lanes else ''}f64")
-
-    def fma(a, b, c):
-        return builder.call(fma_fn, [a, b, c])
-
-    def c(v):
-        return _const(fd, v)
-
-    def ci(v):
-        return _const(fi, v)
-
-    abstop = builder.and_(builder.lshr(builder.bitcast(x, fi), ci(52)), ci(0x7FF))
+    o = _Ops(builder, x)
+    fma, c, ci = o.fma, o.c, o.ci
+    abstop = builder.and_(builder.lshr(builder.bitcast(x, o.fi), ci(52)), ci(0x7FF))
     # Unsigned: also true below 2^-54, where the subtraction wraps (0x3C9 = top12(2^-54),
     # 0x3F = top12(512) - top12(2^-54)).
     special = builder.icmp_unsigned(">=", builder.sub(abstop, ci(0x3C9)), ci(0x3F))
     # x = k ln2/N + r; exp(x) = 2^(k/N) exp(r), 2^(k/N) = scale (1 + tail).
     kd = fma(x, c(INVLN2N), c(SHIFT))
-    ki = builder.bitcast(kd, fi)
+    ki = builder.bitcast(kd, o.fi)
     kd = builder.fsub(kd, c(SHIFT))
     r = fma(kd, c(NEGLN2LON), fma(kd, c(NEGLN2HIN), x))
     idx = builder.shl(builder.and_(ki, ci(N - 1)), ci(1))
-
-    def lookup(i):
-        return (builder.bitcast(builder.load(builder.gep(tab, [i])), d),
-                builder.load(builder.gep(tab, [builder.add(i, ir.Constant(i64, 1))])))
-
-    if lanes:
-        tail, sb = ir.Constant(fd, ir.Undefined), ir.Constant(fi, ir.Undefined)
-        for k in range(lanes):
-            lane = ir.Constant(ir.IntType(32), k)
-            tk, sk = lookup(builder.extract_element(idx, lane))
-            tail = builder.insert_element(tail, tk, lane)
-            sb = builder.insert_element(sb, sk, lane)
-    else:
-        tail, sb = lookup(idx)
-    scale = builder.bitcast(builder.add(sb, builder.shl(ki, ci(52 - TABLE_BITS))), fd)
+    tail = builder.bitcast(o.gather(tab, idx), o.fd)
+    sb = o.gather(tab, builder.add(idx, ci(1)))
+    scale = builder.bitcast(builder.add(sb, builder.shl(ki, ci(52 - TABLE_BITS))), o.fd)
     r2 = builder.fmul(r, r)
     tmp = fma(builder.fmul(r2, r2), fma(r, c(C5), c(C4)),
               fma(fma(r, c(C3), c(C2)), r2, builder.fadd(tail, r)))
     return fma(scale, tmp, scale), special
 
 
-def _libm_exp(builder, v):
+def _libm_call(builder, name, v):
     d = ir.DoubleType()
-    return builder.call(builder.module.declare_intrinsic("llvm.exp", [d], ir.FunctionType(d, [d])), [v])
+    return builder.call(builder.module.declare_intrinsic(f"llvm.{name}", [d], ir.FunctionType(d, [d])), [v])
 
 
-def _table_ptr(context, builder, ty, arr):
-    return context.make_array(ty)(context, builder, arr).data
+def _libm_function(ir_of, name):
+    """An intrinsic f(x, table) for x a float or Lanes: the result of ir_of(builder, x, table
+    pointer) -> (result, special), with the special lanes redone by libm's `name`."""
+    @intrinsic
+    def _f(typingctx, x, table):
+        if x == lanes.lanes_t:
+            sig = lanes.lanes_t(x, table)
+        elif isinstance(x, types.Float):
+            sig = types.float64(x, table)
+        else:
+            return None
+
+        def codegen(context, builder, signature, args):
+            v = args[0] if x == lanes.lanes_t else context.cast(builder, args[0], signature.args[0], types.float64)
+            tab = context.make_array(signature.args[1])(context, builder, args[1]).data
+            res, special = ir_of(builder, v, tab)
+            out = cgutils.alloca_once_value(builder, res)
+            if x != lanes.lanes_t:
+                with cgutils.if_unlikely(builder, special):
+                    builder.store(_libm_call(builder, name, v), out)
+                return builder.load(out)
+            with cgutils.if_unlikely(builder, lanes.any_ir(builder, special)):
+                for q in range(v.type.count):
+                    lane = ir.Constant(ir.IntType(32), q)
+                    with builder.if_then(builder.extract_element(special, lane)):
+                        redo = _libm_call(builder, name, builder.extract_element(v, lane))
+                        builder.store(builder.insert_element(builder.load(out), redo, lane), out)
+            return builder.load(out)
+        return sig, codegen
+    return _f
 
 
-@intrinsic
-def _exp1(typingctx, x, table):
-    sig = types.float64(types.float64, table)
-
-    def codegen(context, builder, signature, args):
-        v = context.cast(builder, args[0], signature.args[0], types.float64)
-        res, special = _exp_ir(builder, v, _table_ptr(context, builder, signature.args[1], args[1]))
-        out = cgutils.alloca_once_value(builder, res)
-        with cgutils.if_unlikely(builder, special):
-            builder.store(_libm_exp(builder, v), out)
-        return builder.load(out)
-    return sig, codegen
-
-
-@intrinsic
-def _exp4(typingctx, y, off, table):
-    """y[off:off + 4] = exp(y[off:off + 4]): `exp` on four lanes at once (the same operations in
-    each lane, so the same bits); lanes outside the fast range are redone by libm."""
-    if not (isinstance(y, types.Array) and y.dtype == types.float64):
-        return None
-    sig = types.void(y, off, table)
-
-    def codegen(context, builder, signature, args):
-        ty, toff, tt = signature.args
-        vd = ir.VectorType(ir.DoubleType(), 4)
-        data = context.make_array(ty)(context, builder, args[0]).data
-        p = builder.gep(data, [context.cast(builder, args[1], toff, types.intp)])
-        vp = builder.bitcast(p, vd.as_pointer())
-        x = builder.load(vp, align=8)
-        res, special = _exp_ir(builder, x, _table_ptr(context, builder, tt, args[2]))
-        builder.store(res, vp, align=8)
-        any_special = builder.icmp_unsigned("!=", builder.bitcast(
-            builder.zext(special, ir.VectorType(ir.IntType(8), 4)), ir.IntType(32)),
-            ir.Constant(ir.IntType(32), 0))
-        with cgutils.if_unlikely(builder, any_special):
-            for k in range(4):
-                lane = ir.Constant(ir.IntType(32), k)
-                with builder.if_then(builder.extract_element(special, lane)):
-                    builder.store(_libm_exp(builder, builder.extract_element(x, lane)),
-                                  builder.gep(p, [ir.Constant(ir.IntType(64), k)]))
-        return context.get_dummy_value()
-    return sig, codegen
+_exp = _libm_function(_exp_ir, "exp")
 
 
 @njit(cache=True, inline="always")
 def exp(x):
-    """exp(x), equal to glibc's (FMA build) for every x."""
-    return _exp1(x, T)
+    """exp(x), equal to glibc's (FMA build) for every x; x a float or `lanes` Lanes."""
+    return _exp(x, T)
 
 
 @njit(cache=True, inline="always")
 def exp4(y, off):
     """y[off:off + 4] = exp(y[off:off + 4]), each value equal to `exp`'s."""
-    _exp4(y, off, T)
+    lanes.store(y, off, _exp(lanes.load(y, off), T))
 
 
 # glibc's sin and cos for |x| < 0.855469 (s_sin.c: TAYLOR_SIN, do_sin, do_cos), with the fused
@@ -224,47 +226,18 @@ SC_TABLE = _sincos_table()
 
 def _sincos_ir(builder, x, tab, want_sin):
     """glibc's sin (want_sin) or cos of x (a double or a vector of doubles): (result, special)."""
-    d, i64 = ir.DoubleType(), ir.IntType(64)
-    lanes = x.type.count if isinstance(x.type, ir.VectorType) else 0
-    fd = ir.VectorType(d, lanes) if lanes else d
-    fi = ir.VectorType(i64, lanes) if lanes else i64
-    suffix = f"{'v%d' % lanes if lanes else ''}f64"
-    fma_fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(fd, [fd, fd, fd]), f"llvm.fma.{suffix}")
-    fabs_fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(fd, [fd]), f"llvm.fabs.{suffix}")
-    csgn_fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(fd, [fd, fd]),
-                                             f"llvm.copysign.{suffix}")
-
-    def fma(a, b, c):
-        return builder.call(fma_fn, [a, b, c])
-
-    def c(v):
-        return _const(fd, v)
-
-    def ci(v):
-        return _const(fi, v)
-
-    hi = builder.and_(builder.lshr(builder.bitcast(x, fi), ci(32)), ci(0x7FFFFFFF))
+    o = _Ops(builder, x)
+    fma, c, ci = o.fma, o.c, o.ci
+    hi = builder.and_(builder.lshr(builder.bitcast(x, o.fi), ci(32)), ci(0x7FFFFFFF))
     low_edge = 0x3E500000 if want_sin else 0x3E400000
-    out_range = builder.or_(builder.icmp_unsigned("<", hi, ci(low_edge)),
-                            builder.icmp_unsigned(">=", hi, ci(0x3FEB6000)))
-    a = builder.call(fabs_fn, [x])
+    special = builder.or_(builder.icmp_unsigned("<", hi, ci(low_edge)),
+                          builder.icmp_unsigned(">=", hi, ci(0x3FEB6000)))
+    a = o.call("fabs", x)
     u = builder.fadd(a, c(SC_BIG))
     xr = builder.fsub(a, builder.fsub(u, c(SC_BIG)))
-    k = builder.and_(builder.bitcast(u, fi), ci(0xFFFFFFFF))
-    k = builder.select(out_range, ci(0), k)
-    base = builder.mul(k, ci(SC_STRIDE))
-
-    def entry(j):
-        if lanes:
-            v = ir.Constant(fd, ir.Undefined)
-            for q in range(lanes):
-                lane = ir.Constant(ir.IntType(32), q)
-                i = builder.add(builder.extract_element(base, lane), ir.Constant(i64, j))
-                v = builder.insert_element(v, builder.load(builder.gep(tab, [i])), lane)
-            return v
-        return builder.load(builder.gep(tab, [builder.add(base, ir.Constant(i64, j))]))
-
-    sn, ssn, cs, ccs = (entry(j) for j in range(4))
+    k = builder.and_(builder.bitcast(u, o.fi), ci(0xFFFFFFFF))
+    base = builder.mul(builder.select(special, ci(0), k), ci(SC_STRIDE))
+    sn, ssn, cs, ccs = (o.gather(tab, builder.add(base, ci(j))) for j in range(4))
     if want_sin:
         # do_sin(x, 0): dx = -0.0 where x <= 0.
         dx = builder.select(builder.fcmp_ordered("<=", x, c(0.0)), c(-0.0), c(0.0))
@@ -272,72 +245,25 @@ def _sincos_ir(builder, x, tab, want_sin):
         s = builder.fadd(xr, fma(builder.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), dx))
         cc = fma(xr, dx, builder.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2))))
         cor = fma(s, cs, fma(builder.fneg(cc), sn, fma(s, ccs, ssn)))
-        table = builder.call(csgn_fn, [builder.fadd(sn, cor), x])
+        table = o.call("copysign", builder.fadd(sn, cor), x)
         # TAYLOR_SIN(x * x, x, 0) below 0.126.
         x2 = builder.fmul(x, x)
         p = fma(x2, fma(x2, fma(x2, fma(x2, c(S5), c(S4)), c(S3)), c(S2)), c(S1))
         taylor = builder.fadd(x, fma(x2, fma(x, p, c(-0.0)), c(0.0)))
-        small = builder.fcmp_ordered("<", a, c(TAYLOR_LIMIT))
-        res = builder.select(small, taylor, table)
-        special = out_range
-    else:
-        # do_cos(x, 0): dx = -0.0 where x < 0.
-        dx = builder.select(builder.fcmp_ordered("<", x, c(0.0)), c(-0.0), c(0.0))
-        xr = builder.fadd(xr, dx)
-        xx = builder.fmul(xr, xr)
-        s = fma(builder.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), xr)
-        cc = builder.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2)))
-        ns = builder.fneg(s)
-        cor = fma(ns, sn, fma(builder.fneg(cc), cs, fma(ns, ssn, ccs)))
-        res = builder.fadd(cs, cor)
-        special = out_range
-    return res, special
+        return builder.select(builder.fcmp_ordered("<", a, c(TAYLOR_LIMIT)), taylor, table), special
+    # do_cos(x, 0): dx = -0.0 where x < 0.
+    dx = builder.select(builder.fcmp_ordered("<", x, c(0.0)), c(-0.0), c(0.0))
+    xr = builder.fadd(xr, dx)
+    xx = builder.fmul(xr, xr)
+    s = fma(builder.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), xr)
+    cc = builder.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2)))
+    ns = builder.fneg(s)
+    cor = fma(ns, sn, fma(builder.fneg(cc), cs, fma(ns, ssn, ccs)))
+    return builder.fadd(cs, cor), special
 
 
-def _libm_call(builder, name, v):
-    d = ir.DoubleType()
-    return builder.call(builder.module.declare_intrinsic(f"llvm.{name}", [d], ir.FunctionType(d, [d])), [v])
-
-
-def _sincos_intrinsic(want_sin):
-    name = "sin" if want_sin else "cos"
-
-    @intrinsic
-    def _one(typingctx, x, table):
-        from .lanes import lanes_t
-        if x == lanes_t:
-            sig = lanes_t(x, table)
-        elif isinstance(x, types.Float):
-            sig = types.float64(x, table)
-        else:
-            return None
-
-        def codegen(context, builder, signature, args):
-            v = args[0] if x == lanes_t else context.cast(builder, args[0], signature.args[0], types.float64)
-            res, special = _sincos_ir(builder, v, _table_ptr(context, builder, signature.args[1], args[1]),
-                                      want_sin)
-            out = cgutils.alloca_once_value(builder, res)
-            if x != lanes_t:
-                with cgutils.if_unlikely(builder, special):
-                    builder.store(_libm_call(builder, name, v), out)
-                return builder.load(out)
-            n = v.type.count
-            any_special = builder.icmp_unsigned("!=", builder.bitcast(
-                builder.zext(special, ir.VectorType(ir.IntType(8), n)), ir.IntType(8 * n)),
-                ir.Constant(ir.IntType(8 * n), 0))
-            with cgutils.if_unlikely(builder, any_special):
-                for q in range(n):
-                    lane = ir.Constant(ir.IntType(32), q)
-                    with builder.if_then(builder.extract_element(special, lane)):
-                        cur = builder.load(out)
-                        redo = _libm_call(builder, name, builder.extract_element(v, lane))
-                        builder.store(builder.insert_element(cur, redo, lane), out)
-            return builder.load(out)
-        return sig, codegen
-    return _one
-
-
-_sin, _cos = _sincos_intrinsic(True), _sincos_intrinsic(False)
+_sin = _libm_function(lambda builder, x, tab: _sincos_ir(builder, x, tab, True), "sin")
+_cos = _libm_function(lambda builder, x, tab: _sincos_ir(builder, x, tab, False), "cos")
 
 
 @njit(cache=True, inline="always")

@@ -74,6 +74,24 @@ def _scale(v, half_range, clip):
 
 
 @njit(cache=True, inline="always")
+def _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip):
+    """kernel.observe's scaled inputs on Lanes (the raw ones are the state itself)."""
+    return _scale(x, r_x, clip), _scale(xd, r_xd, clip), _scale(th, r_th, clip), _scale(thd, r_thd, clip)
+
+
+@njit(cache=True, inline="always")
+def _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts, e, f):
+    """learners.ac_observe on Lanes: the critic's factors of the inputs c into e and f; returns
+    (1/Z, V)."""
+    lanes.store(uL, 0, c0)
+    lanes.store(uL, W, c1)
+    lanes.store(uL, 2 * W, c2)
+    lanes.store(uL, 3 * W, c3)
+    iz = exponentials_lanes(uL, centres, inv_widths, offsets, counts, e)
+    return iz, value_of_lanes(vL, e, iz, offsets, counts, f)
+
+
+@njit(cache=True, inline="always")
 def _reflex(x, th, ref_x, ref_th):
     """cartpole.reflex on Lanes."""
     pos = lanes.where(x < -ref_x, 1.0, th > ref_th)
@@ -123,10 +141,8 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     x0, V, inv_z, e_filt, explore, notcheck, active = zero, zero, zero, zero, zero, zero, zero
     nxt = 0
     n_active = 0
-    starting = zero
     for k in range(W):
         ist[I_RUN, k] = -1
-        ist[I_STEPS, k] = -1  # -1: start a trial
     while True:
         # Free lanes take the next run; lanes between trials start one.
         starting = zero
@@ -165,16 +181,11 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         if n_active == 0:
             break
         if lanes.any_set(starting):
-            s0, s1 = _scale(x, r_x, clip), _scale(xd, r_xd, clip)
-            s2, s3 = _scale(th, r_th, clip), _scale(thd, r_thd, clip)
+            s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
             if ac_on:
                 # ac_observe of the new trials' first states, kept only in their lanes.
-                lanes.store(uL, 0, x if critic_raw else s0)
-                lanes.store(uL, W, xd if critic_raw else s1)
-                lanes.store(uL, 2 * W, th if critic_raw else s2)
-                lanes.store(uL, 3 * W, thd if critic_raw else s3)
-                iz = exponentials_lanes(uL, centres, inv_widths, offsets, counts, e_tmp)
-                Vs = value_of_lanes(vL, e_tmp, iz, offsets, counts, f_tmp)
+                c0, c1, c2, c3 = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
+                iz, Vs = _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts, e_tmp, f_tmp)
                 for j in range(n_e):
                     lanes.store(e_old, W * j, lanes.where(starting, lanes.load(e_tmp, W * j),
                                                           lanes.load(e_old, W * j)))
@@ -224,16 +235,12 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         x, xd = lanes.where(stepping, xn, x), lanes.where(stepping, xdn, xd)
         th, thd = lanes.where(stepping, thn, th), lanes.where(stepping, thdn, thd)
         fail = lanes.where(lanes.fabs(x) > x_lim, 1.0, lanes.fabs(th) > th_lim)
-        s0, s1 = _scale(x, r_x, clip), _scale(xd, r_xd, clip)
-        s2, s3 = _scale(th, r_th, clip), _scale(thd, r_thd, clip)
+        s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
         if ac_on:
             # learners.ac_learn: factors of x', TD error (Eq. 9), actor (Eq. 5), critic (Eq. 8).
-            lanes.store(uL, 0, x if critic_raw else s0)
-            lanes.store(uL, W, xd if critic_raw else s1)
-            lanes.store(uL, 2 * W, th if critic_raw else s2)
-            lanes.store(uL, 3 * W, thd if critic_raw else s3)
-            iz_new = exponentials_lanes(uL, centres, inv_widths, offsets, counts, e_new)
-            V_next = value_of_lanes(vL, e_new, iz_new, offsets, counts, f_new)
+            c0, c1, c2, c3 = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
+            iz_new, V_next = _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts,
+                                         e_new, f_new)
             R = lanes.where(fail, -1.0, 0.0)
             delta = R + gamma * V_next - V
             if td_term == TERMINAL_ZERO:

@@ -90,8 +90,7 @@ def _kernel_for(pk, kernel, static_shape):
     return (run_lanes if covered and kernel != "scalar" else run_many), code
 
 
-def _kernel_call(pk, runs, inits, n_rec, static_shape=True, kernel="auto"):
-    fn, code = _kernel_for(pk, kernel, static_shape)
+def _kernel_call(pk, fn, code, runs, inits, n_rec):
     n = len(runs)
     status = np.zeros(n, np.int64)
     trials = np.zeros(n, np.int64)
@@ -137,11 +136,11 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
         raise ValueError("no runs requested: the grid is empty")
     inits = np.column_stack([inits_deg[:, 0], np.radians(inits_deg[:, 1])])
     pk = pack(cfg)
-    _kernel_for(pk, kernel, static_shape)  # a bad choice fails before any work
+    fn, code = _kernel_for(pk, kernel, static_shape)  # a bad choice fails before any work
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
     key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
            + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
-    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, runs[a:b], inits[a:b], n_rec, static_shape, kernel), threads, chunk,
+    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, fn, code, runs[a:b], inits[a:b], n_rec), threads, chunk,
                     label, chunk_dir, progress)
 
 
