@@ -1,5 +1,8 @@
-# The conventions read from the authors' cart-pole program (REPRODUCTION_NOTES §4).
-# Not reproduced: the program adds critic bases at run time (up to 500); here the grid is fixed.
+# The conventions read from the authors' cart-pole program (archive/morimoto/pole_balancing_2d/
+# rl_rbf_ico/cart_pole.c in the group's public repository gorobots_edu; docs/REPORT.md).
+# Departures, each named: the program adds critic bases at run time (up to 500; here the grid is
+# fixed); its unit draw is a sum of 12 uniforms minus 6 (here Box-Muller); its ICO learner
+# updates with the inputs of the step after the reflex change (here those of the step before).
 /**:
   ros__parameters:
     use_sim_time: true
@@ -17,9 +20,11 @@ cartpole_sim:
     init_noise: uniform      # x_dot, theta_dot uniform in +-1e-4
     init_noise_xdot: 0.0001
     init_noise_thetadot: 0.0001
+    init_noise_per_trial: true   # drawn anew at every trial
     max_trial_steps: 50000
     max_trials: 1000
-    success_rule: two_trial  # a second 50,000-step trial with exploration and ICO learning off
+    success_rule: second_success  # after the first 50,000-step trial exploration and ICO learning
+                                  # are off for good; the next 50,000-step trial ends the run
 
 ico_learner:
   ros__parameters:
@@ -53,8 +58,10 @@ actor_critic:
     prune: 0.001             # normalized activations below 0.001 set to 0
     td_terminal: terminal    # delta = r - V(x) at failure
     td_clip: 1.0
+    td_timing: program       # learn after the plant step at x'; the pre-update V(x') is kept
+    w_reset: 0.0             # the program's |k| > 50 reset: 51 here; off (docs/REPORT.md measures it)
 
 mixer:
   ros__parameters:
     zeta: 0.5
-    zeta_alone: true
+    zeta_alone: false        # a learner alone drives the force: F = 10 u

@@ -3,6 +3,7 @@ by the batch engine alike. One schema names every parameter, its type, range and
 nodes declare their ROS parameters from it, and `load` refuses a bad file before any work starts.
 """
 import math
+import os
 from dataclasses import dataclass, field
 
 import yaml
@@ -97,8 +98,11 @@ SCHEMA = {
            "(false: once per run, so every trial restarts from the same state)."),
         _p("max_trial_steps", "int", 50000, "A trial that lasts this many steps is a success.", lo=1),
         _p("max_trials", "int", 1000, "Trials per learning run at most.", lo=1),
-        _p("success_rule", "str", "single", "single: one trial of max_trial_steps; two_trial: then a second one "
-           "with exploration and ICO learning off (the authors' code).", choices=("single", "two_trial")),
+        _p("success_rule", "str", "single", "single: one trial of max_trial_steps; two_trial: then at once a "
+           "second one with exploration and ICO learning off (if it fails, learning resumes as before); "
+           "second_success: after the first such trial exploration and ICO learning are off for good, and "
+           "the run succeeds at the next one (the authors' program).",
+           choices=("single", "two_trial", "second_success")),
     ],
     "robot_sim": SIM_PROTOCOL + [
         _p("dt", "float", 0.01, "Simulator step [s] (pymunk).", lo=0.0, hi=1.0, lo_open=True),
@@ -184,6 +188,12 @@ SCHEMA = {
            "or absorbing (the state keeps its reward forever: R / (1 - gamma) - V).",
            choices=("terminal", "bootstrap", "absorbing")),
         _p("td_clip", "float", 0.0, "Clip delta to +-td_clip; 0: no clipping.", lo=0.0, hi=1e6),
+        _p("td_timing", "str", "paper", "paper: the critic learns at x, the actor with the inputs of x, and V(x') is "
+           "re-read after the update; program (the authors' program): both learn at x' after the plant step, "
+           "the next step's V(x) is V(x') from before the update, and V(x) = 0 at a trial's start.",
+           choices=("paper", "program")),
+        _p("w_reset", "float", 0.0, "An actor weight is set to 0 once |w_k| >= w_reset (the authors' program: "
+           "(int)|k| > 50, i.e. 51); 0: never.", lo=0.0, hi=1e9),
         _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
         _p("learn_in_check", "bool", True, "The actor and critic keep learning in check trials (the cart-pole's "
            "two-trial rule in the authors' code); false: nothing learns there (the robot's success test)."),
@@ -196,6 +206,18 @@ SCHEMA = {
     ],
 }
 SECTIONS = tuple(SCHEMA)
+
+# What a running node takes from the next step on (`ros2 param set`): rates, exploration, zeta,
+# timeouts and publishing rates. Every other parameter shapes the run (the plant, the grid, the
+# inputs, seeds, files, modes) and is read-only once the node runs.
+LIVE = {
+    "cartpole_sim": {"command_timeout", "state_every", "clock_every"},
+    "robot_sim": {"command_timeout", "state_every", "clock_every"},
+    "ico_learner": {"mu", "threshold"},
+    "actor_critic": {"alpha", "lam", "tau", "xi", "v_max", "v_min", "sigma_rate", "noise_filter", "noise_decay",
+                     "td_clip", "w_reset"},
+    "mixer": {"zeta", "zeta_alone"},
+}
 
 
 def params_of(section):
@@ -269,19 +291,32 @@ def defaults():
     return cfg
 
 
-def load(path):
-    """Read and check an experiment file; raises ConfigError naming the file and key."""
+def _read(path):
     try:
         with open(path) as f:
-            doc = yaml.safe_load(f)
+            return yaml.safe_load(f)
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from None
-    return from_dict(doc, str(path))
 
 
-def from_dict(doc, source="<dict>"):
+def load(path):
+    """Read and check an experiment file, or a list of them applied in order (the last wins, as
+    for several ROS 2 --params-file); raises ConfigError naming the file and key."""
+    paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
+    if len(paths) == 1:
+        return from_dict(_read(paths[0]), str(paths[0]))
+    merged = {}
+    for p in paths:
+        doc = _read(p)
+        from_dict(doc, str(p), cross=False)  # each file's own names and values, with its name
+        for section, body in doc.items():
+            merged.setdefault(section, {"ros__parameters": {}})["ros__parameters"].update(body["ros__parameters"])
+    return from_dict(merged, " + ".join(str(p) for p in paths))
+
+
+def from_dict(doc, source="<dict>", cross=True):
     if not isinstance(doc, dict):
         raise ConfigError(f"{source}: expected a mapping of node names to ros__parameters")
     sections = {s: {p.name: p.default for p in COMMON + SCHEMA[s]} for s in SCHEMA}
@@ -305,7 +340,8 @@ def from_dict(doc, source="<dict>"):
                 sections[t][key] = check_value(params_of(t)[key], value, where)
                 given.setdefault(t, set()).add(key)
     cfg = Config(sections, source, given)
-    cross_check(cfg)
+    if cross:
+        cross_check(cfg)
     return cfg
 
 

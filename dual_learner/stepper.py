@@ -13,8 +13,9 @@ from .core.ico import ico_output
 from .core.learners import ac_act, ac_learn, ac_observe, decay_scale, ico_learn
 from .core.mixer import mix
 from .core.noise import STREAM_EXPLORATION, stream_key
+from .core.td import TIMING_PROGRAM
 from .engine import pack as L
-from .engine.kernel import initial_velocities, observe
+from .engine.kernel import ac_params, initial_velocities, observe
 from .engine.pack import pack
 
 
@@ -44,6 +45,7 @@ class CartPoleSim:
         self.max_steps = int(self.P[L.MAX_STEPS])
         self.max_trials = int(self.P[L.MAX_TRIALS])
         self.two_trial = self.P[L.TWO_TRIAL] != 0.0
+        self.for_good = int(self.P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
         self.total = 0
         self.trial = 0
         self.checking = False
@@ -114,7 +116,7 @@ class CartPoleSim:
             self.done, self.status = True, "success"
         elif self.trial >= self.max_trials:
             self.done, self.status = True, "trial_limit"
-        self.checking = ok and self.two_trial and not self.checking
+        self.checking = (ok and self.two_trial and not self.checking) or (self.checking and self.for_good)
         return summary
 
     def next_trial(self):
@@ -217,15 +219,18 @@ S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV, S_ARR = range(9)
 def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_old, e_new, y_old, y_new, S,
                         uc, ua, ua_prev, first, last, terminal, reward, check, step):
     """ActorCritic.on_observation's arithmetic: the kernel's calls, in the kernel's order."""
+    program = int(P[L.TD_TIMING]) == TIMING_PROGRAM
     if first or S[S_PREV] == 0.0:
         S[S_INVZ], S[S_V] = ac_observe(v, uc, centres, inv_widths, offsets, counts, P[L.PRUNE], e_old, y_old)
+        if program:
+            S[S_V] = 0.0
         S[S_FILT] = 0.0
     else:
+        ua_learn = ua if program else ua_prev
+        learn = (not check) or P[L.LEARN_CHECK] != 0.0
         _, S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
             v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
-            ua_prev, reward, terminal, S[S_V], S[S_EPS], S[S_N], S[S_SIGMA], S[S_SIG], int(P[L.EXPL]),
-            P[L.ALPHA], P[L.LAM], P[L.GAMMA], int(P[L.TD_TERM]), P[L.TD_CLIP], P[L.SIG_RATE], P[L.XI],
-            (not check) or P[L.LEARN_CHECK] != 0.0)
+            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, ac_params(P))
     S[S_PREV] = 0.0
     if last:
         if terminal and reward > 0.0 and not check:

@@ -89,10 +89,44 @@ def test_actor_eq3_eq4_eq5():
 def test_lowpass_and_learned_sigma():
     assert actor.lowpass(1.0, 3.0, 0.01) == pytest.approx(0.99 + 0.03)
     assert actor.learned_sigma(0.0, 5.0) == pytest.approx(2.5)
+    # One step by hand: sigma = 2.5, unit draw n = 0.4, applied noise eps = sigma n = 1.0,
+    # alpha = sigma_rate = 0.5, delta = 0.8, x = 2.
     w = np.zeros(1)
-    s = actor.learned_sigma_update(w, np.array([2.0]), 0.0, 1.0, 2.5, 0.5, 0.5, 5.0, 0.8)
+    s = actor.learned_sigma_update(w, np.array([2.0]), 0.0, 2.5 * 0.4, 2.5, 0.5, 0.5, 5.0, 0.8)
     assert w[0] == pytest.approx(0.5 * 0.8 * (1.0 / 6.25) * 2.0)
-    assert s == pytest.approx(0.5 * 0.8 * max(-1.0, (1 - 6.25) * 0.5 / 6.25))
+    assert s == pytest.approx(0.5 * 0.8 * ((1.0 - 6.25) * 0.5 / 6.25))
+    # Clipping of both gradients at +-1: eps = 10 gives eps / sigma^2 = 1.6 and a sigma term of 7.5.
+    w = np.zeros(1)
+    s = actor.learned_sigma_update(w, np.array([1.0]), 0.0, 10.0, 2.5, 0.5, 0.5, 5.0, 1.0)
+    assert w[0] == pytest.approx(0.5) and s == pytest.approx(0.5)
+
+
+def test_learned_sigma_step_is_unbiased():
+    """With eps = sigma n the sigma step's mean over unit draws n is zero: (n^2 - 1)(1 - sigma/5)
+    has mean 0 (sigma = 4.5 keeps the clipping's share below 1e-4). Writing n for eps in the
+    step, as an earlier reading did, gives a mean of (1/sigma^2 - 1)(1 - sigma/5) = -0.095."""
+    n = noise.normals(7, 0, noise.STREAM_EXPLORATION, 0, 200_000)
+    sigma = 4.5
+    s0 = math.log(sigma / (5.0 - sigma))
+    assert actor.learned_sigma(s0, 5.0) == pytest.approx(sigma)
+    w, x = np.zeros(1), np.zeros(1)
+    steps = np.array([actor.learned_sigma_update(w, x, s0, sigma * k, sigma, 0.5, 1.0, 5.0, 1.0) - s0 for k in n])
+    se = steps.std() / math.sqrt(steps.size)
+    assert abs(steps.mean()) < 3.0 * se, (steps.mean(), se)
+    biased = np.clip((n * n - sigma * sigma) * (1.0 - sigma / 5.0) / sigma ** 2, -1.0, 1.0)
+    assert biased.mean() < -20.0 * se
+    # The actor step clip(eps / sigma^2) has mean zero as well.
+    g = np.clip(sigma * n / sigma ** 2, -1.0, 1.0)
+    assert abs(g.mean()) < 3.0 * g.std() / math.sqrt(g.size)
+
+
+def test_actor_reset_large_weights():
+    w = np.array([50.9, -51.0, 3.0, 60.0])
+    actor.reset_large(w, 51.0)
+    assert list(w) == [50.9, 0.0, 3.0, 0.0]
+    w = np.array([1e6])
+    actor.reset_large(w, 0.0)
+    assert w[0] == 1e6
 
 
 def test_td_error_variants():

@@ -14,6 +14,9 @@ from dual_learner.stepper import CartPoleSim, run_in_process
     ("paper_cfg", {"/**.use_rl": False}),
     ("paper_cfg", {"ico_learner.start_trial": 3}),
     ("authors_cfg", {"cartpole_sim.max_trial_steps": 300}),
+    ("authors_cfg", {"cartpole_sim.max_trial_steps": 300, "actor_critic.w_reset": 2.0,
+                     "actor_critic.td_timing": "paper", "cartpole_sim.success_rule": "two_trial"}),
+    ("authors_cfg", {"/**.use_ico": False}),
 ])
 def test_roles_in_process_equal_engine(request, preset, overrides):
     base = {"cartpole_sim.max_trial_steps": 1500, "cartpole_sim.max_trials": 25,
@@ -41,3 +44,24 @@ def test_invalid_command_ends_trial_without_integrating(paper_cfg):
     assert obs.last and obs.terminal and obs.reward == -1.0
     sim.next_trial()
     assert sim.trial == 1 and sim.observation().first
+
+
+def test_second_success_rule_keeps_exploration_off_for_good(authors_cfg):
+    """The authors' program: after the first balanced trial, exploration and ICO learning stay off
+    (every later trial is a check trial, failed or not) and the next balanced trial ends the run."""
+    seen_failed_check = seen_second_success = False
+    for x, th, max_trials in ((2.1, 11.0, 40), (0.5, 2.0, 200)):
+        cfg = authors_cfg.with_overrides({"cartpole_sim.max_trial_steps": 120, "cartpole_sim.max_trials": max_trials,
+                                          "cartpole_sim.init_x": x, "cartpole_sim.init_theta_deg": th})
+        log, _, summary = run_in_process(cfg)
+        first = next(i for i, t in enumerate(log) if t["success"])
+        assert all(not t["check_trial"] for t in log[:first + 1])
+        assert all(t["check_trial"] for t in log[first + 1:])
+        assert (summary["status"] == "success") == (sum(t["success"] for t in log) == 2)
+        if summary["status"] == "success":
+            assert log[-1]["success"]
+            seen_second_success = True
+        seen_failed_check |= any(not t["success"] for t in log[first + 1:])
+        r = run_batch(cfg, [(x, th)], [0], progress=False)
+        assert int(r["trials"][0]) == len(log) and STATUS_NAMES[int(r["status"][0])] == summary["status"]
+    assert seen_failed_check and seen_second_success, "the cases do not cover both outcomes"

@@ -4,7 +4,7 @@ import math
 from numba import njit
 
 EXPLORATION_DOYA = 0     # Eq. 4: eps = xi n clip((Vmax - V)/(Vmax - Vmin), 0, 1)
-EXPLORATION_LEARNED = 1  # authors' code: eps = sigma n, sigma = xi / (1 + e^-s), s learned
+EXPLORATION_LEARNED = 1  # authors' code: eps = sigma n, sigma = xi / (1 + e^-s), s learned from eps
 EXPLORATIONS = {"doya": EXPLORATION_DOYA, "learned_sigma": EXPLORATION_LEARNED}
 
 
@@ -62,9 +62,21 @@ def actor_update(w, x, alpha, delta, eps):
 
 
 @njit(cache=True, inline="always")
-def learned_sigma_update(w, x, s, n, sigma, alpha, sigma_rate, sigma_max, delta):
-    """The authors' Gullapalli-style step; returns the new s."""
-    g = alpha * delta * clip1(n / (sigma * sigma))
+def learned_sigma_update(w, x, s, eps, sigma, alpha, sigma_rate, sigma_max, delta):
+    """The authors' Gullapalli-style step for the applied noise eps = sigma n; returns the new s.
+    w_k += alpha delta clip(eps / sigma^2) x_k; s += sigma_rate delta clip((eps^2 - sigma^2)
+    (1 - sigma / sigma_max) / sigma^2), whose mean over n is zero but for the clipping."""
+    g = alpha * delta * clip1(eps / (sigma * sigma))
     for k in range(x.shape[0]):
         w[k] += g * x[k]
-    return s + sigma_rate * delta * clip1((n * n - sigma * sigma) * (1.0 - sigma / sigma_max) / (sigma * sigma))
+    return s + sigma_rate * delta * clip1((eps * eps - sigma * sigma) * (1.0 - sigma / sigma_max) / (sigma * sigma))
+
+
+@njit(cache=True, inline="always")
+def reset_large(w, limit):
+    """The authors' program sets an actor weight to 0 once |w_k| >= limit (its (int)|k| > 50);
+    limit <= 0: never."""
+    if limit > 0.0:
+        for k in range(w.shape[0]):
+            if abs(w[k]) >= limit:
+                w[k] = 0.0

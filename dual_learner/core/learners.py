@@ -1,15 +1,16 @@
 """One learner step each, composed from the equations; the batch kernels and the nodes both call
 these, so the graph and the engine perform the same floating-point operations in the same order."""
 import math
+from collections import namedtuple
 
 from numba import njit
 
 from .actor import (EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma,
-                    learned_sigma_update, lowpass)
+                    learned_sigma_update, lowpass, reset_large)
 from .critic import exponentials, keep_next, update_value_kept, value_of
 from .ico import ico_update
 from .noise import normal
-from .td import td_error
+from .td import TIMING_PROGRAM, td_error
 
 
 @njit(cache=True, inline="always")
@@ -37,23 +38,37 @@ def ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y):
     return inv_z, value_of(v, e, inv_z, offsets, counts, prune, y)
 
 
+# The actor-critic's constants as ac_learn takes them (one record, not ten arguments).
+AcParams = namedtuple("AcParams", "exploration alpha lam gamma terminal_rule td_clip sigma_rate xi timing w_reset")
+
+
 @njit(cache=True, inline="always")
 def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_widths, offsets,
-             counts, prune, ua, R, terminal, V, eps, n, sigma, s, exploration,
-             alpha, lam, gamma, terminal_rule, td_clip, sigma_rate, xi, learn):
+             counts, prune, ua, R, terminal, V, eps, sigma, s, learn, hp):
     """Critic factors of x' (into e_new), TD error (Eq. 9), actor (Eq. 5) and critic (Eq. 8)
     updates. e_old, inv_z_old hold the factors of x, and y_old what `ac_observe` (or the previous
-    call) wrote for x; on return e_old and y_old hold those of x', the next call's x. Returns
-    (delta, V(x') after the update, s, 1/Z of x'); e_new, y_new are scratch."""
+    call) wrote for x; on return e_old and y_old hold those of x', the next call's x. ua: the
+    actor's inputs the update uses (those of x; of x' under the program's timing). Returns
+    (delta, V(x') for the next step's TD error, s, 1/Z of x'); e_new, y_new are scratch.
+
+    timing TIMING_PAPER: the critic learns at x and V(x') is re-read after the update;
+    TIMING_PROGRAM (the authors' program): it learns at x' and the next step keeps V(x') as it
+    was before the update. hp: the learner's AcParams."""
+    exploration, alpha, lam, gamma, terminal_rule, td_clip, sigma_rate, xi, timing, w_reset = hp
     inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new)
     delta = td_error(R, V, V_next, gamma, terminal, terminal_rule, td_clip)
     if learn:
         if exploration == EXPLORATION_DOYA:
             actor_update(w, ua, alpha, delta, eps)
         elif sigma > 0.0 and eps != 0.0:
-            s = learned_sigma_update(w, ua, s, n, sigma, alpha, sigma_rate, xi, delta)
-        V_next = update_value_kept(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, V_next, offsets,
-                                   counts, prune, y_old, y_new)
+            s = learned_sigma_update(w, ua, s, eps, sigma, alpha, sigma_rate, xi, delta)
+        reset_large(w, w_reset)
+        if timing == TIMING_PROGRAM:
+            update_value_kept(v, e_new, inv_z_new, lam * delta, e_new, inv_z_new, V_next, offsets,
+                              counts, prune, y_new, y_new)
+        else:
+            V_next = update_value_kept(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, V_next, offsets,
+                                       counts, prune, y_old, y_new)
     keep_next(e_new, y_new, e_old, y_old, counts, prune)
     return delta, V_next, s, inv_z_new
 

@@ -6,6 +6,13 @@ TERMINAL_BOOTSTRAP = 1  # at failure delta = R + gamma V(x') - V(x), as Eq. 9 is
 TERMINAL_ABSORBING = 2  # the terminal state keeps its reward forever: delta = R / (1 - gamma) - V(x)
 TERMINALS = {"terminal": TERMINAL_ZERO, "bootstrap": TERMINAL_BOOTSTRAP, "absorbing": TERMINAL_ABSORBING}
 
+# When the learners update (core.learners.ac_learn): the paper's reading (the critic learns at x,
+# V(x') re-read after the update) or the authors' program's (it learns at x', the actor with the
+# inputs of x'; the pre-update V(x') is the next step's V(x), and V(x) = 0 at a trial's start).
+TIMING_PAPER = 0
+TIMING_PROGRAM = 1
+TIMINGS = {"paper": TIMING_PAPER, "program": TIMING_PROGRAM}
+
 
 def gamma_of(dt, tau):
     return 1.0 - dt / tau

@@ -8,15 +8,17 @@ from numba import literally, njit
 from ..core.cartpole import failed, reflex, rk4, scale
 from ..core.actor import actor_output
 from ..core.ico import ico_output
-from ..core.learners import ac_act, ac_learn, ac_observe, ico_learn
+from ..core.learners import AcParams, ac_act, ac_learn, ac_observe, ico_learn
 from ..core.mixer import mix
 from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
+from ..core.td import TIMING_PROGRAM
 from .borrow import borrowed, static_counts, static_offsets
 from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
                    GAMMA, ICO_ON, ICO_RAW, ICO_START, INIT_PER_TRIAL, INIT_SD_THD, INIT_SD_XD,
                    INIT_UNIFORM, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
                    MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, SIG_RATE, TD_CLIP,
-                   TD_TERM, TH_LIM, THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE)
+                   TD_TERM, TD_TIMING, TH_LIM, THRESH, TWO_TRIAL, VMAX, VMIN, ACTOR_RESET, X_LIM, XI, ZETA,
+                   ZETA_ALONE, RULE_SECOND_SUCCESS)
 
 TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
 STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diverged"}
@@ -61,6 +63,13 @@ def initial_velocities(P, seed, run, trial):
         u1, u2 = uniform_pair(key, c)
         return P[INIT_SD_XD] * (2.0 * u1 - 1.0), P[INIT_SD_THD] * (2.0 * u2 - 1.0)
     return P[INIT_SD_XD] * normal(key, 2 * c), P[INIT_SD_THD] * normal(key, 2 * c + 1)
+
+
+@njit(cache=True, inline="always")
+def ac_params(P):
+    """The actor-critic's constants from P, as core.learners.ac_learn takes them."""
+    return AcParams(int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]), P[TD_CLIP], P[SIG_RATE], P[XI],
+                    int(P[TD_TIMING]), P[ACTOR_RESET])
 
 
 @njit(cache=True, nogil=True)
@@ -108,10 +117,13 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     expl, sig_rate, beta, prune = int(P[EXPL]), P[SIG_RATE], P[BETA], P[PRUNE]
     td_term, td_clip = int(P[TD_TERM]), P[TD_CLIP]
     zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
+    program = int(P[TD_TIMING]) == TIMING_PROGRAM
+    for_good = int(P[TWO_TRIAL]) == RULE_SECOND_SUCCESS
+    hp = ac_params(P)
     s_sig = 0.0
     total = 0
     trial = 0
-    checking = False  # the second trial of the two-trial success rule
+    checking = False  # the two-trial rules' second trial: exploration and ICO learning off
     n_rec = rec.shape[0]
     while trial < max_trials:
         ico_act = ico_on and trial >= P[ICO_START]
@@ -125,6 +137,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             pick(raw, sc, critic_raw, uc)
             inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts,
                                   prune, e_old, y_old)
+            if program:
+                V = 0.0
         e_filt = 0.0
         steps = 0
         ok = True
@@ -151,10 +165,11 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             if ac_active:
                 R = -1.0 if fail else 0.0
                 pick(raw, sc, critic_raw, uc)
+                if program:
+                    pick(raw, sc, actor_raw, ua)
                 delta, V, s_sig, inv_z = ac_learn(
                     v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets,
-                    counts, prune, ua, R, fail, V, eps, n, sigma, s_sig, expl, alpha, lam, gamma,
-                    td_term, td_clip, sig_rate, xi, True)
+                    counts, prune, ua, R, fail, V, eps, sigma, s_sig, True, hp)
             x0_n[0] = reflex(x, th, ref_x, ref_th)
             if ico_act and not checking:
                 ico_learn(rho, z, x0, x0_n, mask, mu, rule, thresh)
@@ -183,7 +198,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
                 checking = True
                 continue
             return SUCCESS, trial, total
-        checking = False
+        checking = checking and for_good
     return TRIAL_LIMIT, trial, total
 
 

@@ -30,7 +30,8 @@ from .kernel import DIVERGED, REC_RHO, REC_STEPS, REC_W, SUCCESS, TRIAL_LIMIT, i
 from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
                    GAMMA, ICO_ON, ICO_RAW, ICO_START, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
                    MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, TD_CLIP, TD_TERM, TH_LIM,
-                   THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE)
+                   THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE, TD_TIMING, ACTOR_RESET,
+                   RULE_SECOND_SUCCESS)
 
 W = lanes.WIDTH
 
@@ -38,7 +39,8 @@ W = lanes.WIDTH
 def eligible(P, counts, code, rho0):
     """Whether run_lanes covers this configuration (else use kernel.run_many)."""
     return (code != 0 and len(counts) == 4 and P[ICO_START] == 0.0 and P[AC_START] == 0.0
-            and not P[PRUNE] > 0.0 and int(P[EXPL]) == EXPLORATION_DOYA and len(rho0) == 1)
+            and not P[PRUNE] > 0.0 and int(P[EXPL]) == EXPLORATION_DOYA and len(rho0) == 1
+            and P[TD_TIMING] == 0.0 and P[ACTOR_RESET] == 0.0 and int(P[TWO_TRIAL]) != RULE_SECOND_SUCCESS)
 
 
 @njit(cache=True, nogil=True)

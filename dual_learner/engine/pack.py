@@ -7,7 +7,7 @@ import numpy as np
 from ..config import critic_grid, sim_section
 from ..core.actor import EXPLORATIONS
 from ..core.ico import RULES
-from ..core.td import TERMINALS, gamma_of
+from ..core.td import TERMINALS, TIMINGS, gamma_of
 
 # Slots of the float parameter vector P (numba reads module globals as constants).
 DT, G, M, MP, L, MU_C, MU_P, GAIN, X_LIM, TH_LIM, REF_X, REF_TH = range(12)
@@ -16,7 +16,11 @@ MAX_STEPS, MAX_TRIALS, TWO_TRIAL, INIT_PER_TRIAL = range(22, 26)
 ICO_ON, ICO_RAW, MU, RULE, THRESH, ICO_START = range(26, 32)
 AC_ON, ACTOR_RAW, CRITIC_RAW, ALPHA, LAM, GAMMA, XI, VMAX, VMIN, EXPL, SIG_RATE, BETA = range(32, 44)
 PRUNE, TD_TERM, TD_CLIP, AC_START, ZETA, ZETA_ALONE, LEARN_CHECK, DECAY = range(44, 52)
-NP = 52
+TD_TIMING, ACTOR_RESET = range(52, 54)
+NP = 54
+# P[TWO_TRIAL]: cartpole_sim.success_rule.
+SUCCESS_RULES = {"single": 0, "two_trial": 1, "second_success": 2}
+RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 1, 2
 
 # Slots of the robot's world vector W (Sec. 5.2).
 (W_HALF, W_SX, W_SY, W_HEAD, W_HRANGE, W_GX, W_GY, W_BX, W_BY, W_SENSE, W_REWARD_D, W_RESET_D, W_SPEED,
@@ -69,7 +73,7 @@ def pack(cfg, init=None, cartpole=True):
     P[INIT_SD_THD] = sim["init_noise_thetadot"]
     P[MAX_STEPS] = sim["max_trial_steps"]
     P[MAX_TRIALS] = sim["max_trials"]
-    P[TWO_TRIAL] = sim["success_rule"] == "two_trial"
+    P[TWO_TRIAL] = SUCCESS_RULES[sim["success_rule"]]
     P[INIT_PER_TRIAL] = sim["init_noise_per_trial"]
     P[ICO_ON] = ico["use_ico"]
     P[ICO_RAW] = ico["inputs"] == "raw"
@@ -97,6 +101,8 @@ def pack(cfg, init=None, cartpole=True):
     P[ZETA_ALONE] = mx["zeta_alone"]
     P[LEARN_CHECK] = ac["learn_in_check"]
     P[DECAY] = ac["noise_decay"]
+    P[TD_TIMING] = TIMINGS[ac["td_timing"]]
+    P[ACTOR_RESET] = ac["w_reset"]
     if cartpole and (ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4):
         raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
                          "len(actor_critic.critic_counts) must be 4")

@@ -8,8 +8,10 @@ from numba import njit
 
 from ..core.ico import ico_output
 from ..core.learners import ac_act, ac_learn, ac_observe, decay_scale, ico_learn
+from .kernel import ac_params
 from ..core.mixer import mix
 from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
+from ..core.td import TIMING_PROGRAM
 from ..core.robot import (END_BLUE, END_GOAL, END_INVALID, END_NONE, END_WALL, advance, bearing, drive,
                           proximity, reflex_of, reward_step, touches_wall, trial_end)
 from .kernel import DIVERGED, SUCCESS, TRIAL_LIMIT, copy, pick
@@ -17,7 +19,7 @@ from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CRITIC_RAW, DECAY, D
                    ICO_RAW, ICO_START, LAM, LEARN_CHECK, MU, PRUNE, RULE, SIG_RATE, TD_CLIP, TD_TERM, THRESH,
                    VMAX, VMIN, W_BASE, W_BX, W_BY, W_CHECK_AFTER, W_GX, W_GY, W_HALF, W_HEAD, W_HRANGE,
                    W_MAX_STEPS, W_MAX_TRIALS, W_RADIUS, W_REFLEX_GAIN, W_RESET_D, W_REWARD_D, W_REWARD_MODE, W_SENSE,
-                   W_SPEED, W_STOP, W_SX, W_SY, W_UCLIP, XI, ZETA, ZETA_ALONE)
+                   W_SPEED, W_STOP, W_SX, W_SY, W_UCLIP, XI, ZETA, ZETA_ALONE, TD_TIMING, ACTOR_RESET)
 
 # Columns of the per-learning-trial record.
 R_STEPS, R_END, R_TOTAL, R_CHECKS, R_RHO, R_W = 0, 1, 2, 3, 4, 6
@@ -61,6 +63,8 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     dt = P[DT]
     ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
     prune = P[PRUNE]
+    program = int(P[TD_TIMING]) == TIMING_PROGRAM
+    hp = ac_params(P)
     learn_ac = (not check) or P[LEARN_CHECK] != 0.0
     scale = 0.0 if check else decay_scale(arrivals, P[DECAY])
     speed, base, uclip, half, radius = W[W_SPEED], W[W_BASE], W[W_UCLIP], W[W_HALF], W[W_RADIUS]
@@ -74,6 +78,8 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     if ac_active:
         pick(raw, sc, critic_raw, uc)
         inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e_old, y_old)
+        if program:
+            V = 0.0
     e_filt = 0.0
     steps = 0
     end = END_NONE
@@ -110,10 +116,11 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
         arrived = terminal and R > 0.0
         if ac_active:
             pick(raw, sc, critic_raw, uc)
+            if program:
+                pick(raw, sc, actor_raw, ua)
             _, V, s_sig, inv_z = ac_learn(
                 v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
-                R, terminal, V, eps, n, sigma, s_sig, int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]),
-                P[TD_CLIP], P[SIG_RATE], P[XI], learn_ac)
+                R, terminal, V, eps, sigma, s_sig, learn_ac, hp)
         if ico_act and not check:
             ico_learn(rho, z, x0, x0_n, mask, P[MU], int(P[RULE]), P[THRESH])
         copy(x0_n, x0)

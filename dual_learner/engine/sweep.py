@@ -5,46 +5,19 @@ import hashlib
 import json
 import os
 import sys
-import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 
 import numba
 import numpy as np
 
+from ..io import atomic_json, atomic_save, atomic_write_text  # noqa: F401  (re-exported)
 from .borrow import shape_code
 from .kernel import REC_COLS, run_many
 from .lane_kernel import eligible, run_lanes
 from .pack import pack
 
 KERNELS = ("auto", "lanes", "scalar")
-
-
-def _atomic(path, mode, write, suffix):
-    """Write through a temporary file in the same folder, then rename: all or nothing."""
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=d, suffix=suffix)
-    try:
-        with os.fdopen(fd, mode) as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def atomic_save(path, **arrays):
-    _atomic(path, "wb", lambda f: np.savez_compressed(f, **arrays), ".tmp.npz")
-
-
-def atomic_write_text(path, text):
-    _atomic(path, "w", lambda f: f.write(text), ".tmp")
-
-
-def atomic_json(path, obj):
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True) + "\n")
 
 
 class Progress:

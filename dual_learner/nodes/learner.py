@@ -4,7 +4,7 @@ import os
 
 from sensor_msgs.msg import JointState
 
-from ..engine.sweep import atomic_save
+from ..io import atomic_save
 from .common import LOG_QOS, STEP_QOS, ParamError, SchemaNode, labelled, load_npz, parse_observation, stamp_key
 
 

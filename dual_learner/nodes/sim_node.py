@@ -92,7 +92,7 @@ class SimNode(SchemaNode):
                 return
             if self.sim.done:
                 if self.trace_file:
-                    from ..engine.sweep import atomic_save
+                    from ..io import atomic_save
                     atomic_save(self.trace_file, trace=np.array(self.trace))
                 self.run_pub.publish(json_msg(self.sim.run_summary()))
                 self.get_logger().info(f"run ended: {self.sim.run_summary()}")

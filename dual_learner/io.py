@@ -1,0 +1,34 @@
+"""Files written all or nothing (a temporary file in the same folder, then a rename), for the
+nodes and the batch engine alike: a crash never leaves a half-written weights or results file."""
+import json
+import os
+import tempfile
+
+import numpy as np
+
+
+def _atomic(path, mode, write, suffix):
+    """Write through a temporary file in the same folder, then rename: all or nothing."""
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=d, suffix=suffix)
+    try:
+        with os.fdopen(fd, mode) as f:
+            write(f)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_save(path, **arrays):
+    _atomic(path, "wb", lambda f: np.savez_compressed(f, **arrays), ".tmp.npz")
+
+
+def atomic_write_text(path, text):
+    _atomic(path, "w", lambda f: f.write(text), ".tmp")
+
+
+def atomic_json(path, obj):
+    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True) + "\n")
