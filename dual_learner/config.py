@@ -65,6 +65,10 @@ SIM_PROTOCOL = [
            "written here (npz, atomically); empty: not kept."),
         _p("state_every", "int", 1, "Publish the plant's state (joint_states; odom and ir for the robot) every this many steps (and at every trial's last "
            "step).", lo=1, hi=100000),
+        _p("wait_subscribers", "int", 0, "Before its first step the simulator waits until trial_summary has this many "
+           "matched subscribers (a recorder, the test harness): nothing of the run is missed.", lo=0, hi=1000),
+        _p("run_summary_file", "str", "", "The run summary is also written here (JSON, atomically) when the run ends; "
+           "empty: not written."),
         _p("clock_every", "int", 10, "Publish /clock every this many steps (every node with use_sim_time "
            "receives each one; per-step messages carry their own stamps).", lo=1, hi=100000),
 ]

@@ -47,18 +47,23 @@ class Graph:
         with open(params_file) as f:
             doc = yaml.safe_load(f)
         cfg = config.from_dict(doc, params_file)
+        self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
+        self.sim = config.sim_section(cfg)
+        # The simulator waits for the harness's trial_summary subscriber before its first step, and
+        # writes its run summary to a file too: a run never starts or ends unseen by the harness.
+        self._summary_file = os.path.join(self.log_dir, "run_summary.json")
+        overrides = {f"{self.sim}.wait_subscribers": 1, f"{self.sim}.run_summary_file": self._summary_file,
+                     **(overrides or {})}
         if overrides:
             for key, value in overrides.items():
                 section, _, name = key.rpartition(".")
                 doc.setdefault(section, {"ros__parameters": {}})["ros__parameters"][name] = value
             cfg = cfg.with_overrides(overrides)
         self.cfg = cfg
-        self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
         self.params_file = os.path.join(self.log_dir, "params.yaml")
         with open(self.params_file, "w") as f:
             yaml.safe_dump(doc, f)
         # The task's simulator (cartpole_sim or robot_sim), in a namespace named after the task.
-        self.sim = config.sim_section(cfg)
         self.namespace = namespace or "/" + cfg["mixer"]["task"]
         use = {"ico_learner": cfg["mixer"]["use_ico"], "actor_critic": cfg["mixer"]["use_rl"]}
         self.nodes = list(nodes) if nodes else [self.sim] + [n for n in LEARNER_NODES if use.get(n, True)]
@@ -149,6 +154,8 @@ class Graph:
         from std_msgs.msg import String
         from .nodes.common import LATCHED_QOS
         self._node.create_subscription(String, "run_summary", self._on_run, LATCHED_QOS)
+        self._recorders = {}
+        self.trials = self.record("trial_summary", String)
 
     def _on_run(self, msg):
         self._run_summary = json.loads(msg.data)
@@ -178,10 +185,14 @@ class Graph:
             self.spin(0.05)
 
     def record(self, topic, msg_type, qos=None):
+        """The messages of a topic, as they arrive. trial_summary is recorded from the start (the
+        simulator waits for that subscriber), so asking for it returns the same, complete list."""
         from .nodes.common import qos_for
-        rec = Recorder()
-        self._node.create_subscription(msg_type, topic, rec.append, qos or qos_for(topic))
-        return rec
+        key = (topic, msg_type, id(qos) if qos is not None else None)
+        if key not in self._recorders:
+            rec = self._recorders[key] = Recorder()
+            self._node.create_subscription(msg_type, topic, rec.append, qos or qos_for(topic))
+        return self._recorders[key]
 
     def publisher(self, topic, msg_type, qos=None):
         from .nodes.common import qos_for
@@ -200,6 +211,10 @@ class Graph:
         self.wait_for(lambda: all(self.count_publishers(t) >= 1 for t in need), timeout, "graph connected")
 
     def run_summary(self):
+        """The run summary: from its topic, or from the simulator's file once it has ended."""
+        if self._run_summary is None and os.path.exists(self._summary_file):
+            with open(self._summary_file) as f:
+                self._run_summary = json.load(f)
         return self._run_summary
 
     def topics(self):

@@ -142,6 +142,11 @@ class IcoLearner:
             raise ValueError(f"ico_learner: {self.rho.size} saved weights for n_inputs = {n}")
         self.prev = None
 
+    def retune(self, cfg):
+        """Live parameters (config.LIVE) from the next step on."""
+        self.P[:] = pack(cfg, cartpole=False).P
+        self.mu, self.thresh = self.P[L.MU], self.P[L.THRESH]
+
     def active(self, obs):
         return obs.trial >= self.start
 
@@ -201,6 +206,10 @@ class ActorCritic:
                                 obs.first, obs.last, obs.terminal, obs.reward, obs.check, obs.step)
         return None if obs.last else o
 
+    def retune(self, cfg):
+        """Live parameters (config.LIVE) from the next step on: the compiled step reads P."""
+        self.P[:] = pack(cfg, cartpole=False).P
+
     @property
     def s(self):
         return self.S[S_SIG]
@@ -250,6 +259,9 @@ class Mixer:
 
     def __init__(self, cfg):
         self.P = pack(cfg, cartpole=False).P
+
+    def retune(self, cfg):
+        self.P[:] = pack(cfg, cartpole=False).P
 
     def combine(self, o_ico, o_rl, ico_active, rl_active):
         return mix(o_ico, o_rl, ico_active, rl_active, self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0)

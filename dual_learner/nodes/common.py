@@ -7,8 +7,12 @@ import sys
 
 import numpy as np
 import rclpy
+import yaml
+import rclpy.executors
+from rclpy.signals import SignalHandlerOptions
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -43,16 +47,28 @@ class ParamError(Exception):
     pass
 
 
-def params_file_from_args(args):
-    """The --params-file given after --ros-args, if any."""
+def params_files_from_args(args):
+    """Every --params-file given after --ros-args, in order (ROS 2 applies them so; the last wins)."""
+    return [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--params-file"]
+
+
+def cli_params(args, node):
+    """The `-p name:=value` (or `--param`) overrides of the command line that reach `node`
+    ({name: text}; `-p other_node:name:=value` reaches only other_node)."""
+    out = {}
     for i, a in enumerate(args[:-1]):
-        if a == "--params-file":
-            return args[i + 1]
-    return None
+        if a in ("-p", "--param") and ":=" in args[i + 1]:
+            name, _, text = args[i + 1].partition(":=")
+            target, _, name = name.rpartition(":")
+            if target in ("", node):
+                out[name] = text
+    return out
 
 
-def descriptor(p):
-    d = ParameterDescriptor(name=p.name, description=p.description)
+def descriptor(p, section):
+    live = p.name in config_mod.LIVE.get(section, ())
+    text = p.description + (" [live: takes effect from the next step]" if live else " [read-only while the node runs]")
+    d = ParameterDescriptor(name=p.name, description=text, read_only=not live)
     if p.choices:
         d.additional_constraints = "one of: " + ", ".join(p.choices)
     if p.kind == "float" and p.lo is not None and p.hi is not None:
@@ -62,50 +78,56 @@ def descriptor(p):
     return d
 
 
+def _as_schema_type(p, value):
+    """ROS reads `-p mu:=1` and `param set mu 1` as integers: a float parameter takes them."""
+    if p.kind == "float" and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if p.kind == "float_array" and isinstance(value, (list, tuple)):
+        return [float(v) if isinstance(v, int) and not isinstance(v, bool) else v for v in value]
+    if p.kind.endswith("_array") and value is not None and not isinstance(value, str):
+        return list(value)
+    return value
+
+
+_ROS_TYPES = {"float": Parameter.Type.DOUBLE, "int": Parameter.Type.INTEGER, "bool": Parameter.Type.BOOL,
+              "str": Parameter.Type.STRING, "float_array": Parameter.Type.DOUBLE_ARRAY,
+              "int_array": Parameter.Type.INTEGER_ARRAY}
+
+
 class SchemaNode(Node):
     """A node whose parameters are the schema's section `section`; the whole experiment file
-    (all sections) is read too, since a learner needs e.g. the simulator's dt."""
+    (all sections) is read too, since a learner needs e.g. the simulator's dt. Every parameter is
+    declared with its value; the live ones (config.LIVE) take effect from the next step when set,
+    the others are read-only."""
 
     section = None
 
     def __init__(self, name, args, context=None):
         super().__init__(name, context=context, automatically_declare_parameters_from_overrides=False)
-        path = params_file_from_args(args)
+        paths = params_files_from_args(args)
         try:
-            cfg = config_mod.load(path) if path else config_mod.defaults()
+            cfg = config_mod.load(paths) if paths else config_mod.defaults()
         except ConfigError as exc:
             raise ParamError(str(exc)) from None
-        where = path or "<defaults>"
+        where = " + ".join(paths) or "<defaults>"
         schema = config_mod.params_of(self.section)
-        overrides = dict(getattr(self, "_parameter_overrides", {}))
-        unknown = sorted(set(overrides) - set(schema) - {"use_sim_time"})
-        if unknown:
-            raise ParamError(f"{where}: {self.section}.{unknown[0]}: unknown parameter")
+        cli = cli_params(args, name)
         values = {}
-        for p in schema.values():
-            if p.name == "use_sim_time":
-                values[p.name] = self.get_parameter("use_sim_time").value
+        # The files were read and checked above; -p overrides come last and win (ROS itself would
+        # let a file's node section win over a bare -p).
+        for key, text in cli.items():
+            origin = f"command line -p {key}:={text}"
+            if key == "use_sim_time":
                 continue
-            default = cfg[self.section][p.name]
-            if p.kind.endswith("_array") and not default:
-                # An empty list has no ROS type; declare the type explicitly.
-                from rclpy.parameter import Parameter
-                ptype = Parameter.Type.DOUBLE_ARRAY if p.kind == "float_array" else Parameter.Type.INTEGER_ARRAY
-                self.declare_parameter(p.name, ptype, descriptor(p))
-                try:
-                    val = self.get_parameter(p.name).value
-                except rclpy.exceptions.ParameterUninitializedException:
-                    val = None
-                val = [] if val is None else list(val)
-            else:
-                if p.kind == "float_array":
-                    default = [float(x) for x in default]
-                self.declare_parameter(p.name, default, descriptor(p))
-                val = self.get_parameter(p.name).value
-            if p.kind.endswith("_array"):
-                val = list(val)
+            if key not in schema:
+                raise ParamError(f"{origin}: unknown parameter of {self.section}")
+            p = schema[key]
             try:
-                values[p.name] = config_mod.check_value(p, val, f"{where}: {self.section}.{p.name}")
+                value = yaml.safe_load(text)
+            except yaml.YAMLError:
+                value = text
+            try:
+                values[key] = config_mod.check_value(p, _as_schema_type(p, value), origin)
             except ConfigError as exc:
                 raise ParamError(str(exc)) from None
         try:
@@ -113,8 +135,17 @@ class SchemaNode(Node):
                                       if k not in config_mod.SHARED or v != cfg[self.section][k]})
         except ConfigError as exc:
             raise ParamError(f"{where}: {exc}") from None
+        for p in schema.values():
+            if p.name != "use_sim_time":
+                # Typed, then given the checked value: an empty list has no ROS type of its own, and
+                # a parameter without a value would empty `ros2 param dump` of the whole node.
+                ptype = _ROS_TYPES[p.kind]
+                self.declare_parameter(p.name, ptype, descriptor(p, self.section), ignore_override=True)
+                self._parameters[p.name] = Parameter(p.name, ptype, cfg[self.section][p.name])
         self.cfg = cfg
+        self.add_pre_set_parameters_callback(self._coerce)
         self.add_on_set_parameters_callback(self._validate)
+        self.add_post_set_parameters_callback(self._apply)
 
     def follow_run_end(self):
         """With the simulator's shutdown_on_done, leave when the run summary comes: the whole graph
@@ -130,6 +161,20 @@ class SchemaNode(Node):
             self.create_timer(delay, _exit, clock=RClock(clock_type=ClockType.STEADY_TIME))
         self.create_subscription(String, "run_summary", leave, LATCHED_QOS)
 
+    def _coerce(self, params):
+        schema = config_mod.params_of(self.section)
+        out = []
+        for prm in params:
+            p = schema.get(prm.name)
+            if p is not None and p.kind == "float" and prm.type_ == Parameter.Type.INTEGER:
+                prm = Parameter(prm.name, Parameter.Type.DOUBLE, float(prm.value))
+            out.append(prm)
+        return out
+
+    def _changes(self, params):
+        return {f"{self.section}.{prm.name}": _as_schema_type(config_mod.params_of(self.section)[prm.name], prm.value)
+                for prm in params if prm.name != "use_sim_time"}
+
     def _validate(self, params):
         schema = config_mod.params_of(self.section)
         for prm in params:
@@ -139,11 +184,24 @@ class SchemaNode(Node):
             if p is None:
                 return SetParametersResult(successful=False, reason=f"{prm.name}: unknown parameter")
             try:
-                config_mod.check_value(p, list(prm.value) if p.kind.endswith("_array") else prm.value,
-                                       f"{self.section}.{prm.name}")
+                config_mod.check_value(p, _as_schema_type(p, prm.value), f"{self.section}.{prm.name}")
             except ConfigError as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
+        try:
+            self.cfg.with_overrides(self._changes(params))
+        except ConfigError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
+
+    def _apply(self, params):
+        changes = self._changes(params)
+        if changes:
+            self.cfg = self.cfg.with_overrides(changes)
+            self.retune()
+            self.get_logger().info("set " + ", ".join(f"{k.rpartition('.')[2]} = {v}" for k, v in changes.items()))
+
+    def retune(self):
+        """A live parameter changed (self.cfg holds it): take it from the next step on."""
 
 
 def _exit():
@@ -211,25 +269,35 @@ def load_npz(path):
 
 
 def run_node(factory, args=None):
-    """main() of every executable: clean exit on SIGINT/SIGTERM (with the node's save hook),
-    a one-line reason and exit status 2 on bad parameters."""
+    """main() of every executable: a one-line reason and exit status 2 on bad parameters; SIGINT
+    and SIGTERM only ask the spin loop to stop (the context is never shut down under a running
+    callback), then the node's save hook runs and the process exits 0."""
     args = sys.argv if args is None else args
-    signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
-    with rclpy.init(args=args):
+    stop = []
+
+    def ask_stop(*_):
+        stop.append(True)
+    with rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO):
+        ctx = rclpy.get_default_context()
+        signal.signal(signal.SIGINT, ask_stop)
+        signal.signal(signal.SIGTERM, ask_stop)
         try:
             node = factory(args)
         except ParamError as exc:
             print(f"{os.path.basename(args[0])}: error: {exc}", file=sys.stderr, flush=True)
             return 2
+        executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
         try:
-            rclpy.spin(node)
-        except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-            pass
+            while not stop and ctx.ok():
+                executor.spin_once(timeout_sec=0.1)
         except SystemExit as exc:
             node.exit_code = exc.code or 0
+        except rclpy.executors.ExternalShutdownException:
+            pass
         finally:
             if hasattr(node, "on_shutdown"):
                 node.on_shutdown()
+            executor.remove_node(node)
             node.destroy_node()
     return getattr(node, "exit_code", 0)
-

@@ -3,6 +3,7 @@ observation), idempotent on a repeated stamp, weights saved at every trial end a
 import os
 
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 
 from ..io import atomic_save
 from .common import LOG_QOS, STEP_QOS, ParamError, SchemaNode, labelled, load_npz, parse_observation, stamp_key
@@ -29,7 +30,16 @@ class LearnerNode(SchemaNode):
         self.create_subscription(JointState, "observation", self.on_observation, STEP_QOS)
         self.last_key = None
         self.last_out = None
+        self.create_service(Trigger, "~/save_weights", self.on_save_weights)
         self.follow_run_end()
+
+    def on_save_weights(self, _req, resp):
+        if not self.path:
+            resp.success, resp.message = False, f"{self.section}.weights_file is empty: nowhere to save"
+            return resp
+        self.save()
+        resp.success, resp.message = True, f"weights saved to {self.path}"
+        return resp
 
     def on_observation(self, msg):
         key = stamp_key(msg.header.stamp)
@@ -52,6 +62,9 @@ class LearnerNode(SchemaNode):
             return
         self.last_out = labelled(msg.header.stamp, [self.output, "active"], [o, float(self.active(obs))])
         self.out_pub.publish(self.last_out)
+
+    def retune(self):
+        self.learner.retune(self.cfg)
 
     def save(self):
         if self.path:

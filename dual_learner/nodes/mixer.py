@@ -23,6 +23,9 @@ class MixerNode(SchemaNode):
             self.create_subscription(JointState, topic, lambda m, t=topic: self.on_output(t, m), STEP_QOS)
         self.follow_run_end()
 
+    def retune(self):
+        self.mixer.retune(self.cfg)
+
     def on_output(self, topic, msg):
         key = stamp_key(msg.header.stamp)
         if key in self.sent:

@@ -1,7 +1,8 @@
 """robot_sim: the mobile robot of Sec. 5.2 in pymunk as a node (the protocol in sim_node.py). Its
 state goes out as odom (nav_msgs/Odometry: pose in the arena frame `odom`, forward speed and yaw
-rate in `base_link`) and ir (sensor_msgs/LaserScan, 8 rays from the front clockwise: ranges beyond
-the body in m, inf where nothing is within ir_range; intensities hold the readings on [-1, 1])."""
+rate in `base_link`) and ir (sensor_msgs/LaserScan in `base_link`, 8 rays from the front clockwise:
+ranges from the centre in m, the body's radius plus the distance beyond it, inf where nothing is
+within ir_range; intensities hold the readings on [-1, 1])."""
 import math
 import sys
 
@@ -55,9 +56,12 @@ class RobotSimNode(SimNode):
         scan.angle_min = 0.0
         scan.angle_increment = -math.pi / 4  # clockwise: front, front-right, right, ...
         scan.angle_max = -7 * math.pi / 4
-        scan.range_min = 0.0
-        scan.range_max = float(self.sim.ir_range)
-        scan.ranges = [float(d) for d in dists]
+        # Ranges from the frame's origin (the body's centre), as RViz draws them: the body's radius
+        # plus the distance beyond the body; the sensors see from the body's surface outwards.
+        r = float(self.sim.shape.radius)
+        scan.range_min = r
+        scan.range_max = r + float(self.sim.ir_range)
+        scan.ranges = [r + float(d) for d in dists]
         scan.intensities = [float(r) for r in readings]
         self.ir_pub.publish(scan)
 

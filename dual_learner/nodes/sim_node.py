@@ -1,8 +1,12 @@
 """What both simulator nodes share: /clock, the observation of each step, trial and run
 summaries, lockstep (step only when the command stamped with the current observation's time
-arrives, re-send on a timeout) and free-running modes, the trace file. A subclass makes the plant
-and publishes its own state messages."""
+arrives, re-send on a timeout) and free-running modes, the trace file, the pause, resume and
+reset_run services. A subclass makes the plant and publishes its own state messages."""
 import time
+
+from rclpy.duration import Duration
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from std_srvs.srv import SetBool, Trigger
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -11,8 +15,11 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from .common import (LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, _exit, json_msg, observation_msg,
-                     stamp_key)
+from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, json_msg, observation_msg, stamp_key
+
+# The numbers of a trial summary on the typed topic trial_stats (std_msgs/Float64MultiArray,
+# the labels in layout.dim[0].label), for plotting tools.
+TRIAL_STATS = ("trial", "steps", "success", "check_trial", "total_steps")
 
 
 class SimNode(SchemaNode):
@@ -39,14 +46,21 @@ class SimNode(SchemaNode):
         self.obs_pub = self.create_publisher(JointState, "observation", STEP_QOS)
         self.make_state_publishers()
         self.trial_pub = self.create_publisher(String, "trial_summary", LOG_QOS)
+        self.stats_pub = self.create_publisher(Float64MultiArray, "trial_stats", LOG_QOS)
         self.run_pub = self.create_publisher(String, "run_summary", LATCHED_QOS)
         self.create_subscription(JointState, "command", self.on_command, STEP_QOS)
         self.pending = None  # stamp of the observation awaiting its command
         self.sent_at = 0.0
         self.started = False
+        self.paused = False
+        self.held = None     # a command that arrived while paused
         self.exit_code = 0
         self.command = 0.0
         self.free = c["mode"] == "free"
+        self.wait_subscribers = c["wait_subscribers"]
+        self.create_service(SetBool, "~/pause", self.on_pause)
+        self.create_service(Trigger, "~/resume", self.on_resume)
+        self.create_service(Trigger, "~/reset_run", self.on_reset_run)
         self.create_timer(0.02, self.on_timer, clock=self._wall_clock())
         if self.free:
             self.create_timer(c["dt"] / c["real_time_factor"], self.on_free_tick, clock=self._wall_clock())
@@ -59,10 +73,51 @@ class SimNode(SchemaNode):
         ns = self.tick * self.dt_ns
         return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
+    def retune(self):
+        c = self.cfg[self.section]
+        self.clock_every, self.state_every = c["clock_every"], c["state_every"]
+
     def ready(self):
-        """The graph is connected: every learner listens and the mixer publishes commands."""
+        """The graph is connected: every learner listens, the mixer publishes commands, and the
+        wait_subscribers outside subscribers of trial_summary are matched."""
         return (self.obs_pub.get_subscription_count() >= self.n_learners
-                and self.count_publishers(self.resolve_topic_name("command")) >= 1)
+                and self.count_publishers(self.resolve_topic_name("command")) >= 1
+                and self.trial_pub.get_subscription_count() >= self.wait_subscribers)
+
+    # -- services ----------------------------------------------------------------------------
+    def on_pause(self, req, resp):
+        if req.data:
+            self.paused = True
+            resp.message = f"paused at step {self.sim.total} (trial {self.sim.trial})"
+        else:
+            self._resume()
+            resp.message = f"running from step {self.sim.total}"
+        resp.success = True
+        self.get_logger().info(resp.message)
+        return resp
+
+    def on_resume(self, _req, resp):
+        self._resume()
+        resp.success, resp.message = True, f"running from step {self.sim.total}"
+        self.get_logger().info(resp.message)
+        return resp
+
+    def _resume(self):
+        self.paused = False
+        if self.held is not None:
+            value, self.held = self.held, None
+            self.apply(value)
+
+    def on_reset_run(self, _req, resp):
+        """The simulator's run starts again from trial 0 (the learners keep their weights)."""
+        self.sim = self.make_sim()
+        self.held = None
+        self.tick += 1  # stamps keep increasing, so no learner takes the new run for a re-send
+        resp.success, resp.message = True, "run reset to trial 0"
+        self.get_logger().info(resp.message)
+        if self.started:
+            self.advance()
+        return resp
 
     def publish_step(self):
         st = self.stamp()
@@ -91,32 +146,52 @@ class SimNode(SchemaNode):
             if not obs.last:
                 return
             if self.sim.done:
+                from ..io import atomic_json, atomic_save
+                c = self.cfg[self.section]
                 if self.trace_file:
-                    from ..io import atomic_save
                     atomic_save(self.trace_file, trace=np.array(self.trace))
-                self.run_pub.publish(json_msg(self.sim.run_summary()))
-                self.get_logger().info(f"run ended: {self.sim.run_summary()}")
-                if self.cfg[self.section]["shutdown_on_done"]:
+                summary = self.sim.run_summary()
+                if c["run_summary_file"]:
+                    atomic_json(c["run_summary_file"], summary)
+                self.run_pub.publish(json_msg(summary))
+                self.get_logger().info(f"run ended: {summary}")
+                if c["shutdown_on_done"]:
                     # Linger so that late subscribers still get the kept trial and run summaries.
-                    self.create_timer(self.cfg[self.section]["shutdown_delay"], _exit, clock=self._wall_clock())
+                    self.create_timer(c["shutdown_delay"], self.leave, clock=self._wall_clock())
                 return
             self.sim.next_trial()
             self.tick += 1
 
+    def leave(self):
+        """Exit once every matched subscriber has acknowledged the kept summaries (bounded)."""
+        for pub in (self.trial_pub, self.stats_pub, self.run_pub):
+            pub.wait_for_all_acked(Duration(seconds=5))
+        raise SystemExit(0)
+
     def on_command(self, msg):
+        if len(msg.position) != 1:
+            self.get_logger().warning(f"command with {len(msg.position)} values (expected 1) ignored",
+                                      throttle_duration_sec=5.0)
+            return
         if self.free:
-            if len(msg.position) == 1:
-                self.command = msg.position[0]
+            self.command = msg.position[0]
             return
         if self.pending is None or stamp_key(msg.header.stamp) != self.pending:
-            return  # a re-sent or stale command: its step is done already
-        value = msg.position[0] if len(msg.position) == 1 else float("nan")
+            # A re-sent command (its step is done) is expected; a stamp never sent is foreign.
+            if self.pending is not None and stamp_key(msg.header.stamp) > self.pending:
+                self.get_logger().warning(f"command stamped {msg.header.stamp.sec}.{msg.header.stamp.nanosec:09d} "
+                                          "does not match the awaited step: ignored", throttle_duration_sec=5.0)
+            return
+        value = msg.position[0]
         self.command = value
+        if self.paused:
+            self.held = value
+            return
         self.apply(value)
 
     def on_free_tick(self):
         """Free-running: step with the latest command, whatever its stamp."""
-        if self.started and not self.sim.done:
+        if self.started and not self.sim.done and not self.paused:
             self.apply(self.command)
 
     def apply(self, value):
@@ -124,11 +199,22 @@ class SimNode(SchemaNode):
             self.trace[-1][-1] = self.applied(value)  # the input applied from the recorded state
         summary = self.sim.step(value)
         if summary is not None:
-            self.trial_pub.publish(json_msg(summary))
+            self.publish_trial(summary)
             if summary.get("reason", summary.get("end")) == "invalid command":
-                self.get_logger().warning(f"trial {summary['trial']}: invalid command {value!r} refused")
+                self.get_logger().warning(f"trial {summary['trial']}: invalid command {value!r} refused "
+                                          "(the trial ends as failed)")
         self.tick += 1
         self.advance()
+
+    def publish_trial(self, summary):
+        self.trial_pub.publish(json_msg(summary))
+        m = Float64MultiArray(data=[float(summary.get(k, 0)) for k in TRIAL_STATS])
+        m.layout.dim = [MultiArrayDimension(label=",".join(TRIAL_STATS), size=len(TRIAL_STATS),
+                                            stride=len(TRIAL_STATS))]
+        self.stats_pub.publish(m)
+        self.get_logger().info(f"trial {summary['trial']}: {summary['steps']} steps, "
+                               f"{summary.get('reason', summary.get('end'))}"
+                               + (" (check trial)" if summary.get("check_trial") else ""))
 
     def on_timer(self):
         if not self.started:
@@ -136,7 +222,10 @@ class SimNode(SchemaNode):
                 self.started = True
                 self.advance()
             return
-        if self.free:
+        if self.count_publishers(self.resolve_topic_name("command")) > 1:
+            self.get_logger().warning("the command topic has more than one publisher: steps may be driven by a "
+                                      "foreign node", throttle_duration_sec=10.0)
+        if self.free or self.paused:
             return
         timeout = self.cfg[self.section]["command_timeout"]
         if self.pending is not None and time.monotonic() - self.sent_at > timeout:
