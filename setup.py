@@ -12,13 +12,15 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml")),
+        ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
     ],
     python_requires=">=3.10",
     install_requires=["numpy", "numba", "pyyaml", "matplotlib", "pymunk", "setuptools"],
     extras_require={
         # ROS 2 from PyPI wheels; a machine with a ROS installation skips this extra.
         "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
-                "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python"],
+                "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
+                "rosbags"],
         "test": ["pytest", "scipy", "colcon-common-extensions"],
         # make bench compares the engine with Gymnasium's CartPole-v1 env.step.
         "bench": ["gymnasium"],
@@ -38,6 +40,7 @@ setup(
             "ico_learner = dual_learner.nodes.ico_learner:main",
             "actor_critic = dual_learner.nodes.actor_critic:main",
             "mixer = dual_learner.nodes.mixer:main",
+            "recorder = dual_learner.nodes.recorder:main",
         ],
     },
 )

@@ -59,7 +59,7 @@ actor_critic:
     td_terminal: terminal    # delta = r - V(x) at failure
     td_clip: 1.0
     td_timing: program       # learn after the plant step at x'; the pre-update V(x') is kept
-    w_reset: 0.0             # the program's |k| > 50 reset: 51 here; off (docs/REPORT.md measures it)
+    w_reset: 51.0            # the program's (int)|k| > 50 reset (measured: +5 points for the combined learner)
 
 mixer:
   ros__parameters:

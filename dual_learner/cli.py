@@ -35,7 +35,10 @@ def build_parser():
     sub = p.add_subparsers(dest="cmd", required=True)
 
     def common(sp, out, preset="paper"):
-        sp.add_argument("--config", default=preset, help=f"experiment YAML file or preset name (default: {preset})")
+        sp.add_argument("--config", action="append", default=None,
+                        help=f"experiment YAML file or preset name (default: {preset}); given again, each later "
+                             "file overlays the ones before (as several ROS 2 --params-file)")
+        sp.set_defaults(default_config=preset)
         sp.add_argument("--out", default=out, help=f"output folder (default: {out})")
         sp.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
         sp.add_argument("--max-trials", type=_positive, default=None,
@@ -117,7 +120,7 @@ def _print_summary(name, summary):
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        cfg = config_mod.load(preset_path(args.config))
+        cfg = config_mod.load([preset_path(c) for c in (args.config or [args.default_config])])
         task = cfg["mixer"]["task"]
         if args.max_trials:
             cfg = cfg.with_overrides({f"{config_mod.sim_section(cfg)}.max_trials": args.max_trials})

@@ -22,6 +22,8 @@ def main(argv=None):
     ap.add_argument("--max-trials", type=int, default=None, help="override the simulator's max_trials")
     ap.add_argument("--run", type=int, default=None, help="override /**.run (the noise streams)")
     ap.add_argument("--timeout", type=float, default=1800.0, help="wall-time limit [s]")
+    ap.add_argument("--record", default=None, metavar="DIR",
+                    help="also record the run as a rosbag2 bag (MCAP storage) into this new folder")
     args = ap.parse_args(argv)
     from .cli import preset_path
     from .config import ConfigError
@@ -36,7 +38,7 @@ def main(argv=None):
             ov[f"{sim}.max_trials"] = args.max_trials
         if args.run is not None:
             ov["/**.run"] = args.run
-        g = Graph(path, overrides=ov)
+        g = Graph(path, overrides=ov, record=args.record)
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner-graph-demo: error: {exc}", file=sys.stderr)
         return 2

@@ -42,7 +42,8 @@ class Recorder(list):
 
 class Graph:
     def __init__(self, params_file, overrides=None, namespace=None, nodes=None, domain_id=None,
-                 installed_prefix=None, log_dir=None):
+                 installed_prefix=None, log_dir=None, record=None):
+        """record: a folder (new) into which the `recorder` node writes the run as a rosbag2 bag."""
         from . import config
         with open(params_file) as f:
             doc = yaml.safe_load(f)
@@ -52,8 +53,9 @@ class Graph:
         # The simulator waits for the harness's trial_summary subscriber before its first step, and
         # writes its run summary to a file too: a run never starts or ends unseen by the harness.
         self._summary_file = os.path.join(self.log_dir, "run_summary.json")
-        overrides = {f"{self.sim}.wait_subscribers": 1, f"{self.sim}.run_summary_file": self._summary_file,
-                     **(overrides or {})}
+        self.record_dir = record
+        overrides = {f"{self.sim}.wait_subscribers": 1 + (record is not None),
+                     f"{self.sim}.run_summary_file": self._summary_file, **(overrides or {})}
         if overrides:
             for key, value in overrides.items():
                 section, _, name = key.rpartition(".")
@@ -67,6 +69,8 @@ class Graph:
         self.namespace = namespace or "/" + cfg["mixer"]["task"]
         use = {"ico_learner": cfg["mixer"]["use_ico"], "actor_critic": cfg["mixer"]["use_rl"]}
         self.nodes = list(nodes) if nodes else [self.sim] + [n for n in LEARNER_NODES if use.get(n, True)]
+        if record is not None:
+            self.nodes.append("recorder")
         self.domain_id = free_domain_id() if domain_id is None else domain_id
         self.installed_prefix = installed_prefix
         self.procs = {}
@@ -87,7 +91,10 @@ class Graph:
             exe = [os.path.join(self.installed_prefix, "lib", "dual_learner", name)]
         else:
             exe = [sys.executable, "-m", f"dual_learner.nodes.{name}"]
-        return exe + ["--ros-args", "--params-file", self.params_file, "-r", f"__ns:={self.namespace}"]
+        args = ["--ros-args", "--params-file", self.params_file, "-r", f"__ns:={self.namespace}"]
+        if name == "recorder":
+            args += ["-p", f"output:={os.path.abspath(self.record_dir)}"]
+        return exe + args
 
     def start_node(self, name):
         log = open(os.path.join(self.log_dir, f"{name}.log"), "ab")

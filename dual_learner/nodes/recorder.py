@@ -1,0 +1,91 @@
+"""recorder: records a graph's topics into a rosbag2 bag (MCAP storage, with metadata.yaml) through
+the `rosbags` library, so that `ros2 bag info`, Foxglove and rosbags can open a run without
+`ros2 bag`. Parameters: topics (names, relative to the namespace; default: every topic of the
+graph's table), output (the bag's folder, which must not exist yet), stop_on_run_end (leave with
+the run, after its run summary)."""
+import importlib
+import os
+import sys
+import time
+
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from .common import LATCHED_QOS, ParamError, qos_for, run_node
+
+# The graph's topics and their types (README, topics table).
+TYPES = {
+    "observation": "sensor_msgs/msg/JointState", "command": "sensor_msgs/msg/JointState",
+    "o_ico": "sensor_msgs/msg/JointState", "o_rl": "sensor_msgs/msg/JointState",
+    "joint_states": "sensor_msgs/msg/JointState", "ico_weights": "sensor_msgs/msg/JointState",
+    "rl_weights": "sensor_msgs/msg/JointState", "trial_summary": "std_msgs/msg/String",
+    "run_summary": "std_msgs/msg/String", "trial_stats": "std_msgs/msg/Float64MultiArray",
+    "odom": "nav_msgs/msg/Odometry", "ir": "sensor_msgs/msg/LaserScan", "/clock": "rosgraph_msgs/msg/Clock",
+}
+DEFAULT_TOPICS = ["observation", "command", "o_ico", "o_rl", "joint_states", "odom", "ir", "ico_weights",
+                  "rl_weights", "trial_stats", "run_summary", "trial_summary"]
+
+
+def msg_class(type_name):
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+class Recorder(Node):
+    def __init__(self, args):
+        super().__init__("recorder")
+        from rcl_interfaces.msg import ParameterDescriptor
+        self.declare_parameter("topics", DEFAULT_TOPICS, ParameterDescriptor(
+            description="topics to record, relative to the namespace", read_only=True))
+        self.declare_parameter("output", "", ParameterDescriptor(
+            description="the bag's folder (created; must not exist)", read_only=True))
+        self.declare_parameter("stop_on_run_end", True, ParameterDescriptor(
+            description="leave after the run summary", read_only=True))
+        topics = list(self.get_parameter("topics").value)
+        out = self.get_parameter("output").value
+        if not out:
+            raise ParamError("recorder: output: the bag's folder is needed (-p output:=DIR)")
+        if os.path.exists(out):
+            raise ParamError(f"recorder: output: {out} exists already (a bag is written into a new folder)")
+        unknown = [t for t in topics if t not in TYPES]
+        if unknown:
+            raise ParamError(f"recorder: topics: {unknown[0]} is not a topic of the graph (known: {', '.join(TYPES)})")
+        from rosbags.rosbag2 import StoragePlugin, Writer
+        from rosbags.typesys import Stores, get_typestore
+        store = get_typestore(Stores.ROS2_KILTED)
+        self.writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
+        self.writer.open()
+        self.count = 0
+        # trial_summary last: a simulator with wait_subscribers starts once this subscriber is
+        # matched, and by then the other subscriptions of this node exist.
+        for topic in sorted(topics, key=lambda t: t == "trial_summary"):
+            name = self.resolve_topic_name(topic)
+            conn = self.writer.add_connection(name, TYPES[topic], typestore=store)
+            self.create_subscription(msg_class(TYPES[topic]), topic, lambda raw, c=conn: self.on_message(c, raw),
+                                     qos_for(topic), raw=True)
+        if self.get_parameter("stop_on_run_end").value:
+            self.create_subscription(String, "run_summary", self.on_run_end, LATCHED_QOS)
+        self.get_logger().info(f"recording {len(topics)} topics into {out}")
+
+    def on_message(self, conn, raw):
+        self.writer.write(conn, time.time_ns(), raw)
+        self.count += 1
+
+    def on_run_end(self, _msg):
+        from rclpy.clock import Clock, ClockType
+        self.create_timer(2.0, self.leave, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def leave(self):
+        raise SystemExit(0)
+
+    def on_shutdown(self):
+        self.writer.close()  # writes metadata.yaml
+        self.get_logger().info(f"{self.count} messages recorded")
+
+
+def main(args=None):
+    return run_node(Recorder, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

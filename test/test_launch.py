@@ -1,0 +1,55 @@
+"""The launch files: without `launch`/`launch_ros` (not on the Python package index), check that
+each names only executables the package installs and an installed experiment file; with them,
+build each launch description."""
+import ast
+import glob
+import importlib.util
+import os
+import re
+
+import pytest
+
+from dual_learner import launching
+
+from .conftest import CONFIG, ROOT
+
+LAUNCH_FILES = sorted(glob.glob(os.path.join(ROOT, "launch", "*.launch.py")))
+
+
+def _constants(path):
+    tree = ast.parse(open(path).read())
+    return {t.id: node.value.value for node in tree.body if isinstance(node, ast.Assign)
+            for t in node.targets if isinstance(t, ast.Name) and isinstance(node.value, ast.Constant)}
+
+
+def _console_scripts():
+    text = open(os.path.join(ROOT, "setup.py")).read()
+    return set(re.findall(r'"([a-z_-]+) = dual_learner\.', text))
+
+
+def test_launch_files_name_installed_executables_and_configs():
+    assert {os.path.basename(p) for p in LAUNCH_FILES} == {"cartpole.launch.py", "robot.launch.py"}
+    scripts = _console_scripts()
+    assert set(launching.LEARNERS) <= scripts
+    assert set(launching.SWITCHES) <= set(launching.LEARNERS)
+    sims = set()
+    for path in LAUNCH_FILES:
+        c = _constants(path)
+        assert c["SIMULATOR"] in scripts, path
+        assert os.path.exists(os.path.join(CONFIG, c["PARAMS"])), path
+        sims.add(c["SIMULATOR"])
+    assert sims == {"cartpole_sim", "robot_sim"}
+    # setup.py installs them where `ros2 launch dual_learner <file>` looks.
+    assert '"/launch", glob("launch/*.launch.py")' in open(os.path.join(ROOT, "setup.py")).read()
+
+
+@pytest.mark.skipif(importlib.util.find_spec("launch") is None or importlib.util.find_spec("launch_ros") is None,
+                    reason="launch and launch_ros are not installed (they are not on the Python package index)")
+def test_launch_descriptions_build(monkeypatch):
+    monkeypatch.setenv("AMENT_PREFIX_PATH", os.environ.get("AMENT_PREFIX_PATH", ROOT))
+    for path in LAUNCH_FILES:
+        spec = importlib.util.spec_from_file_location("launch_file", path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        ld = mod.generate_launch_description()
+        assert len(ld.entities) == 4 + 1 + len(launching.LEARNERS)

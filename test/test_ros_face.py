@@ -1,0 +1,234 @@
+"""The graph as a ROS user meets it: parameters through the parameter services (live ones take
+effect, read-only ones are refused, every one has a value), command-line overrides, a clean exit
+on SIGINT at any moment, the services, foreign commands, and the run recorded as a rosbag2 bag."""
+import json
+import os
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from rcl_interfaces.msg import ParameterType  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Float64MultiArray, String  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+
+from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
+
+from .conftest import CONFIG, ROOT  # noqa: E402
+
+PAPER = os.path.join(CONFIG, "paper.yaml")
+# ICO alone from (2.1 m, 11 deg) fails trial after trial with reflex onsets: rho grows every trial.
+ICO_RUN = {"/**.use_rl": False, "cartpole_sim.max_trials": 200, "cartpole_sim.max_trial_steps": 400}
+
+
+def _done(g, future, what, timeout=60):
+    g.wait_for(future.done, timeout, what)
+    return future.result()
+
+
+def _params(g, node):
+    c = AsyncParameterClient(g.node, f"{g.namespace}/{node}")
+    g.wait_for(lambda: c.services_are_ready(), 60, f"{node}'s parameter services")
+    return c
+
+
+def _call(g, srv_type, name, request, what):
+    cli = g.node.create_client(srv_type, f"{g.namespace}/{name}")
+    g.wait_for(cli.service_is_ready, 60, f"service {name}")
+    return _done(g, cli.call_async(request), what)
+
+
+def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
+    g = ros_graph(PAPER, overrides=ICO_RUN)
+    rho = g.record("ico_weights", JointState)
+    g.wait_for(lambda: len(rho) >= 3, 120, "three trials")
+    assert rho[-1].position[0] > rho[-2].position[0] > 0.0  # learning
+    ico = _params(g, "ico_learner")
+    res = _done(g, ico.set_parameters([Parameter("mu", value=0.0)]), "set mu").results[0]
+    assert res.successful, res.reason
+    n = len(rho)
+    g.wait_for(lambda: len(rho) >= n + 4, 120, "four more trials")
+    # From the next step on, nothing is learned: the trial under way may still have changed rho.
+    after = [tuple(m.position) for m in rho[n + 1:]]
+    assert len(set(after)) == 1, after
+    assert "set mu = 0.0" in g.log("ico_learner")
+    got = _done(g, ico.get_parameters(["mu"]), "get mu").values[0]
+    assert got.type == ParameterType.PARAMETER_DOUBLE and got.double_value == 0.0
+    # An integer for a float is taken as the float; out of range and read-only are refused with a reason.
+    res = _done(g, ico.set_parameters([Parameter("mu", value=0)]), "set mu 0").results[0]
+    assert res.successful, res.reason
+    res = _done(g, ico.set_parameters([Parameter("mu", value=-5)]), "set mu -5").results[0]
+    assert not res.successful and "mu" in res.reason and "range" in res.reason
+    res = _done(g, ico.set_parameters([Parameter("n_inputs", value=3)]), "set n_inputs").results[0]
+    assert not res.successful and "read-only" in res.reason
+    sim = _params(g, "cartpole_sim")
+    res = _done(g, sim.set_parameters([Parameter("dt", value=0.02)]), "set dt").results[0]
+    assert not res.successful and "read-only" in res.reason
+    got = _done(g, sim.get_parameters(["dt"]), "get dt").values[0]
+    assert got.double_value == 0.01
+
+
+@pytest.mark.parametrize("node", ["ico_learner", "actor_critic", "cartpole_sim", "mixer"])
+def test_every_parameter_has_a_value(ros_graph, node):
+    """What `ros2 param dump` does: list, then get every name; empty lists included."""
+    from dual_learner import config
+    g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 2, "cartpole_sim.max_trial_steps": 50,
+                                    "cartpole_sim.shutdown_on_done": False})
+    c = _params(g, node)
+    names = _done(g, c.list_parameters([], 10), "list").result.names
+    expected = set(config.params_of(node))
+    assert expected <= set(names)
+    values = _done(g, c.get_parameters(names), "get").values
+    missing = [n for n, v in zip(names, values) if v.type == ParameterType.PARAMETER_NOT_SET]
+    assert not missing
+    if node == "ico_learner":
+        mask = values[names.index("train_mask")]
+        assert mask.type == ParameterType.PARAMETER_INTEGER_ARRAY and list(mask.integer_array_value) == []
+
+
+def _node(name, *extra):
+    return subprocess.run([sys.executable, "-m", f"dual_learner.nodes.{name}", "--ros-args", "--params-file", PAPER,
+                           *extra], capture_output=True, text=True, timeout=120, cwd=ROOT,
+                          env=dict(os.environ, ROS_DOMAIN_ID="97", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
+
+
+@pytest.mark.parametrize("extra,words", [
+    (["-p", "mu:=5.0"], ["command line -p mu:=5.0", "out of range"]),
+    (["-p", "muu:=0.1"], ["command line -p muu:=0.1", "unknown parameter"]),
+    (["-p", "rule:=7"], ["command line -p rule:=7", "expected a string"]),
+])
+def test_command_line_override_errors_are_one_line(extra, words):
+    r = _node("ico_learner", *extra)
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and all(w in lines[0] for w in words), r.stderr
+
+
+def test_command_line_override_wins_over_the_file():
+    from dual_learner.nodes.ico_learner import IcoNode
+    args = ["ico_learner", "--ros-args", "--params-file", PAPER, "-p", "mu:=1", "-p", "other_node:threshold:=0.5"]
+    ctx = rclpy.Context()
+    rclpy.init(args=args, context=ctx, domain_id=96)
+    try:
+        node = IcoNode(args, context=ctx)
+        assert node.get_parameter("mu").value == 1.0 and node.learner.mu == 1.0  # an integer taken as 1.0
+        assert node.get_parameter("threshold").value == 0.0  # meant for another node
+        node.destroy_node()
+    finally:
+        ctx.try_shutdown()
+
+
+def _moment_cases():
+    cases = [("start", k) for k in (1, 2, 3)]                         # nodes up, graph not yet connected
+    cases += [("steps", n) for n in (3, 20, 60, 150, 300, 600, 900)]  # mid-trial
+    cases += [("trial_end", k) for k in (1, 2, 3, 4, 6)]              # just after a trial ended
+    cases += [("resend", k) for k in (1, 1, 2, 2, 3)]                 # while the simulator re-sends
+    return cases
+
+
+@pytest.mark.parametrize("kind,at", _moment_cases())
+def test_sigint_at_any_moment_exits_cleanly(ros_graph, tmp_path, kind, at):
+    wi, wa = str(tmp_path / "ico.npz"), str(tmp_path / "ac.npz")
+    g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 40, "cartpole_sim.max_trial_steps": 400,
+                                    "cartpole_sim.command_timeout": 0.2, "ico_learner.weights_file": wi,
+                                    "actor_critic.weights_file": wa})
+    obs = g.record("observation", JointState)
+    import time
+    if kind == "start":
+        # A process interrupted while its interpreter starts cannot exit cleanly (Python's own
+        # start-up): the moment is once `at` of the nodes are seen, before the run has started.
+        g.wait_for(lambda: len([n for n in g.node.get_node_names_and_namespaces() if n[1] == g.namespace
+                                and n[0] != "harness"]) >= at, 60, f"{at} nodes")
+    elif kind == "steps":
+        g.wait_for(lambda: len(obs) >= at, 120, f"{at} observations")
+    elif kind == "trial_end":
+        g.wait_for(lambda: len(g.trials) >= at, 120, f"{at} trials")
+    else:
+        g.wait_for(lambda: len(g.trials) >= at, 120, f"{at} trials")
+        os.kill(g.procs["mixer"].pid, signal.SIGSTOP)
+        g.wait_for(lambda: "re-sending" in g.log("cartpole_sim"), 30, "a re-send")
+    for name, p in g.procs.items():
+        os.killpg(p.pid, signal.SIGINT)
+        if kind == "resend":
+            os.kill(p.pid, signal.SIGCONT)
+    for name, p in g.procs.items():
+        p.wait(30)
+    codes = {n: p.returncode for n, p in g.procs.items()}
+    assert all(c == 0 for c in codes.values()), (codes, {n: g.log(n)[-2000:] for n in codes if codes[n]})
+    for path, keys in ((wi, {"rho"}), (wa, {"w", "v", "s", "arrivals"})):
+        if kind != "start" or os.path.exists(path):
+            with np.load(path) as z:  # written on shutdown at the latest; never half-written
+                assert keys <= set(z.files)
+
+
+def test_services_pause_resume_reset_and_save(ros_graph, tmp_path):
+    wf = str(tmp_path / "ac.npz")
+    g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 200, "cartpole_sim.max_trial_steps": 400,
+                                    "actor_critic.weights_file": wf})
+    obs = g.record("observation", JointState)
+    g.wait_for(lambda: len(g.trials) >= 2, 120, "two trials")
+    r = _call(g, SetBool, "cartpole_sim/pause", SetBool.Request(data=True), "pause")
+    assert r.success and "paused" in r.message
+    import time
+    n = len(obs)
+    t_end = time.monotonic() + 1.0
+    g.wait_for(lambda: time.monotonic() > t_end, 5, "a second paused")
+    assert len(obs) <= n + 2  # at most what was already on its way
+    r = _call(g, Trigger, "cartpole_sim/resume", Trigger.Request(), "resume")
+    assert r.success
+    g.wait_for(lambda: len(obs) > n + 20, 60, "steps after resume")
+    k = len(g.trials)
+    r = _call(g, Trigger, "cartpole_sim/reset_run", Trigger.Request(), "reset_run")
+    assert r.success
+    g.wait_for(lambda: len(g.trials) > k + 1, 120, "trials after the reset")
+    trial_numbers = [json.loads(m.data)["trial"] for m in g.trials[k:]]
+    assert 0 in trial_numbers[:2], trial_numbers  # the run started again at trial 0
+    r = _call(g, Trigger, "actor_critic/save_weights", Trigger.Request(), "save_weights")
+    assert r.success and wf in r.message and os.path.exists(wf)
+    r = _call(g, Trigger, "ico_learner/save_weights", Trigger.Request(), "save_weights")
+    assert not r.success and "weights_file" in r.message
+    assert "trial 0:" in g.log("cartpole_sim") and " steps, failure" in g.log("cartpole_sim")
+
+
+def test_foreign_commands_are_logged(ros_graph):
+    g = ros_graph(PAPER, overrides={"/**.use_rl": False, "cartpole_sim.command_timeout": 0.3},
+                  nodes=["cartpole_sim"])
+    obs = g.record("observation", JointState)  # stands in for the one learner
+    pubs = [g.publisher("command", JointState), g.publisher("command", JointState)]
+    g.wait_for(lambda: len(obs) >= 1, 60, "the first observation")
+    first = obs[0]
+    future = JointState(name=["o_com"], position=[0.0])
+    future.header.stamp.sec = first.header.stamp.sec + 100
+    g.wait_for(lambda: (pubs[0].publish(future), "does not match" in g.log("cartpole_sim"))[1], 30, "the warning")
+    g.wait_for(lambda: "more than one publisher" in g.log("cartpole_sim"), 30, "the publisher warning")
+    assert len(g.trials) == 0  # the foreign command did not step the plant
+
+
+def test_run_recorded_as_rosbag2(ros_graph, tmp_path):
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+    bag = tmp_path / "bag"
+    g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 5, "cartpole_sim.max_trial_steps": 300}, record=str(bag))
+    stats = g.record("trial_stats", Float64MultiArray)
+    g.wait_for(lambda: g.run_summary() is not None, 120, "run end")
+    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 60, "the graph shut down")
+    assert all(p.returncode == 0 for p in g.procs.values())
+    assert (bag / "metadata.yaml").exists() and list(bag.glob("*.mcap"))
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
+        topics = {c.topic: c.msgtype for c in reader.connections}
+        assert topics["/cartpole/command"] == "sensor_msgs/msg/JointState"
+        got = {}
+        for conn, _t, raw in reader.messages():
+            got.setdefault(conn.topic, []).append(reader.deserialize(raw, conn.msgtype))
+    assert [m.data for m in got["/cartpole/trial_summary"]] == [m.data for m in g.trials]
+    assert [list(m.data) for m in got["/cartpole/trial_stats"]] == [list(m.data) for m in stats]
+    # One command per step (re-sends repeat a stamp): as many stamps as the run's steps.
+    stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in got["/cartpole/command"]}
+    assert len(stamps) == g.run_summary()["total_steps"]
+    assert json.loads(got["/cartpole/run_summary"][-1].data) == g.run_summary()
