@@ -1,5 +1,5 @@
-# The paper as printed (Sec. 5.1, Table 1), each open choice of REPRODUCTION_NOTES §3 resolved
-# and marked "open §3.n". Units are SI (m, m/s, rad, rad/s) unless a name says _deg.
+# The paper as printed (Sec. 5.1, Table 1), each open choice of docs/OPEN_CHOICES.md resolved
+# and marked "open §n". Units are SI (m, m/s, rad, rad/s) unless a name says _deg.
 /**:
   ros__parameters:
     use_sim_time: true
@@ -22,7 +22,7 @@ cartpole_sim:
     theta_limit_deg: 12.0
     reflex_x: 2.35
     reflex_theta_deg: 11.5
-    # open §3.1: half ranges for "scaled onto [-1, 1]"; x and theta from the failure limits,
+    # open §1: half ranges for "scaled onto [-1, 1]"; x and theta from the failure limits,
     # x_dot and theta_dot from the authors' program; values beyond are clipped.
     input_range: [2.4, 3.5, 0.20943951023931956, 2.0]
     input_clip: true
@@ -44,7 +44,7 @@ ico_learner:
     inputs: scaled
     rho0: [1.0]
     mu: 0.1
-    # open §3.2: "changed only for the positive derivatives of the reflex ... to avoid negative
+    # open §2: "changed only for the positive derivatives of the reflex ... to avoid negative
     # correlations" read as the onset of the reflex (|x0| rising) with rho_k += mu |dx0| |x_k|,
     # as in the authors' program. The signed readings (rule: literal, dx0 > 0; rule: onset,
     # mu x_k dx0) drive rho_x negative at the walls; ICO alone then succeeded at 1 % and 4 % of a
@@ -57,7 +57,7 @@ ico_learner:
 actor_critic:
   ros__parameters:
     n_inputs: 4
-    actor_inputs: raw        # open §3.3: raw states (the Fig. 9-11 check supports raw)
+    actor_inputs: raw        # open §3: raw states (the Fig. 9-11 check supports raw)
     critic_inputs: raw
     alpha: 0.5
     lam: 0.5
@@ -68,7 +68,7 @@ actor_critic:
     exploration: doya        # Eq. 4
     noise_filter: 1.0        # white noise
     noise_decay: 0.0
-    # open §3.4: 3 x 3 x 6 x 3 centres on the boxes of Barto, Sutton & Anderson (1983): x boxes
+    # open §4: 3 x 3 x 6 x 3 centres on the boxes of Barto, Sutton & Anderson (1983): x boxes
     # split at +-0.8 m (centres at the box midpoints -1.6, 0, 1.6), theta at 0, +-1, +-6 deg
     # (midpoints +-0.5, +-3.5, +-9 deg); the x_dot and theta_dot boxes (split at +-0.5 m/s and
     # +-50 deg/s) are open-ended, and their outer centres are put where the authors' grid has
@@ -82,11 +82,11 @@ actor_critic:
                      -1.333333333, 0.0, 1.333333333]
     critic_widths: []        # twice the distance to the nearest neighbouring centre, per dimension
     prune: 0.0
-    td_terminal: terminal    # open §3.5: delta = R - V(x) at failure
+    td_terminal: terminal    # open §5: delta = R - V(x) at failure
     td_clip: 0.0             # no clipping
     start_trial: 0
 
 mixer:
   ros__parameters:
     zeta: 0.5
-    zeta_alone: true         # open §3.6: zeta scales a lone learner too
+    zeta_alone: true         # open §6: zeta scales a lone learner too

@@ -1,4 +1,4 @@
-# The mobile robot of Sec. 5.2 as printed, each open choice (REPRODUCTION_NOTES §3.8-3.9 and the
+# The mobile robot of Sec. 5.2 as printed, each open choice (docs/OPEN_CHOICES.md §8-9 and the
 # paper's silences) marked "open". Units are SI (m, s, rad) unless a name says _deg.
 /**:
   ros__parameters:
@@ -11,7 +11,7 @@
 robot_sim:
   ros__parameters:
     dt: 0.01                 # the paper's simulator step
-    # open §3.8, the arena (docs/REPORT.md draws it): a 6 m square; start 1 m from the bottom wall
+    # open §8, the arena (docs/REPORT.md draws it): a 6 m square; start 1 m from the bottom wall
     # facing up; the objects 3.5 m from the start, 23.6 deg left (green) and right (blue) of the
     # mean heading, so both lie inside the +-45 deg start range and both inputs matter; going
     # straight ahead passes between the two reward circles, so no reward comes for free.
@@ -22,7 +22,7 @@ robot_sim:
     goal: [-1.4, 1.2]
     blue: [1.4, 1.2]
     object_radius: 0.15
-    # open §3.8, D: 1 = near (D = 1 - d / 4 m), as the reward at D > 0.7 and the reset at D > 0.95
+    # open §8, D: 1 = near (D = 1 - d / 4 m), as the reward at D > 0.7 and the reset at D > 0.95
     # need; reward circles of 1.2 m radius, 2.8 m apart centre to centre (0.4 m clear); the robot
     # "reaches" an object within 0.2 m.
     sense_range: 4.0
@@ -54,7 +54,7 @@ ico_learner:
     inputs: raw              # open: phi in rad (the reflex and the threshold are in the same unit)
     rho0: [1.0, 1.0]         # two reflexes, green and blue
     mu: 0.005
-    # open §3.9: the group's robot code: an update only where |x0| rises by more than a threshold,
+    # open §9: the group's robot code: an update only where |x0| rises by more than a threshold,
     # rho += mu |dx0| |phi|; the threshold 0.53 is theirs (rad here: a 30 deg deviation at entry).
     rule: authors
     threshold: 0.53
@@ -74,9 +74,9 @@ actor_critic:
     v_max: 50.0
     v_min: 0.0
     exploration: doya        # Eq. 4
-    # open §3.9: the group's low-pass filter e <- 0.99 e + 0.01 n
+    # open §9: the group's low-pass filter e <- 0.99 e + 0.01 n
     noise_filter: 0.01
-    # open §3.9: "exponentially reduced as the robot frequently approached the goal":
+    # open §9: "exponentially reduced as the robot frequently approached the goal":
     # exploration x exp(-arrivals / 20); the group's code used 200, which in 200 trials hardly
     # reduces it (docs/REPORT.md compares).
     noise_decay: 20.0

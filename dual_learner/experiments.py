@@ -29,7 +29,7 @@ def grid_axes(n_theta, n_x):
 
 
 def areas(rate):
-    """The three counting rules of REPRODUCTION_NOTES §3.7, in percent."""
+    """The three counting rules of docs/OPEN_CHOICES.md §7, in percent."""
     return {"mean_rate": float(100 * rate.mean()),
             "any_success": float(100 * (rate > 0).mean()),
             "majority": float(100 * (rate >= 0.5).mean())}

@@ -67,7 +67,7 @@ def test_positive_force_pushes_cart_right_and_tilts_pole_left():
 
 
 def test_fig9_to_11_fixed_weights(paper_cfg):
-    """REPRODUCTION_NOTES §5: the printed weights balance the system from (2.1 m, 11 deg); the
+    """Figs. 9-11 without learning: the printed weights balance the system from (2.1 m, 11 deg); the
     rho part alone pushes hard right and the pole passes -12 deg after ~0.1 s; the w part alone
     pushes hard left and the pole passes +12 deg after ~0.03 s."""
     from dual_learner.experiments import FIG9_RHO, FIG9_W, fixed_weight_run

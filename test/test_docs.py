@@ -6,7 +6,8 @@ import re
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DOCS = ["README.md", os.path.join("docs", "REPORT.md")]
+DOCS = ["README.md"] + [os.path.join("docs", f) for f in ("REPORT.md", "INTERFACE.md", "DESIGN.md", "PERFORMANCE.md",
+                                                         "OPEN_CHOICES.md")]
 
 
 def _links(path):
@@ -32,5 +33,15 @@ def test_linked_files_exist(doc):
 
 def test_report_links_its_figures():
     # The check above must have something to check: the report shows its figures.
-    pngs = [p for p in _links(DOCS[1]) if p.endswith(".png")]
+    pngs = [p for p in _links(os.path.join("docs", "REPORT.md")) if p.endswith(".png")]
     assert len(pngs) >= 5
+
+
+def test_no_document_points_outside_the_repository():
+    for doc in DOCS:
+        text = open(os.path.join(ROOT, doc), encoding="utf-8").read()
+        assert "../shared" not in text and "REPRODUCTION_NOTES" not in text, doc
+
+
+def test_readme_is_short():
+    assert len(open(os.path.join(ROOT, "README.md"), encoding="utf-8").read().splitlines()) <= 160

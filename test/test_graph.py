@@ -64,8 +64,8 @@ def test_lockstep_graph_equals_engine(ros_graph):
 
 
 def readme_topics(namespace):
-    """The README's topics table: the rows of one task's namespace, and /clock."""
-    text = open(os.path.join(ROOT, "README.md")).read()
+    """The topics table of docs/INTERFACE.md: the rows of one task's namespace, and /clock."""
+    text = open(os.path.join(ROOT, "docs", "INTERFACE.md")).read()
     block = text.split("## Topics", 1)[1].split("\n## ", 1)[0]
     rows = {}
     for line in block.splitlines():
@@ -75,7 +75,7 @@ def readme_topics(namespace):
     return rows
 
 
-def test_running_graph_topics_match_readme(ros_graph):
+def test_running_graph_topics_match_the_table(ros_graph):
     g = ros_graph(PAPER, overrides=SHORT)
     table = readme_topics("/cartpole")
     assert len(table) >= 10

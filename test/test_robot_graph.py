@@ -1,5 +1,6 @@
 """The robot graph (robot_sim, ico_learner, actor_critic, mixer as processes) through the harness."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -65,6 +66,15 @@ def test_robot_graph_equals_engine(ros_graph):
     assert o.twist.twist.linear.x == pytest.approx(g.cfg["robot_sim"]["speed"])
     s = ir[-1]
     assert len(s.ranges) == len(s.intensities) == 8 and all(-1.0 <= v <= 1.0 for v in s.intensities)
+    # Ranges from base_link's origin (the centre), as RViz draws them: radius + distance beyond the body.
+    r, reach = g.cfg["robot_sim"]["robot_radius"], g.cfg["robot_sim"]["ir_range"]
+    # (LaserScan's fields are float32.)
+    assert all(m.header.frame_id == "base_link" and m.range_min == pytest.approx(r)
+               and m.range_max == pytest.approx(r + reach) for m in ir)
+    hits = [(rg, it) for m in ir for rg, it in zip(m.ranges, m.intensities) if math.isfinite(rg)]
+    assert hits, "no IR ray saw a wall in this run"
+    assert all(rg == pytest.approx(r + (1.0 - it) * reach / 2.0, abs=1e-6) and r - 1e-6 <= rg <= r + reach + 1e-6
+               for rg, it in hits)
     g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 30, "the graph shut down")
     assert all(p.returncode == 0 for p in g.procs.values())
 

@@ -4,7 +4,7 @@ Several reflexes are supported; reflex r trains only the inputs with mask[r, k] 
 """
 from numba import njit
 
-# Update rules (REPRODUCTION_NOTES §3.2, §4).
+# Update rules (docs/OPEN_CHOICES.md §2 and the authors' program).
 RULE_LITERAL = 0  # only where dx0 > threshold (the paper's text read literally)
 RULE_ONSET = 1    # where |x0| rises by more than threshold, signed: mu * x_k * dx0
 RULE_AUTHORS = 2  # where |x0| rises by more than threshold: mu * |dx0| * |x_k| (the authors' code)

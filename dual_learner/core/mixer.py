@@ -5,7 +5,7 @@ from numba import njit
 @njit(cache=True, inline="always")
 def mix(o_ico, o_rl, use_ico, use_rl, zeta, zeta_alone):
     """A switched-off learner contributes nothing; zeta_alone says whether zeta still
-    scales the output when only one learner runs (REPRODUCTION_NOTES §3.6)."""
+    scales the output when only one learner runs (docs/OPEN_CHOICES.md §6)."""
     o = 0.0
     if use_ico:
         o += o_ico
