@@ -33,6 +33,7 @@ figures: $(STAMP)
 	$(VENV)/bin/dual-learner demo --out results/demo
 
 test: $(STAMP)
+	$(VENV)/bin/ruff check dual_learner test launch scripts
 	rm -rf $(NUMBA_CACHE_DIR)
 	$(PY) -m pytest -q test
 

@@ -21,7 +21,7 @@ setup(
         "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
-        "test": ["pytest", "scipy", "colcon-common-extensions"],
+        "test": ["pytest", "scipy", "colcon-common-extensions", "ruff"],
         # make bench compares the engine with Gymnasium's CartPole-v1 env.step.
         "bench": ["gymnasium"],
     },

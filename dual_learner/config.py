@@ -13,7 +13,10 @@ WILDCARD = "/**"
 # Centres on the boxes of Barto, Sutton & Anderson (1983) in SI units: box midpoints for x
 # (split at +-0.8 m) and theta (split at 0, +-1, +-6 deg); the open-ended outer boxes of x_dot and
 # theta_dot have their centres at +-2.333 m/s and +-1.333 rad/s (config/paper.yaml says why).
-BOXES_CENTRES = [-1.6, 0.0, 1.6, -2.333333333, 0.0, 2.333333333, -0.157079632679, -0.06108652382, -0.00872664626, 0.00872664626, 0.06108652382, 0.157079632679, -1.333333333, 0.0, 1.333333333]
+BOXES_CENTRES = [-1.6, 0.0, 1.6,
+                 -2.333333333, 0.0, 2.333333333,
+                 -0.157079632679, -0.06108652382, -0.00872664626, 0.00872664626, 0.06108652382, 0.157079632679,
+                 -1.333333333, 0.0, 1.333333333]
 
 
 class ConfigError(ValueError):
@@ -63,7 +66,8 @@ SIM_PROTOCOL = [
            "still get the kept summaries.", lo=0.0, hi=3600.0),
         _p("trace_file", "str", "", "At the end of the run, the last trial's states and commands (per step) are "
            "written here (npz, atomically); empty: not kept."),
-        _p("state_every", "int", 1, "Publish the plant's state (joint_states; odom and ir for the robot) every this many steps (and at every trial's last "
+        _p("state_every", "int", 1, "Publish the plant's state (joint_states; odom and ir for the robot) every this many "
+           "steps (and at every trial's last "
            "step).", lo=1, hi=100000),
         _p("wait_subscribers", "int", 0, "Before its first step the simulator waits until trial_summary has this many "
            "matched subscribers (a recorder, the test harness): nothing of the run is missed.", lo=0, hi=1000),

@@ -15,7 +15,7 @@ from rcl_interfaces.msg import ParameterType  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
-from std_msgs.msg import Float64MultiArray, String  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
@@ -139,7 +139,6 @@ def test_sigint_at_any_moment_exits_cleanly(ros_graph, tmp_path, kind, at):
                                     "cartpole_sim.command_timeout": 0.2, "ico_learner.weights_file": wi,
                                     "actor_critic.weights_file": wa})
     obs = g.record("observation", JointState)
-    import time
     if kind == "start":
         # A process interrupted while its interpreter starts cannot exit cleanly (Python's own
         # start-up): the moment is once `at` of the nodes are seen, before the run has started.

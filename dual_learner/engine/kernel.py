@@ -113,9 +113,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
     ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
     mu, rule, thresh = P[MU], int(P[RULE]), P[THRESH]
-    alpha, lam, gamma, xi, vmax, vmin = P[ALPHA], P[LAM], P[GAMMA], P[XI], P[VMAX], P[VMIN]
-    expl, sig_rate, beta, prune = int(P[EXPL]), P[SIG_RATE], P[BETA], P[PRUNE]
-    td_term, td_clip = int(P[TD_TERM]), P[TD_CLIP]
+    xi, vmax, vmin = P[XI], P[VMAX], P[VMIN]
+    expl, beta, prune = int(P[EXPL]), P[BETA], P[PRUNE]
     zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
     program = int(P[TD_TIMING]) == TIMING_PROGRAM
     for_good = int(P[TWO_TRIAL]) == RULE_SECOND_SUCCESS

@@ -2,7 +2,6 @@
 thread pool, chunk by chunk; each finished chunk is written atomically, so an interrupted sweep
 resumes where it stopped and never leaves a half-written file."""
 import hashlib
-import json
 import os
 import sys
 import time
