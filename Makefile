@@ -2,7 +2,10 @@
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
+# numba's cache does not notice a change in an inlined callee: the cache is keyed on the
+# package's sources, so a change compiles afresh and an unchanged tree reuses what it compiled.
+SRC_HASH := $(shell cat $$(find dual_learner -name '*.py' | sort) | sha1sum | cut -c1-12)
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(SRC_HASH)
 
 .PHONY: demo demo-robot test figures robot-figures bench bench-graph clean
 
@@ -34,7 +37,6 @@ figures: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check dual_learner test launch scripts
-	rm -rf $(NUMBA_CACHE_DIR)
 	$(PY) -m pytest -q test
 
 $(VENV)/.bench-installed: $(STAMP)

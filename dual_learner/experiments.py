@@ -10,10 +10,12 @@ from .engine.kernel import REC_RHO, REC_STEPS, REC_W, STATUS_NAMES, SUCCESS, rol
 from .engine.pack import pack
 from .engine.sweep import atomic_json, atomic_save, run_batch
 
+# Each learner's switches, set explicitly: a file that switches a learner off still gives the
+# three learners their own runs.
 LEARNERS = {
-    "combined": {},
-    "actor_critic": {"/**.use_ico": False},
-    "ico": {"/**.use_rl": False},
+    "combined": {"/**.use_ico": True, "/**.use_rl": True},
+    "actor_critic": {"/**.use_ico": False, "/**.use_rl": True},
+    "ico": {"/**.use_ico": True, "/**.use_rl": False},
 }
 PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}
 

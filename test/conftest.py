@@ -16,3 +16,12 @@ def paper_cfg():
 def authors_cfg():
     from dual_learner import config
     return config.load(os.path.join(CONFIG, "authors_code.yaml"))
+
+
+ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py"}
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if item.path.name in ROS_FILES:
+            item.add_marker(pytest.mark.ros)

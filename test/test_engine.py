@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from dual_learner.engine.kernel import DIVERGED, SUCCESS, TRIAL_LIMIT
+from dual_learner.engine.kernel import DIVERGED, SUCCESS
 from dual_learner.engine.sweep import run_batch
 from dual_learner.experiments import LEARNERS, areas, learner_cfg
 
@@ -66,11 +66,13 @@ def test_ico_only_map_point_symmetric(paper_cfg):
 
 
 def test_diverging_run_recorded_not_raised(paper_cfg):
-    # A huge force gain and learning rate drive the weights and state to overflow.
-    cfg = _small(paper_cfg, **{"cartpole_sim.force_gain": 1e4, "actor_critic.alpha": 1.0,
-                               "actor_critic.xi": 1e3, "cartpole_sim.max_trials": 400})
+    # A reflex weight of 1e300 makes the force infinite at the first reflex: that run diverges.
+    cfg = _small(paper_cfg, **{"ico_learner.rho0": [1e300], "cartpole_sim.force_gain": 1e4})
     r = run_batch(cfg, [(2.1, 11.0), (0.0, 0.0)], [0, 1], progress=False)
-    assert set(r["status"].tolist()) <= {SUCCESS, TRIAL_LIMIT, DIVERGED}
+    assert r["status"][0] == DIVERGED and r["trials"][0] >= 1
+    # The sweep goes on: the other run's result is the one it has alone.
+    alone = run_batch(cfg, [(0.0, 0.0)], [1], progress=False)
+    assert r["status"][1] == alone["status"][0] and r["steps"][1] == alone["steps"][0] > 0
 
 
 def test_divergence_reason(paper_cfg):
@@ -90,7 +92,12 @@ def test_learners_differ_and_areas_rules():
     rate = np.array([[0.0, 0.2], [0.6, 1.0]])
     a = areas(rate)
     assert a == {"mean_rate": pytest.approx(45.0), "any_success": 75.0, "majority": 50.0}
-    assert set(LEARNERS) == {"combined", "actor_critic", "ico"}
+    # Each learner's configuration switches on exactly its learners, whatever the file says.
+    from dual_learner.config import defaults
+    base = defaults().with_overrides({"/**.use_rl": False})
+    on = {name: (learner_cfg(base, name)["mixer"]["use_ico"], learner_cfg(base, name)["mixer"]["use_rl"])
+          for name in LEARNERS}
+    assert on == {"combined": (True, True), "actor_critic": (False, True), "ico": (True, False)}
 
 
 def test_resume_from_chunks(paper_cfg, tmp_path):
