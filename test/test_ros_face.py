@@ -98,13 +98,16 @@ def _node(name, *extra):
                           env=dict(os.environ, ROS_DOMAIN_ID="97", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
 
 
-@pytest.mark.parametrize("extra,words", [
-    (["-p", "mu:=5.0"], ["command line -p mu:=5.0", "out of range"]),
-    (["-p", "muu:=0.1"], ["command line -p muu:=0.1", "unknown parameter"]),
-    (["-p", "rule:=7"], ["command line -p rule:=7", "expected a string"]),
+@pytest.mark.parametrize("node,extra,words", [
+    ("ico_learner", ["-p", "mu:=5.0"], ["command line -p mu:=5.0", "out of range"]),
+    ("ico_learner", ["-p", "muu:=0.1"], ["command line -p muu:=0.1", "unknown parameter"]),
+    ("ico_learner", ["-p", "rule:=7"], ["command line -p rule:=7", "expected a string"]),
+    ("recorder", ["-p", "topics:=[bogus]", "-p", "output:=/nonexistent/bag"], ["topics", "not a topic of the graph"]),
+    ("recorder", ["-p", "topics:=observation"], ["topics", "STRING_ARRAY"]),
+    ("recorder", [], ["output", "folder is needed"]),
 ])
-def test_command_line_override_errors_are_one_line(extra, words):
-    r = _node("ico_learner", *extra)
+def test_command_line_override_errors_are_one_line(node, extra, words):
+    r = _node(node, *extra)
     assert r.returncode == 2, r.stderr
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and all(w in lines[0] for w in words), r.stderr

@@ -35,12 +35,14 @@ class Recorder(Node):
     def __init__(self, args):
         super().__init__("recorder")
         from rcl_interfaces.msg import ParameterDescriptor
-        self.declare_parameter("topics", DEFAULT_TOPICS, ParameterDescriptor(
-            description="topics to record, relative to the namespace", read_only=True))
-        self.declare_parameter("output", "", ParameterDescriptor(
-            description="the bag's folder (created; must not exist)", read_only=True))
-        self.declare_parameter("stop_on_run_end", True, ParameterDescriptor(
-            description="leave after the run summary", read_only=True))
+        from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+        for name, default, text in (("topics", DEFAULT_TOPICS, "topics to record, relative to the namespace"),
+                                    ("output", "", "the bag's folder (created; must not exist)"),
+                                    ("stop_on_run_end", True, "leave after the run summary")):
+            try:
+                self.declare_parameter(name, default, ParameterDescriptor(description=text, read_only=True))
+            except (InvalidParameterTypeException, InvalidParameterValueException) as exc:
+                raise ParamError(f"recorder: {name}: {exc}") from None
         topics = list(self.get_parameter("topics").value)
         out = self.get_parameter("output").value
         if not out:
