@@ -194,11 +194,11 @@ class Graph:
     def record(self, topic, msg_type, qos=None):
         """The messages of a topic, as they arrive. trial_summary is recorded from the start (the
         simulator waits for that subscriber), so asking for it returns the same, complete list."""
-        from .nodes.common import qos_for
+        from .nodes.common import deep_qos, qos_for
         key = (topic, msg_type, id(qos) if qos is not None else None)
         if key not in self._recorders:
             rec = self._recorders[key] = Recorder()
-            self._node.create_subscription(msg_type, topic, rec.append, qos or qos_for(topic))
+            self._node.create_subscription(msg_type, topic, rec.append, qos or deep_qos(qos_for(topic)))
         return self._recorders[key]
 
     def publisher(self, topic, msg_type, qos=None):

@@ -30,21 +30,39 @@ VARIANTS = {
     "arena 8 m": {"robot_sim.arena_size": 8.0},
 }
 
+# The group's robot controller (docs/OPEN_CHOICES.md), where it can be expressed with this world's
+# parameters, one at a time and together.
+GROUP = {"robot_sim.reset_d": 0.883, "mixer.zeta_alone": False, "actor_critic.tau": 0.5,
+         "actor_critic.td_clip": 1.0, "robot_sim.heading_range_deg": 60.0, "actor_critic.noise_decay": 200.0}
+GROUP_VARIANTS = {
+    "preset (config/robot.yaml)": {},
+    "white exploration noise (noise_filter 1)": {"actor_critic.noise_filter": 1.0},
+    "reset radius 0.39 of the reward radius (reset_d 0.883)": {"robot_sim.reset_d": 0.883},
+    "a lone learner not halved (zeta_alone false)": {"mixer.zeta_alone": False},
+    "gamma 0.98 (tau 0.5), delta clipped to +-1": {"actor_critic.tau": 0.5, "actor_critic.td_clip": 1.0},
+    "learning starts in +-60 deg": {"robot_sim.heading_range_deg": 60.0},
+    "the group's controller, all of the above but the noise": GROUP,
+    "the group's controller and white noise": {**GROUP, "actor_critic.noise_filter": 1.0},
+    "white noise and the 0.39 reset radius": {"actor_critic.noise_filter": 1.0, "robot_sim.reset_d": 0.883},
+}
+SETS = {"open": VARIANTS, "group": GROUP_VARIANTS}
+
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--config", default=os.path.join(os.path.dirname(__file__), "..", "config", "robot.yaml"))
     ap.add_argument("--runs", type=int, default=50)
     ap.add_argument("--out", default="results/robot_open_choices")
+    ap.add_argument("--set", choices=sorted(SETS), default="open", help="which variants")
     args = ap.parse_args(argv)
     base = config.load(args.config)
     raw = {}
-    lines = ["| variant | combined: success, trials | actor-critic | ICO | combined ratio (rho_G + w_G)/(rho_B + w_B) |",
-             "|---|---|---|---|---|"]
+    lines = ["| variant | combined: success, trials | actor-critic | ICO | combined ratio (rho_G + w_G)/(rho_B + w_B) "
+             "| combined runs with w_G, w_B > 0 |", "|---|---|---|---|---|---|"]
     t0 = time.monotonic()
-    for name, ov in VARIANTS.items():
+    for name, ov in SETS[args.set].items():
         cells, raw[name] = [], {"overrides": ov}
-        ratio = "-"
+        ratio, signs = "-", "-"
         for ln in ("combined", "actor_critic", "ico"):
             cfg = base.with_overrides({**ov, **LEARNERS[ln]})
             r = run_robot_batch(cfg, np.arange(args.runs), progress=False)
@@ -56,7 +74,9 @@ def main(argv=None):
                 q = weight_ratio(r["weights"][ok])
                 ratio = f"{np.median(q):.2f} (median), {q.mean():.2f} +- {q.std():.2f}"
                 raw[name][ln]["ratio_median"] = float(np.median(q))
-        lines.append(f"| {name} | {cells[0]} | {cells[1]} | {cells[2]} | {ratio} |")
+                w = r["weights"][ok]
+                signs = f"{int(((w[:, 2] > 0) & (w[:, 3] > 0)).sum())} of {int(ok.sum())}"
+        lines.append(f"| {name} | {cells[0]} | {cells[1]} | {cells[2]} | {ratio} | {signs} |")
         print(lines[-1], flush=True)
     text = "\n".join(lines) + f"\n\n{args.runs} runs per learner and variant, {time.monotonic() - t0:.0f} s.\n"
     os.makedirs(args.out, exist_ok=True)

@@ -40,6 +40,15 @@ def qos_for(topic):
     return TOPIC_QOS.get(topic.rsplit("/", 1)[-1], STEP_QOS)
 
 
+def deep_qos(qos):
+    """The same QoS with a deep history, for recording subscribers: a reader whose process is
+    busy must not lose a step (a reader's depth may exceed the writer's)."""
+    from copy import copy
+    q = copy(qos)
+    q.depth = max(q.depth, 1000)
+    return q
+
+
 OBS_SCALARS = ("reward", "first", "terminal", "last", "check", "trial", "step")
 
 

@@ -11,7 +11,7 @@ import time
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from .common import LATCHED_QOS, ParamError, qos_for, run_node
+from .common import LATCHED_QOS, ParamError, deep_qos, qos_for, run_node
 
 # The graph's topics and their types (README, topics table).
 TYPES = {
@@ -64,7 +64,7 @@ class Recorder(Node):
             name = self.resolve_topic_name(topic)
             conn = self.writer.add_connection(name, TYPES[topic], typestore=store)
             self.create_subscription(msg_class(TYPES[topic]), topic, lambda raw, c=conn: self.on_message(c, raw),
-                                     qos_for(topic), raw=True)
+                                     deep_qos(qos_for(topic)), raw=True)
         if self.get_parameter("stop_on_run_end").value:
             self.create_subscription(String, "run_summary", self.on_run_end, LATCHED_QOS)
         self.get_logger().info(f"recording {len(topics)} topics into {out}")
