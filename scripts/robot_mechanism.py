@@ -59,7 +59,11 @@ def main(argv=None):
     args = ap.parse_args(argv)
     base = config.load(args.config).with_overrides({"robot_sim.check_after": "never"})
     result = {}
-    for label, ov in (("low-pass noise (preset)", {}), ("white noise", {"actor_critic.noise_filter": 1.0})):
+    scale = (0.01 / 1.99) ** 0.5  # the filter's output std per unit draw
+    for label, ov in (("low-pass noise (preset)", {}), ("white noise", {"actor_critic.noise_filter": 1.0}),
+                      ("white noise, the filter's amplitude", {"actor_critic.noise_filter": 1.0,
+                                                               "actor_critic.xi": 5.0 * scale}),
+                      ("low-pass noise, white noise's amplitude", {"actor_critic.xi": 5.0 / scale})):
         per_run = [measure(base.with_overrides({**ov, "/**.run": r}), args.trials) for r in range(args.runs)]
         result[label] = per_run
         keys = ("corr_noise_phiG_inside", "corr_noise_phiG_outside", "dw_G_inside", "dw_G_outside")

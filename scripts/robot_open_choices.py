@@ -45,7 +45,16 @@ GROUP_VARIANTS = {
     "the group's controller and white noise": {**GROUP, "actor_critic.noise_filter": 1.0},
     "white noise and the 0.39 reset radius": {"actor_critic.noise_filter": 1.0, "robot_sim.reset_d": 0.883},
 }
-SETS = {"open": VARIANTS, "group": GROUP_VARIANTS}
+# The low-pass filter's two effects apart: its small amplitude and its correlation with phi.
+NOISE_SCALE = (0.01 / 1.99) ** 0.5  # the filter's output std per unit draw
+NOISE_VARIANTS = {
+    "preset (low-pass noise)": {},
+    "white noise": {"actor_critic.noise_filter": 1.0},
+    "white noise at the filter's amplitude (xi 5 x 0.071)": {"actor_critic.noise_filter": 1.0,
+                                                             "actor_critic.xi": 5.0 * NOISE_SCALE},
+    "low-pass noise at white noise's amplitude (xi 5 / 0.071)": {"actor_critic.xi": 5.0 / NOISE_SCALE},
+}
+SETS = {"open": VARIANTS, "group": GROUP_VARIANTS, "noise": NOISE_VARIANTS}
 
 
 def main(argv=None):
