@@ -4,16 +4,14 @@ arrives, re-send on a timeout) and free-running modes, the trace file, the pause
 reset_run services. A subclass makes the plant and publishes its own state messages."""
 import time
 
-from rclpy.duration import Duration
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
-from std_srvs.srv import SetBool, Trigger
-
 import numpy as np
 from builtin_interfaces.msg import Time
+from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+from std_srvs.srv import SetBool, Trigger
 
 from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, json_msg, observation_msg, stamp_key
 
