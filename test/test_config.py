@@ -56,6 +56,30 @@ def test_presets_load(paper_cfg, authors_cfg):
     assert paper_cfg["actor_critic"]["alpha"] == 0.5
     assert authors_cfg["ico_learner"]["rule"] == "authors"
     assert authors_cfg["cartpole_sim"]["friction"] is False
+    # The authors' program's conventions, each a named parameter.
+    assert authors_cfg["actor_critic"]["exploration"] == "learned_sigma"
+    assert authors_cfg["actor_critic"]["td_timing"] == "program" and authors_cfg["actor_critic"]["w_reset"] == 51.0
+    assert authors_cfg["cartpole_sim"]["success_rule"] == "second_success"
+    assert authors_cfg["cartpole_sim"]["init_noise_per_trial"] is True
+    assert authors_cfg["mixer"]["zeta_alone"] is False
+    group = config.load(os.path.join(CONFIG, "robot_group_code.yaml"))
+    assert group["mixer"]["task"] == "robot" and group["robot_sim"]["arena_size"] == 35.0
+
+
+def test_files_overlay_in_order(tmp_path):
+    """Several files, the last winning (as several ROS 2 --params-file); each file's own names are
+    checked with its name."""
+    over = tmp_path / "over.yaml"
+    over.write_text("actor_critic:\n  ros__parameters:\n    alpha: 0.25\n")
+    over = str(over)
+    cfg = config.load([os.path.join(CONFIG, "paper.yaml"), over])
+    assert cfg["actor_critic"]["alpha"] == 0.25 and cfg["actor_critic"]["lam"] == 0.5
+    bad = tmp_path / "bad_overlay.yaml"
+    bad.write_text("actor_critic:\n  ros__parameters:\n    alpah: 0.25\n")
+    bad = str(bad)
+    with pytest.raises(ConfigError) as exc:
+        config.load([os.path.join(CONFIG, "paper.yaml"), bad])
+    assert bad in str(exc.value) and "alpah" in str(exc.value)
 
 
 @pytest.mark.parametrize("case,args", [
