@@ -177,6 +177,26 @@ def test_separable_critic_equals_direct_162_terms(preset, request):
             np.where(ref >= 0.01, ref, 0.0) @ v, rel=1e-12)
 
 
+def test_critic_far_outside_the_grid_is_silent(authors_cfg):
+    """A failed state with large velocities (seen in an authors'-code run: x_dot 17 m/s, theta_dot
+    -25 rad/s) makes Z a subnormal whose inverse overflows: no basis speaks, V = 0, nothing is
+    updated (an infinite 1/Z once turned the critic's weights into NaN)."""
+    from dual_learner.config import critic_grid
+    g = critic_grid(authors_cfg)
+    e, f = np.empty(g.centres.size), np.empty(critic.scratch_size(g.counts))
+    v = np.ones(g.M)
+    u = np.array([-2.15671991, 16.99047493, -0.27588829, -25.04677407])
+    C, S = g.dense()
+    a = np.exp(-np.sum(((u - C) / S) ** 2, axis=1))
+    assert 0.0 < a.sum() < critic.Z_MIN or a.sum() == 0.0  # the case: 1 / Z is not finite
+    inv_z = critic.exponentials(u, g.centres, g.inv_widths, g.offsets, g.counts, e)
+    assert inv_z == 0.0
+    for prune in (0.0, 0.001):
+        assert critic.value_of(v, e, inv_z, g.offsets, g.counts, prune, f) == 0.0
+    # Just inside the range the inverse is used as it is.
+    assert 1.0 / np.nextafter(critic.Z_MIN, 1.0) < np.inf and not np.isfinite(1.0 / critic.Z_MIN)
+
+
 def test_fused_update_equals_update_then_value():
     from dual_learner import config
     g = config.critic_grid(config.defaults())

@@ -26,7 +26,9 @@ CASES = {
                                  "actor_critic.actor_inputs": "scaled", "ico_learner.inputs": "raw",
                                  "mixer.zeta_alone": False, "cartpole_sim.init_noise_per_trial": True,
                                  "cartpole_sim.init_noise": "uniform", "cartpole_sim.friction": False},
-    "diverging": {"actor_critic.alpha": 1.0, "actor_critic.xi": 1e3, "actor_critic.v_max": 100.0},
+    # A reflex weight of 1e300 makes the force infinite at the first reflex (huge exploration no
+    # longer does: a state far outside the critic's grid is silent, not NaN).
+    "diverging": {"ico_learner.rho0": [1e300], "actor_critic.xi": 1e3},
 }
 
 

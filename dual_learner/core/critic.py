@@ -68,11 +68,18 @@ def nearest_widths(c):
     return out
 
 
+# The smallest Z whose inverse is finite (1 / Z_MIN = 1.797...e308, the largest double).
+Z_MIN = 5.562684646268003e-309
+
+
 @njit(cache=True, inline="always")
 def exponentials(u, centres, inv_widths, offsets, counts, e):
     """e_{d,i} = exp(-((u_d - c_{d,i}) / sigma_{d,i})^2); returns 1 / Z, Z = prod_d sum_i e_{d,i}
-    = sum_j a_j. Far outside the grid every exponential underflows and 1/Z is taken as 0: no
-    basis speaks for such a state. e holds sum(counts) entries (written without bounds checks)."""
+    = sum_j a_j. Far outside the grid the exponentials underflow and 1/Z is taken as 0: no basis
+    speaks for such a state (also where Z is a subnormal whose inverse overflows, as for a failed
+    state with large velocities; the authors' network, which forms each basis's exponential whole,
+    sees every activation underflow to 0 there). e holds sum(counts) entries (written without
+    bounds checks)."""
     D = counts.shape[0]
     for d in range(D):
         o = uint64(offsets[d])
@@ -97,7 +104,7 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
         for i in range(uint64(counts[d])):
             s += e[o + i]
         Z *= s
-    return 1.0 / Z if Z > 0.0 else 0.0
+    return 1.0 / Z if Z > Z_MIN else 0.0
 
 
 @njit(cache=True, inline="always")
@@ -316,7 +323,7 @@ def exponentials_lanes(uL, centres, inv_widths, offsets, counts, eL):
         for i in range(uint64(counts[d])):
             s = s + lanes.load(eL, uint64(4) * (o + i))
         Z = Z * s
-    return lanes.where(Z > 0.0, 1.0 / Z, 0.0)
+    return lanes.where(Z > Z_MIN, 1.0 / Z, 0.0)
 
 
 @njit(cache=True, inline="always")
