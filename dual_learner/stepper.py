@@ -10,7 +10,7 @@ from numba import njit
 
 from .core.cartpole import failed, reflex, rk4
 from .core.ico import ico_output
-from .core.learners import ac_act, ac_learn, ac_observe, decay_scale, ico_learn
+from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
 from .core.mixer import mix
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
@@ -228,18 +228,17 @@ S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV, S_ARR = range(9)
 def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_old, e_new, y_old, y_new, S,
                         uc, ua, ua_prev, first, last, terminal, reward, check, step):
     """ActorCritic.on_observation's arithmetic: the kernel's calls, in the kernel's order."""
-    program = int(P[L.TD_TIMING]) == TIMING_PROGRAM
+    hp = ac_params(P)
     if first or S[S_PREV] == 0.0:
-        S[S_INVZ], S[S_V] = ac_observe(v, uc, centres, inv_widths, offsets, counts, P[L.PRUNE], e_old, y_old)
-        if program:
-            S[S_V] = 0.0
+        S[S_INVZ], S[S_V] = ac_begin(v, uc, centres, inv_widths, offsets, counts, P[L.PRUNE], e_old, y_old,
+                                     hp.timing)
         S[S_FILT] = 0.0
     else:
-        ua_learn = ua if program else ua_prev
+        ua_learn = ua if hp.timing == TIMING_PROGRAM else ua_prev
         learn = (not check) or P[L.LEARN_CHECK] != 0.0
         _, S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
             v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
-            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, ac_params(P))
+            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, hp)
     S[S_PREV] = 0.0
     if last:
         if terminal and reward > 0.0 and not check:

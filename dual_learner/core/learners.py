@@ -38,6 +38,14 @@ def ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y):
     return inv_z, value_of(v, e, inv_z, offsets, counts, prune, y)
 
 
+@njit(cache=True, inline="always")
+def ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e, y, timing):
+    """A trial's first state: `ac_observe`, and the V(x) its first TD error uses, which the
+    program's timing sets to 0 at every trial's start."""
+    inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y)
+    return inv_z, 0.0 if timing == TIMING_PROGRAM else V
+
+
 # The actor-critic's constants as ac_learn takes them (one record, not ten arguments).
 AcParams = namedtuple("AcParams", "exploration alpha lam gamma terminal_rule td_clip sigma_rate xi timing w_reset")
 

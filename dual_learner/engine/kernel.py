@@ -8,7 +8,7 @@ from numba import literally, njit
 from ..core.cartpole import failed, reflex, rk4, scale
 from ..core.actor import actor_output
 from ..core.ico import ico_output
-from ..core.learners import AcParams, ac_act, ac_learn, ac_observe, ico_learn
+from ..core.learners import AcParams, ac_act, ac_begin, ac_learn, ico_learn
 from ..core.mixer import mix
 from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from ..core.td import TIMING_PROGRAM
@@ -116,9 +116,9 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     xi, vmax, vmin = P[XI], P[VMAX], P[VMIN]
     expl, beta, prune = int(P[EXPL]), P[BETA], P[PRUNE]
     zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
-    program = int(P[TD_TIMING]) == TIMING_PROGRAM
     for_good = int(P[TWO_TRIAL]) == RULE_SECOND_SUCCESS
     hp = ac_params(P)
+    program = hp.timing == TIMING_PROGRAM
     s_sig = 0.0
     total = 0
     trial = 0
@@ -134,10 +134,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
         V = 0.0
         if ac_active:
             pick(raw, sc, critic_raw, uc)
-            inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts,
-                                  prune, e_old, y_old)
-            if program:
-                V = 0.0
+            inv_z, V = ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e_old, y_old,
+                                hp.timing)
         e_filt = 0.0
         steps = 0
         ok = True

@@ -19,8 +19,8 @@ PRUNE, TD_TERM, TD_CLIP, AC_START, ZETA, ZETA_ALONE, LEARN_CHECK, DECAY = range(
 TD_TIMING, ACTOR_RESET = range(52, 54)
 NP = 54
 # P[TWO_TRIAL]: cartpole_sim.success_rule.
-SUCCESS_RULES = {"single": 0, "two_trial": 1, "second_success": 2}
-RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 1, 2
+RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
+SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
 
 # Slots of the robot's world vector W (Sec. 5.2).
 (W_HALF, W_SX, W_SY, W_HEAD, W_HRANGE, W_GX, W_GY, W_BX, W_BY, W_SENSE, W_REWARD_D, W_RESET_D, W_SPEED,

@@ -7,19 +7,18 @@ import numpy as np
 from numba import njit
 
 from ..core.ico import ico_output
-from ..core.learners import ac_act, ac_learn, ac_observe, decay_scale, ico_learn
-from .kernel import ac_params
+from ..core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
 from ..core.mixer import mix
 from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
-from ..core.td import TIMING_PROGRAM
 from ..core.robot import (END_BLUE, END_GOAL, END_INVALID, END_NONE, END_WALL, advance, bearing, drive,
                           proximity, reflex_of, reward_step, touches_wall, trial_end)
-from .kernel import DIVERGED, SUCCESS, TRIAL_LIMIT, copy, pick
+from ..core.td import TIMING_PROGRAM
+from .kernel import DIVERGED, SUCCESS, TRIAL_LIMIT, ac_params, copy, pick
 from .pack import (AC_ON, AC_START, ACTOR_RAW, BETA, CRITIC_RAW, DECAY, DT, EXPL, ICO_ON,
                    ICO_RAW, ICO_START, LEARN_CHECK, MU, PRUNE, RULE, THRESH,
                    VMAX, VMIN, W_BASE, W_BX, W_BY, W_CHECK_AFTER, W_GX, W_GY, W_HALF, W_HEAD, W_HRANGE,
                    W_MAX_STEPS, W_MAX_TRIALS, W_RADIUS, W_REFLEX_GAIN, W_RESET_D, W_REWARD_D, W_REWARD_MODE, W_SENSE,
-                   W_SPEED, W_STOP, W_SX, W_SY, W_UCLIP, XI, ZETA, ZETA_ALONE, TD_TIMING)
+                   W_SPEED, W_STOP, W_SX, W_SY, W_UCLIP, XI, ZETA, ZETA_ALONE)
 
 # Columns of the per-learning-trial record.
 R_STEPS, R_END, R_TOTAL, R_CHECKS, R_RHO, R_W = 0, 1, 2, 3, 4, 6
@@ -63,8 +62,8 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     dt = P[DT]
     ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
     prune = P[PRUNE]
-    program = int(P[TD_TIMING]) == TIMING_PROGRAM
     hp = ac_params(P)
+    program = hp.timing == TIMING_PROGRAM
     learn_ac = (not check) or P[LEARN_CHECK] != 0.0
     scale = 0.0 if check else decay_scale(arrivals, P[DECAY])
     speed, base, uclip, half, radius = W[W_SPEED], W[W_BASE], W[W_UCLIP], W[W_HALF], W[W_RADIUS]
@@ -77,9 +76,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     inv_z = 0.0
     if ac_active:
         pick(raw, sc, critic_raw, uc)
-        inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e_old, y_old)
-        if program:
-            V = 0.0
+        inv_z, V = ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e_old, y_old, hp.timing)
     e_filt = 0.0
     steps = 0
     end = END_NONE
