@@ -14,7 +14,7 @@ from dual_learner.harness import Graph  # noqa: E402
 
 from .conftest import ROOT  # noqa: E402
 
-EXECUTABLES = ("cartpole_sim", "robot_sim", "ico_learner", "actor_critic", "mixer")
+EXECUTABLES = ("cartpole_sim", "robot_sim", "ico_learner", "actor_critic", "mixer", "recorder")
 
 
 @pytest.fixture(scope="module")
@@ -45,6 +45,8 @@ def test_ament_index_finds_package_and_executables(install_prefix):
     assert os.path.exists(os.path.join(share, "package.xml"))
     assert os.path.exists(os.path.join(share, "config", "paper.yaml"))
     assert os.path.exists(os.path.join(share, "config", "robot.yaml"))
+    for launch_file in ("cartpole.launch.py", "robot.launch.py"):  # where `ros2 launch` looks
+        assert os.path.exists(os.path.join(share, "launch", launch_file)), launch_file
     for exe in EXECUTABLES:
         path = os.path.join(prefix, "lib", "dual_learner", exe)
         assert os.access(path, os.X_OK), path
