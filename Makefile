@@ -20,10 +20,10 @@ demo: $(STAMP)
 	$(VENV)/bin/dual-learner-graph-demo --out results/graph_demo
 
 # The robot graph (robot_sim in pymunk, the same learner nodes) until the success test passes;
-# draws every trial's path. Run 7: the engine shows it passing after 5 trials (run 0 does not
-# pass within 200; docs/REPORT.md).
+# draws every trial's path. Run 10: the engine shows it passing after 5 trials (run 0 passes
+# after 32; docs/REPORT.md).
 demo-robot: $(STAMP)
-	$(VENV)/bin/dual-learner-graph-demo --config robot --run 7 --out results/robot_demo
+	$(VENV)/bin/dual-learner-graph-demo --config robot_eq5_draw --run 10 --out results/robot_demo
 
 # The robot's figures on the batch engine: the arena, Fig. 14 (3 learners x 50 runs), Figs. 15-20.
 robot-figures: $(STAMP)

@@ -23,6 +23,22 @@ def preset_path(name):
     raise ConfigError(f"{name}: no such file or preset (looked in {', '.join(candidates)})")
 
 
+# Presets that hold only what they change, and the preset each one overlays.
+OVERLAYS = {"robot_eq5_draw": "robot"}
+# The robot subcommands' default: the preset that comes closest to Fig. 14 (docs/REPORT.md).
+ROBOT_DEFAULT = "robot_eq5_draw"
+
+
+def preset_paths(name):
+    """The files of a preset or a path, in load order: an overlay preset (by name, or its file)
+    comes after the preset it overlays."""
+    path = preset_path(name)
+    stem = os.path.splitext(os.path.basename(path))[0]
+    if stem in OVERLAYS and os.path.samefile(path, preset_path(stem)):
+        return preset_paths(OVERLAYS[stem]) + [path]
+    return [path]
+
+
 def _positive(v):
     i = int(v)
     if i < 1:
@@ -42,7 +58,7 @@ def build_parser():
         sp.add_argument("--out", default=out, help=f"output folder (default: {out})")
         sp.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
         sp.add_argument("--max-trials", type=_positive, default=None,
-                        help=f"override {'robot_sim' if preset == 'robot' else 'cartpole_sim'}.max_trials")
+                        help=f"override {'robot_sim' if preset.startswith('robot') else 'cartpole_sim'}.max_trials")
 
     s = sub.add_parser("fig6", help="success-rate maps over the (theta, x) grid and their areas")
     common(s, "results/fig6")
@@ -63,15 +79,15 @@ def build_parser():
     s.add_argument("--run", type=int, default=0)
     s.add_argument("--delay", type=_positive, default=100)
     s = sub.add_parser("fig13", help="robot: the arena, drawn like Fig. 13c")
-    common(s, "results/fig13", "robot")
+    common(s, "results/fig13", ROBOT_DEFAULT)
     s = sub.add_parser("fig14", help="robot: success rate and trials to success of the three learners")
-    common(s, "results/fig14", "robot")
+    common(s, "results/fig14", ROBOT_DEFAULT)
     s.add_argument("--runs", type=_positive, default=50)
     s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
                    default=("combined", "actor_critic", "ico"))
     s = sub.add_parser("fig15", help="robot: weights against time, one combined run and each learner alone; "
                        "with the trajectories of Figs. 17-20 from the combined run")
-    common(s, "results/fig15_20", "robot")
+    common(s, "results/fig15_20", ROBOT_DEFAULT)
     s.add_argument("--run", type=int, default=None, help="run index (noise stream); default: the first of "
                    "runs 0-49 in which the combined learner passes the success test")
     s.add_argument("--headings", type=_positive, default=11, help="start headings of the trajectory plots")
@@ -91,7 +107,9 @@ def _print_summary(name, summary):
         for ln, s in summary["learners"].items():
             mt, r = s["mean_trials_to_success"], s.get("weight_ratio")
             trials = "-" if mt is None else f"{mt:.1f}"
-            ratio = "-" if r is None else f"{r['mean']:.2f} +- {r['sd']:.2f}"
+            ratio = ("-" if r is None or r["n"] == 0 else
+                     f"{r['mean']:.2f} +- {r['sd']:.2f} (median {r['median']:.2f}, {r['n']} runs; "
+                     f"w_G, w_B > 0 in {r['w_positive']['n']})")
             print(f"  {ln:13s} success {100 * s['success_rate']:5.1f} %  mean trials {trials}  ratio {ratio}  "
                   f"ends {s['trial_ends']}  {s['wall_time_s']} s")
         return
@@ -120,7 +138,7 @@ def _print_summary(name, summary):
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        cfg = config_mod.load([preset_path(c) for c in (args.config or [args.default_config])])
+        cfg = config_mod.load([p for c in (args.config or [args.default_config]) for p in preset_paths(c)])
         task = cfg["mixer"]["task"]
         if args.max_trials:
             cfg = cfg.with_overrides({f"{config_mod.sim_section(cfg)}.max_trials": args.max_trials})

@@ -186,6 +186,11 @@ SCHEMA = {
            lo=0.0, hi=1.0, lo_open=True),
         _p("noise_decay", "float", 0.0, "Exploration scaled by exp(-arrivals / noise_decay); 0: no decay.",
            lo=0.0, hi=1e9),
+        _p("exploration_cap", "float", 1.0, "Eq. 4's factor min[1, max[0, .]] capped at this value (the group's "
+           "robot controller: 0.1, so that xi sigma <= 0.5); 1: Eq. 4 as printed.", lo=0.0, hi=1.0, lo_open=True),
+        _p("eligibility_noise", "str", "applied", "The epsilon of Eq. 5: applied (the exploration Eq. 3 adds, after "
+           "the low-pass filter) or draw (Eq. 4's epsilon from the unfiltered unit draw; the filtered one "
+           "still drives the plant). The same with white noise.", choices=("applied", "draw")),
         _p("critic_counts", "int_array", [3, 3, 6, 3], "Bases per critic input dimension.", lo=1, hi=1000),
         _p("critic_centres", "float_array", BOXES_CENTRES,
            "Centres, dimension after dimension (sum of critic_counts values), in critic input units."),
@@ -193,8 +198,9 @@ SCHEMA = {
            "empty: twice the distance to the nearest neighbouring centre.", lo=0.0, lo_open=True),
         _p("prune", "float", 0.0, "Normalized activations below this are set to 0.", lo=0.0, hi=1.0),
         _p("td_terminal", "str", "terminal", "TD error at a terminal step: terminal (R - V), bootstrap (Eq. 9), "
-           "or absorbing (the state keeps its reward forever: R / (1 - gamma) - V).",
-           choices=("terminal", "bootstrap", "absorbing")),
+           "absorbing (the state keeps its reward forever: R / (1 - gamma) - V), or none (delta = 0: nothing "
+           "learns at a trial's last step, the group's robot controller).",
+           choices=("terminal", "bootstrap", "absorbing", "none")),
         _p("td_clip", "float", 0.0, "Clip delta to +-td_clip; 0: no clipping.", lo=0.0, hi=1e6),
         _p("td_timing", "str", "paper", "paper: the critic learns at x, the actor with the inputs of x, and V(x') is "
            "re-read after the update; program (the authors' program): both learn at x' after the plant step, "
@@ -223,7 +229,7 @@ LIVE = {
     "robot_sim": {"command_timeout", "state_every", "clock_every"},
     "ico_learner": {"mu", "threshold"},
     "actor_critic": {"alpha", "lam", "tau", "xi", "v_max", "v_min", "sigma_rate", "noise_filter", "noise_decay",
-                     "td_clip", "w_reset"},
+                     "exploration_cap", "td_clip", "w_reset"},
     "mixer": {"zeta", "zeta_alone"},
 }
 
@@ -309,19 +315,25 @@ def _read(path):
         raise ConfigError(f"{path}: not valid YAML: {exc}") from None
 
 
-def load(path):
-    """Read and check an experiment file, or a list of them applied in order (the last wins, as
-    for several ROS 2 --params-file); raises ConfigError naming the file and key."""
+def read_merged(path):
+    """The parameter document of a file, or of a list of files applied in order (the last wins, as
+    for several ROS 2 --params-file), each file checked on its own; returns (doc, name)."""
     paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
     if len(paths) == 1:
-        return from_dict(_read(paths[0]), str(paths[0]))
+        return _read(paths[0]), str(paths[0])
     merged = {}
     for p in paths:
         doc = _read(p)
         from_dict(doc, str(p), cross=False)  # each file's own names and values, with its name
         for section, body in doc.items():
             merged.setdefault(section, {"ros__parameters": {}})["ros__parameters"].update(body["ros__parameters"])
-    return from_dict(merged, " + ".join(str(p) for p in paths))
+    return merged, " + ".join(str(p) for p in paths)
+
+
+def load(path):
+    """Read and check an experiment file, or a list of them applied in order (the last wins, as
+    for several ROS 2 --params-file); raises ConfigError naming the file and key."""
+    return from_dict(*read_merged(path))
 
 
 def from_dict(doc, source="<dict>", cross=True):

@@ -25,10 +25,10 @@ def main(argv=None):
     ap.add_argument("--record", default=None, metavar="DIR",
                     help="also record the run as a rosbag2 bag (MCAP storage) into this new folder")
     args = ap.parse_args(argv)
-    from .cli import preset_path
+    from .cli import preset_paths
     from .config import ConfigError
     try:
-        path = preset_path(args.config)
+        path = preset_paths(args.config)
         os.makedirs(args.out, exist_ok=True)
         trace_file = os.path.abspath(os.path.join(args.out, "last_trial.npz"))
         from . import config

@@ -43,11 +43,11 @@ class Recorder(list):
 class Graph:
     def __init__(self, params_file, overrides=None, namespace=None, nodes=None, domain_id=None,
                  installed_prefix=None, log_dir=None, record=None):
-        """record: a folder (new) into which the `recorder` node writes the run as a rosbag2 bag."""
+        """params_file: a file, or a list applied in order (an overlay after its base). record: a
+        folder (new) into which the `recorder` node writes the run as a rosbag2 bag."""
         from . import config
-        with open(params_file) as f:
-            doc = yaml.safe_load(f)
-        cfg = config.from_dict(doc, params_file)
+        doc, name = config.read_merged(params_file)
+        cfg = config.from_dict(doc, name)
         self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
         self.sim = config.sim_section(cfg)
         # The simulator waits for the harness's trial_summary subscriber before its first step, and

@@ -21,7 +21,23 @@ PAPER_RATIO = (2.9, 0.6)
 def weight_ratio(wts):
     """(rho_G + w_G) / (rho_B + w_B) for rows (rho_G, rho_B, w_G, w_B)."""
     wts = np.asarray(wts, float).reshape(-1, 4)
-    return (wts[:, 0] + wts[:, 2]) / (wts[:, 1] + wts[:, 3])
+    den = wts[:, 1] + wts[:, 3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(den != 0.0, (wts[:, 0] + wts[:, 2]) / np.where(den != 0.0, den, 1.0), np.nan)
+
+
+def ratio_stats(wts):
+    """Fig. 20's ratio over runs: mean, sd, median over the runs where it is defined (rho_B + w_B
+    != 0), and the same over the runs with w_G, w_B > 0 (the paper's Fig. 20 signs)."""
+    wts = np.asarray(wts, float).reshape(-1, 4)
+    q = weight_ratio(wts)
+    pos = (wts[:, 2] > 0) & (wts[:, 3] > 0)
+
+    def stats(r):
+        r = r[np.isfinite(r)]
+        return ({"mean": float(r.mean()), "sd": float(r.std()), "median": float(np.median(r))} if r.size
+                else {"mean": None, "sd": None, "median": None}) | {"n": int(r.size)}
+    return stats(q) | {"runs": int(len(wts)), "w_positive": stats(q[pos])}
 
 
 def geometry(cfg):
@@ -77,9 +93,7 @@ def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
              "total_steps": int(res["steps"].sum()),
              "wall_time_s": round(time.monotonic() - t0, 1)}
         if ok.any():
-            r = weight_ratio(res["weights"][ok])
-            s["weight_ratio"] = {"mean": float(np.mean(r)), "sd": float(np.std(r)), "median": float(np.median(r)),
-                                 "n": int(ok.sum())}
+            s["weight_ratio"] = ratio_stats(res["weights"][ok])
             s["mean_weights_at_success"] = dict(zip(("rho_G", "rho_B", "w_G", "w_B"),
                                                     res["weights"][ok].mean(axis=0).tolist()))
         summary["learners"][name] = s

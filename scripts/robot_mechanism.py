@@ -1,6 +1,7 @@
-"""The robot's actor, measured step by step: the correlation of the exploration noise with phi_G
+"""The robot's actor, measured step by step: the correlation of the noise Eq. 5 uses with phi_G
 inside and outside the green reward circle, and where the actor's w_G changes (inside the circle
-or outside), for the robot preset (low-pass noise) and with white noise. The graph's roles are
+or outside), for the robot preset (low-pass noise), with white noise, and with Eq. 5's epsilon from
+the unfiltered draw (robot_eq5_draw). The graph's roles are
 stepped in this process (dual_learner.stepper), so these are the runs of the graph and engine."""
 import argparse
 import os
@@ -63,7 +64,10 @@ def main(argv=None):
     for label, ov in (("low-pass noise (preset)", {}), ("white noise", {"actor_critic.noise_filter": 1.0}),
                       ("white noise, the filter's amplitude", {"actor_critic.noise_filter": 1.0,
                                                                "actor_critic.xi": 5.0 * scale}),
-                      ("low-pass noise, white noise's amplitude", {"actor_critic.xi": 5.0 / scale})):
+                      ("low-pass noise, white noise's amplitude", {"actor_critic.xi": 5.0 / scale}),
+                      ("low-pass noise, Eq. 5's epsilon from the draw (robot_eq5_draw)",
+                       {"actor_critic.eligibility_noise": "draw", "actor_critic.td_terminal": "none",
+                        "mixer.zeta_alone": False})):
         per_run = [measure(base.with_overrides({**ov, "/**.run": r}), args.trials) for r in range(args.runs)]
         result[label] = per_run
         keys = ("corr_noise_phiG_inside", "corr_noise_phiG_outside", "dw_G_inside", "dw_G_outside")

@@ -54,7 +54,38 @@ NOISE_VARIANTS = {
                                                              "actor_critic.xi": 5.0 * NOISE_SCALE},
     "low-pass noise at white noise's amplitude (xi 5 / 0.071)": {"actor_critic.xi": 5.0 / NOISE_SCALE},
 }
-SETS = {"open": VARIANTS, "group": GROUP_VARIANTS, "noise": NOISE_VARIANTS}
+# Remedies for the orbiting actor: readings of open choices first, then departures from the text.
+REMEDY_VARIANTS = {
+    "preset (config/robot.yaml)": {},
+    "reading: filter constant 0.05 (e <- 0.95 e + 0.05 n)": {"actor_critic.noise_filter": 0.05},
+    "reading: filter constant 0.2": {"actor_critic.noise_filter": 0.2},
+    "reading: Eq. 5's epsilon from the unit draw (eligibility_noise draw)": {"actor_critic.eligibility_noise": "draw"},
+    "reading: delta = 0 at a trial's end (td_terminal none)": {"actor_critic.td_terminal": "none"},
+    "reading: reset radius 0.39 of the reward radius and eligibility_noise draw":
+        {"robot_sim.reset_d": 0.883, "actor_critic.eligibility_noise": "draw"},
+    "reading: eligibility_noise draw and td_terminal none":
+        {"actor_critic.eligibility_noise": "draw", "actor_critic.td_terminal": "none"},
+    "departure: exploration capped at 0.5 (exploration_cap 0.1)": {"actor_critic.exploration_cap": 0.1},
+    "departure: the group's 3 x 3 critic on [-2, 2] (width 1)":
+        {"actor_critic.critic_counts": [3, 3], "actor_critic.critic_centres": [-2.0, 0.0, 2.0, -2.0, 0.0, 2.0],
+         "actor_critic.critic_widths": [1.0] * 6},
+    "departure: the group's controller (all of GROUP, cap, delta = 0 at the end, 3 x 3 critic)":
+        {**GROUP, "actor_critic.exploration_cap": 0.1, "actor_critic.td_terminal": "none",
+         "actor_critic.critic_counts": [3, 3], "actor_critic.critic_centres": [-2.0, 0.0, 2.0, -2.0, 0.0, 2.0],
+         "actor_critic.critic_widths": [1.0] * 6},
+}
+# The two readings that help (Eq. 5's epsilon from the draw, delta = 0 at the end), with one more choice each.
+DRAW = {"actor_critic.eligibility_noise": "draw", "actor_critic.td_terminal": "none"}
+DRAW_VARIANTS = {
+    "draw and delta = 0 at the end": DRAW,
+    "... and a lone learner not halved": {**DRAW, "mixer.zeta_alone": False},
+    "... and noise_decay 200": {**DRAW, "actor_critic.noise_decay": 200.0},
+    "... and the 0.39 reset radius": {**DRAW, "robot_sim.reset_d": 0.883},
+    "... and filter constant 0.2": {**DRAW, "actor_critic.noise_filter": 0.2},
+    "... and gamma 0.98, delta clipped": {**DRAW, "actor_critic.tau": 0.5, "actor_critic.td_clip": 1.0},
+}
+SETS = {"open": VARIANTS, "group": GROUP_VARIANTS, "noise": NOISE_VARIANTS, "remedies": REMEDY_VARIANTS,
+        "draw": DRAW_VARIANTS}
 
 
 def main(argv=None):

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from dual_learner import config
+from dual_learner.cli import preset_paths
 from dual_learner.config import ConfigError
 from dual_learner.core import robot as R
 from dual_learner.engine import robot_kernel as K
@@ -131,10 +132,11 @@ def test_time_limit():
     assert obs.last and not obs.terminal  # the time limit is no terminal state: the TD error bootstraps
 
 
-def test_pymunk_simulator_equals_engine(robot_cfg):
-    # 10 learning trials with the success test after goal arrivals, bitwise: pymunk integrates the
-    # kinematic body exactly as the engine does.
-    cfg = robot_cfg.with_overrides({"robot_sim.max_trials": 10, "robot_sim.check_after": "every",
+@pytest.mark.parametrize("preset", ["robot", "robot_eq5_draw", "robot_group_code"])
+def test_pymunk_simulator_equals_engine(preset):
+    # 10 learning trials with the success test after every trial, bitwise: pymunk integrates the
+    # kinematic body exactly as the engine does, for every robot preset.
+    cfg = config.load(preset_paths(preset)).with_overrides({"robot_sim.max_trials": 10, "robot_sim.check_after": "every",
                                     "robot_sim.check_headings_deg": [0.0], "robot_sim.stop_on_success": False,
                                     "/**.run": 3})
     log, weights, summary = run_in_process(cfg)

@@ -13,6 +13,7 @@ from nav_msgs.msg import Odometry  # noqa: E402
 from sensor_msgs.msg import JointState, LaserScan  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
+from dual_learner.cli import preset_paths  # noqa: E402
 from dual_learner.engine.sweep import run_robot_batch  # noqa: E402
 from dual_learner.engine.robot_kernel import R_RHO, R_STEPS, R_W  # noqa: E402
 from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
@@ -30,8 +31,9 @@ def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
 
-def test_robot_graph_equals_engine(ros_graph):
-    g = ros_graph(ROBOT, overrides=SHORT)
+@pytest.mark.parametrize("preset", ["robot", "robot_eq5_draw"])
+def test_robot_graph_equals_engine(ros_graph, preset):
+    g = ros_graph(preset_paths(preset), overrides=SHORT)
     assert g.namespace == "/robot" and g.nodes[0] == "robot_sim"
     trials = g.record("trial_summary", String)
     rho = g.record("ico_weights", JointState)

@@ -14,21 +14,25 @@ from .td import TIMING_PROGRAM, td_error
 
 
 @njit(cache=True, inline="always")
-def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, beta, scale):
+def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, beta, scale, cap, draw):
     """Exploration (Eq. 4 or learned sigma) and O_RL (Eq. 3).
 
-    Returns (o_rl, eps, n, e_filt, sigma): n is the draw used (after the low-pass filter),
-    scale multiplies the exploration (0 switches it off, the robot's decay lowers it)."""
+    Returns (o_rl, eps, n, e_filt, sigma): eps is Eq. 5's epsilon, n the draw it uses (after the
+    low-pass filter; before it if draw), scale multiplies the exploration (0 switches it off, the
+    robot's decay lowers it), cap caps Eq. 4's factor."""
     n = normal(key, counter)
+    n_applied = n
     if beta < 1.0:
         e_filt = lowpass(e_filt, n, beta)
-        n = e_filt
+        n_applied = e_filt
+        if not draw:
+            n = e_filt
     if exploration == EXPLORATION_DOYA:
-        sigma = xi * doya_factor(V, v_max, v_min)
+        f = doya_factor(V, v_max, v_min)
+        sigma = xi * (f if f < cap else cap)
     else:
         sigma = learned_sigma(s, xi)
-    eps = scale * sigma * n
-    return actor_output(eps, w, ua), eps, n, e_filt, sigma
+    return actor_output(scale * sigma * n_applied, w, ua), scale * sigma * n, n, e_filt, sigma
 
 
 @njit(cache=True, inline="always")

@@ -13,7 +13,7 @@ from ..core.mixer import mix
 from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from ..core.td import TIMING_PROGRAM
 from .borrow import borrowed, static_counts, static_offsets
-from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
+from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, ELIG_DRAW, EXPL, EXPL_CAP, G, GAIN,
                    GAMMA, ICO_ON, ICO_RAW, ICO_START, INIT_PER_TRIAL, INIT_SD_THD, INIT_SD_XD,
                    INIT_UNIFORM, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
                    MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, SIG_RATE, TD_CLIP,
@@ -115,6 +115,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     mu, rule, thresh = P[MU], int(P[RULE]), P[THRESH]
     xi, vmax, vmin = P[XI], P[VMAX], P[VMIN]
     expl, beta, prune = int(P[EXPL]), P[BETA], P[PRUNE]
+    cap, draw = P[EXPL_CAP], P[ELIG_DRAW] != 0.0
     zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
     for_good = int(P[TWO_TRIAL]) == RULE_SECOND_SUCCESS
     hp = ac_params(P)
@@ -149,7 +150,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
             if ac_active:
                 o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, xi, vmax,
-                                                     vmin, expl, beta, explore)
+                                                     vmin, expl, beta, explore, cap, draw)
             F = gain * mix(o_ico, o_rl, ico_act, ac_active, zeta, zeta_alone)
             if not math.isfinite(F):
                 diverged = True

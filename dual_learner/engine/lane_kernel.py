@@ -24,14 +24,14 @@ from ..core.cartpole import reflex, rk4
 from ..core.critic import exponentials_lanes, update_value_lanes, value_of_lanes
 from ..core.ico import RULE_AUTHORS, RULE_LITERAL
 from ..core.noise import STREAM_EXPLORATION, normal, stream_key
-from ..core.td import TERMINAL_ABSORBING, TERMINAL_ZERO
+from ..core.td import TERMINAL_ABSORBING, TERMINAL_NONE, TERMINAL_ZERO
 from .borrow import borrowed, static_counts, static_offsets
 from .kernel import DIVERGED, REC_RHO, REC_STEPS, REC_W, SUCCESS, TRIAL_LIMIT, initial_velocities
 from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
                    GAMMA, ICO_ON, ICO_RAW, ICO_START, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
                    MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, TD_CLIP, TD_TERM, TH_LIM,
                    THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE, TD_TIMING, ACTOR_RESET,
-                   RULE_SECOND_SUCCESS)
+                   RULE_SECOND_SUCCESS, EXPL_CAP, ELIG_DRAW)
 
 W = lanes.WIDTH
 
@@ -40,7 +40,8 @@ def eligible(P, counts, code, rho0):
     """Whether run_lanes covers this configuration (else use kernel.run_many)."""
     return (code != 0 and len(counts) == 4 and P[ICO_START] == 0.0 and P[AC_START] == 0.0
             and not P[PRUNE] > 0.0 and int(P[EXPL]) == EXPLORATION_DOYA and len(rho0) == 1
-            and P[TD_TIMING] == 0.0 and P[ACTOR_RESET] == 0.0 and int(P[TWO_TRIAL]) != RULE_SECOND_SUCCESS)
+            and P[TD_TIMING] == 0.0 and P[ACTOR_RESET] == 0.0 and int(P[TWO_TRIAL]) != RULE_SECOND_SUCCESS
+            and int(P[TD_TERM]) != TERMINAL_NONE and P[EXPL_CAP] == 1.0 and P[ELIG_DRAW] == 0.0)
 
 
 @njit(cache=True, nogil=True)

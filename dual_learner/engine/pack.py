@@ -16,8 +16,8 @@ MAX_STEPS, MAX_TRIALS, TWO_TRIAL, INIT_PER_TRIAL = range(22, 26)
 ICO_ON, ICO_RAW, MU, RULE, THRESH, ICO_START = range(26, 32)
 AC_ON, ACTOR_RAW, CRITIC_RAW, ALPHA, LAM, GAMMA, XI, VMAX, VMIN, EXPL, SIG_RATE, BETA = range(32, 44)
 PRUNE, TD_TERM, TD_CLIP, AC_START, ZETA, ZETA_ALONE, LEARN_CHECK, DECAY = range(44, 52)
-TD_TIMING, ACTOR_RESET = range(52, 54)
-NP = 54
+TD_TIMING, ACTOR_RESET, EXPL_CAP, ELIG_DRAW = range(52, 56)
+NP = 56
 # P[TWO_TRIAL]: cartpole_sim.success_rule.
 RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
 SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
@@ -103,6 +103,8 @@ def pack(cfg, init=None, cartpole=True):
     P[DECAY] = ac["noise_decay"]
     P[TD_TIMING] = TIMINGS[ac["td_timing"]]
     P[ACTOR_RESET] = ac["w_reset"]
+    P[EXPL_CAP] = ac["exploration_cap"]
+    P[ELIG_DRAW] = ac["eligibility_noise"] == "draw"
     if cartpole and (ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4):
         raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
                          "len(actor_critic.critic_counts) must be 4")

@@ -14,7 +14,7 @@ from ..core.robot import (END_BLUE, END_GOAL, END_INVALID, END_NONE, END_WALL, a
                           proximity, reflex_of, reward_step, touches_wall, trial_end)
 from ..core.td import TIMING_PROGRAM
 from .kernel import DIVERGED, SUCCESS, TRIAL_LIMIT, ac_params, copy, pick
-from .pack import (AC_ON, AC_START, ACTOR_RAW, BETA, CRITIC_RAW, DECAY, DT, EXPL, ICO_ON,
+from .pack import (AC_ON, AC_START, ACTOR_RAW, BETA, CRITIC_RAW, DECAY, DT, ELIG_DRAW, EXPL, EXPL_CAP, ICO_ON,
                    ICO_RAW, ICO_START, LEARN_CHECK, MU, PRUNE, RULE, THRESH,
                    VMAX, VMIN, W_BASE, W_BX, W_BY, W_CHECK_AFTER, W_GX, W_GY, W_HALF, W_HEAD, W_HRANGE,
                    W_MAX_STEPS, W_MAX_TRIALS, W_RADIUS, W_REFLEX_GAIN, W_RESET_D, W_REWARD_D, W_REWARD_MODE, W_SENSE,
@@ -88,7 +88,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
         o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
         if ac_active:
             o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, P[XI], P[VMAX], P[VMIN],
-                                                 int(P[EXPL]), P[BETA], scale)
+                                                 int(P[EXPL]), P[BETA], scale, P[EXPL_CAP], P[ELIG_DRAW] != 0.0)
         u = mix(o_ico, o_rl, ico_act, ac_active, P[ZETA], P[ZETA_ALONE] != 0.0)
         if steps < n_tr:
             trace[steps, T_T] = steps * dt
