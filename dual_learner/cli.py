@@ -8,7 +8,7 @@ import time
 from . import config as config_mod
 from .config import ConfigError
 
-PRESETS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config")
+PRESETS_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config"))
 
 
 def preset_path(name):

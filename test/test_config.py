@@ -96,3 +96,19 @@ def test_cli_refuses_before_writing(tmp_path, case, args):
         assert BAD[case][1] in r.stderr and path in r.stderr
     else:
         assert "0" in r.stderr
+
+
+def test_overlay_preset_resolves_to_its_base_plus_its_changes():
+    """robot_eq5_draw holds only what it changes: by name, or by its file, it loads after
+    robot.yaml and differs from it in exactly its three parameters."""
+    from dual_learner.cli import preset_paths
+    paths = preset_paths("robot_eq5_draw")
+    assert [os.path.basename(p) for p in paths] == ["robot.yaml", "robot_eq5_draw.yaml"]
+    by_file = preset_paths(os.path.join(CONFIG, "robot_eq5_draw.yaml"))
+    assert len(by_file) == 2 and all(os.path.samefile(a, b) for a, b in zip(by_file, paths))
+    base, over = config.load(preset_paths("robot")), config.load(paths)
+    diff = {(sec, k) for sec in config.SECTIONS for k in base[sec] if base[sec][k] != over[sec][k]}
+    assert diff == {("actor_critic", "eligibility_noise"), ("actor_critic", "td_terminal"), ("mixer", "zeta_alone")}
+    assert over["actor_critic"]["eligibility_noise"] == "draw" and over["actor_critic"]["td_terminal"] == "none"
+    # A preset that is no overlay is its one file.
+    assert [os.path.basename(p) for p in preset_paths("paper")] == ["paper.yaml"]
