@@ -1,52 +1,25 @@
-# The conventions read from the authors' cart-pole program (archive/morimoto/pole_balancing_2d/
-# rl_rbf_ico/cart_pole.c in the group's public repository gorobots_edu; docs/REPORT.md).
-# Departures, each named: the program adds critic bases at run time (up to 500; here the grid is
-# fixed); its unit draw is a sum of 12 uniforms minus 6 (here Box-Muller); its ICO learner
-# updates with the inputs of the step after the reflex change (here those of the step before).
-/**:
-  ros__parameters:
-    use_sim_time: true
-    seed: 1
-    use_ico: true            # which learners run (Eq. 10); every node reads these
-    use_rl: true
-
+# An overlay on config/paper.yaml (load it after that file; `--config authors_code` does so): the
+# conventions read from the authors' cart-pole program (archive/morimoto/pole_balancing_2d/
+# rl_rbf_ico/cart_pole.c in the group's public repository gorobots_edu; docs/REPORT.md). Every
+# value not named here is paper.yaml's. Departures, each named: the program adds critic bases at
+# run time (up to 500; here the grid is fixed); its unit draw is a sum of 12 uniforms minus 6
+# (here Box-Muller); its ICO learner updates with the inputs of the step after the reflex change
+# (here those of the step before).
 cartpole_sim:
   ros__parameters:
-    dt: 0.01
     friction: false          # the program has no friction terms
-    force_gain: 10.0
-    input_range: [2.4, 3.5, 0.20943951023931956, 2.0]
-    input_clip: true
     init_noise: uniform      # x_dot, theta_dot uniform in +-1e-4
     init_noise_xdot: 0.0001
     init_noise_thetadot: 0.0001
     init_noise_per_trial: true   # drawn anew at every trial
-    max_trial_steps: 50000
-    max_trials: 1000
     success_rule: second_success  # after the first 50,000-step trial exploration and ICO learning
                                   # are off for good; the next 50,000-step trial ends the run
 
-ico_learner:
-  ros__parameters:
-    inputs: scaled
-    rho0: [1.0]
-    mu: 0.1
-    rule: authors            # rho_k += mu |dx0| |x_k| at the reflex onset
-    threshold: 0.0
-
 actor_critic:
   ros__parameters:
-    actor_inputs: raw
-    critic_inputs: raw
-    alpha: 0.5
-    lam: 0.5
-    tau: 0.2                 # gamma 0.95
-    xi: 5.0                  # sigma = 5 / (1 + e^-s)
-    exploration: learned_sigma
-    sigma_rate: 0.5
+    exploration: learned_sigma   # sigma = xi / (1 + e^-s), xi 5; eps = sigma n in both updates
     # Grid over x +-2.4, x_dot +-3.5, theta +-12 deg, theta_dot +-2: w = range / (2 n), centres
     # at min + w + 2 w j, activation exp(-1/2 ((u - c) / w)^2), i.e. sigma = sqrt(2) w.
-    critic_counts: [3, 3, 6, 3]
     critic_centres: [-1.6, 0.0, 1.6,
                      -2.333333333, 0.0, 2.333333333,
                      -0.174532925, -0.104719755, -0.034906585, 0.034906585, 0.104719755, 0.174532925,
@@ -56,12 +29,10 @@ actor_critic:
                     0.049365366, 0.049365366, 0.049365366, 0.049365366, 0.049365366, 0.049365366,
                     0.942809042, 0.942809042, 0.942809042]
     prune: 0.001             # normalized activations below 0.001 set to 0
-    td_terminal: terminal    # delta = r - V(x) at failure
     td_clip: 1.0
     td_timing: program       # learn after the plant step at x'; the pre-update V(x') is kept
     w_reset: 51.0            # the program's (int)|k| > 50 reset (measured: +5 points for the combined learner)
 
 mixer:
   ros__parameters:
-    zeta: 0.5
     zeta_alone: false        # a learner alone drives the force: F = 10 u

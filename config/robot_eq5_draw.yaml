@@ -9,8 +9,8 @@
 # that draw's (the filtered noise still steers the robot) removes the correlation.
 actor_critic:
   ros__parameters:
-    # open: Eq. 5's epsilon is Eq. 4's, from the unfiltered unit draw (robot.yaml: the applied,
-    # filtered noise).
+    # open: Eq. 5's epsilon is Eq. 4's, from the unfiltered unit draw (robot.yaml and the group's
+    # robot controller: the applied, filtered noise).
     eligibility_noise: draw
     # open: delta = 0 at a trial's last step, as in the group's robot controller (robot.yaml:
     # delta = R - V): arriving at the goal no longer ends the reward stream with a penalty.

@@ -24,7 +24,8 @@ def preset_path(name):
 
 
 # Presets that hold only what they change, and the preset each one overlays.
-OVERLAYS = {"robot_eq5_draw": "robot"}
+OVERLAYS = {"paper_range15": "paper", "authors_code": "paper", "robot_eq5_draw": "robot",
+            "robot_group_code": "robot"}
 # The robot subcommands' default: the preset that comes closest to Fig. 14 (docs/REPORT.md).
 ROBOT_DEFAULT = "robot_eq5_draw"
 

@@ -15,7 +15,8 @@ def paper_cfg():
 @pytest.fixture(scope="session")
 def authors_cfg():
     from dual_learner import config
-    return config.load(os.path.join(CONFIG, "authors_code.yaml"))
+    from dual_learner.cli import preset_paths
+    return config.load(preset_paths("authors_code"))
 
 
 ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py"}

@@ -53,6 +53,7 @@ def test_bad_file_refused_with_key_and_file(tmp_path, case):
 
 
 def test_presets_load(paper_cfg, authors_cfg):
+    from dual_learner.cli import preset_paths
     assert paper_cfg["actor_critic"]["alpha"] == 0.5
     assert authors_cfg["ico_learner"]["rule"] == "authors"
     assert authors_cfg["cartpole_sim"]["friction"] is False
@@ -62,7 +63,7 @@ def test_presets_load(paper_cfg, authors_cfg):
     assert authors_cfg["cartpole_sim"]["success_rule"] == "second_success"
     assert authors_cfg["cartpole_sim"]["init_noise_per_trial"] is True
     assert authors_cfg["mixer"]["zeta_alone"] is False
-    group = config.load(os.path.join(CONFIG, "robot_group_code.yaml"))
+    group = config.load(preset_paths("robot_group_code"))
     assert group["mixer"]["task"] == "robot" and group["robot_sim"]["arena_size"] == 35.0
 
 
@@ -112,3 +113,29 @@ def test_overlay_preset_resolves_to_its_base_plus_its_changes():
     assert over["actor_critic"]["eligibility_noise"] == "draw" and over["actor_critic"]["td_terminal"] == "none"
     # A preset that is no overlay is its one file.
     assert [os.path.basename(p) for p in preset_paths("paper")] == ["paper.yaml"]
+
+
+def test_each_preset_resolves_to_its_recorded_values():
+    """Every preset, its overlays applied, gives exactly the values recorded in
+    test/data/presets_resolved.json (written when the presets became overlays; a change to a
+    preset's values must change that file too). Each overlay file names only values that differ
+    from its base's."""
+    import json
+
+    import yaml
+
+    from dual_learner.cli import OVERLAYS, preset_paths
+    with open(os.path.join(os.path.dirname(__file__), "data", "presets_resolved.json")) as f:
+        recorded = json.load(f)
+    names = {os.path.splitext(n)[0] for n in os.listdir(CONFIG) if n.endswith(".yaml")}
+    assert names == set(recorded)
+    for name, values in recorded.items():
+        cfg = config.load(preset_paths(name))
+        assert json.loads(json.dumps({s: dict(cfg[s]) for s in config.SECTIONS})) == values, name
+    for name, base in OVERLAYS.items():
+        base_cfg = config.load(preset_paths(base))
+        with open(preset_paths(name)[-1]) as f:
+            doc = yaml.safe_load(f)
+        for section, body in doc.items():
+            for key, value in body["ros__parameters"].items():
+                assert base_cfg[section][key] != value, f"{name}: {section}.{key} is {base}'s value"

@@ -52,4 +52,4 @@ def test_launch_descriptions_build(monkeypatch):
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
         ld = mod.generate_launch_description()
-        assert len(ld.entities) == 4 + 1 + len(launching.LEARNERS)
+        assert len(ld.entities) == 5 + 1 + len(launching.LEARNERS)
