@@ -34,7 +34,7 @@ setup(
     entry_points={
         "console_scripts": [
             "dual-learner = dual_learner.cli:main",
-            "dual-learner-graph-demo = dual_learner.graph_demo:main",
+            "dual-learner-graph-demo = dual_learner.tools.graph_demo:main",
             "cartpole_sim = dual_learner.nodes.cartpole_sim:main",
             "robot_sim = dual_learner.nodes.robot_sim:main",
             "ico_learner = dual_learner.nodes.ico_learner:main",

@@ -147,14 +147,14 @@ def main(argv=None):
         if task != wanted:
             raise ConfigError(f"{cfg.source}: /**.task is {task!r}, but {args.cmd} is a {wanted} experiment")
         if args.cmd in ("fig6", "demo"):
-            from .experiments import grid_axes
+            from .tasks.cartpole.experiments import grid_axes
             grid_axes(*args.grid)
-        from .engine.pack import pack
+        from .params import pack
         pack(cfg, cartpole=task == "cartpole")
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
-    from . import experiments as ex
+    from .tasks.cartpole import experiments as ex
     t0 = time.monotonic()
     out = args.out
     if args.cmd == "fig6":
@@ -169,7 +169,7 @@ def main(argv=None):
     elif args.cmd == "fig12":
         _print_summary("fig12", ex.fig12(cfg, out, delay=args.delay, run=args.run))
     elif args.cmd in ROBOT_CMDS:
-        from . import robot_experiments as rx
+        from .tasks.robot import experiments as rx
         if args.cmd == "fig13":
             _print_summary("fig13", rx.fig13(cfg, out))
         elif args.cmd == "fig14":

@@ -2,7 +2,7 @@
 process in one namespace, all reading one experiment file and, after it, an optional overlay (a
 preset such as paper_range15.yaml that holds only what it changes). Needs the `launch` and `launch_ros`
 packages of a ROS 2 installation (they are not on the Python package index); the harness
-(dual_learner.harness) starts the same graph without them."""
+(dual_learner.tools.harness) starts the same graph without them."""
 import os
 
 LEARNERS = ("ico_learner", "actor_critic", "mixer")
@@ -13,11 +13,12 @@ SWITCHES = {"ico_learner": "use_ico", "actor_critic": "use_rl"}
 def graph(simulator, default_params, default_namespace):
     """A LaunchDescription with the arguments params_file, overlay_file, namespace, use_ico and use_rl."""
     from ament_index_python.packages import get_package_share_directory
-    from launch import LaunchDescription
     from launch.actions import DeclareLaunchArgument
     from launch.conditions import IfCondition
     from launch.substitutions import LaunchConfiguration
     from launch_ros.actions import Node
+
+    from launch import LaunchDescription
 
     share = get_package_share_directory("dual_learner")
     params, ns = LaunchConfiguration("params_file"), LaunchConfiguration("namespace")

@@ -96,7 +96,7 @@ def gym_rate(steps=100000):
 
 def sweep_peak_memory(cfg, threads):
     """Peak RSS of a sweep of the full Fig. 6 size (3 x 30,625 runs), trials shortened."""
-    from dual_learner.experiments import grid_axes, learner_cfg
+    from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
     short = cfg.with_overrides({"cartpole_sim.max_trial_steps": 50, "cartpole_sim.max_trials": 3})
     thetas, xs = grid_axes(25, 49)
     T, X = np.meshgrid(thetas, xs, indexing="ij")

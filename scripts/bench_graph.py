@@ -8,7 +8,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from dual_learner.harness import Graph, free_domain_id  # noqa: E402
+from dual_learner.tools.harness import Graph, free_domain_id  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
@@ -17,6 +17,7 @@ def graph_rate(seconds, extra=None):
     """Steps per second from the trial summaries (one message a trial carries the run's step count),
     so that the measurement adds no per-step subscriber to the graph."""
     import json
+
     from std_msgs.msg import String
     with Graph(os.path.join(ROOT, "config", "paper.yaml"),
                overrides={"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
@@ -33,7 +34,7 @@ def graph_rate(seconds, extra=None):
 
 def bare_rate(seconds):
     env = dict(os.environ, ROS_DOMAIN_ID=str(free_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    mod = [sys.executable, "-m", "dual_learner.bare_chain"]
+    mod = [sys.executable, "-m", "dual_learner.tools.bare_chain"]
     others = [subprocess.Popen(mod + [r], env=env, cwd=ROOT) for r in ("echo_a", "echo_b", "join")]
     try:
         out = subprocess.run(mod + ["source", str(seconds)], env=env, cwd=ROOT, capture_output=True, text=True,

@@ -12,7 +12,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from dual_learner import config  # noqa: E402
 from dual_learner.cli import preset_path  # noqa: E402
 from dual_learner.engine.sweep import atomic_json  # noqa: E402
-from dual_learner.experiments import fig6  # noqa: E402
+from dual_learner.tasks.cartpole.experiments import fig6  # noqa: E402
 
 VARIANTS = [
     ("the preset", {}),

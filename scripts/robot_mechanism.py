@@ -2,7 +2,7 @@
 inside and outside the green reward circle, and where the actor's w_G changes (inside the circle
 or outside), for the robot preset (low-pass noise), with white noise, and with Eq. 5's epsilon from
 the unfiltered draw (robot_eq5_draw). The graph's roles are
-stepped in this process (dual_learner.stepper), so these are the runs of the graph and engine."""
+stepped in this process (dual_learner.roles), so these are the runs of the graph and engine."""
 import argparse
 import os
 import sys
@@ -13,7 +13,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 from dual_learner import config  # noqa: E402
 from dual_learner.io import atomic_json  # noqa: E402
-from dual_learner.stepper import S_N, ActorCritic, IcoLearner, Mixer, make_sim  # noqa: E402
+from dual_learner.roles import S_N, ActorCritic, IcoLearner, Mixer, make_sim  # noqa: E402
 
 
 def measure(cfg, trials):

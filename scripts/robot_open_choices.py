@@ -11,10 +11,10 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 from dual_learner import config  # noqa: E402
-from dual_learner.engine.kernel import SUCCESS  # noqa: E402
 from dual_learner.engine.sweep import atomic_json, atomic_write_text, run_robot_batch  # noqa: E402
-from dual_learner.experiments import LEARNERS  # noqa: E402
-from dual_learner.robot_experiments import weight_ratio  # noqa: E402
+from dual_learner.tasks.cartpole.experiments import LEARNERS  # noqa: E402
+from dual_learner.tasks.common import SUCCESS  # noqa: E402
+from dual_learner.tasks.robot.experiments import weight_ratio  # noqa: E402
 
 VARIANTS = {
     "preset (config/robot.yaml)": {},

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from dual_learner.core import cartpole
+from dual_learner.tasks.cartpole import dynamics as cartpole
 
 PLANT = (9.8, 1.0, 0.1, 0.5)
 
@@ -70,7 +70,7 @@ def test_fig9_to_11_fixed_weights(paper_cfg):
     """Figs. 9-11 without learning: the printed weights balance the system from (2.1 m, 11 deg); the
     rho part alone pushes hard right and the pole passes -12 deg after ~0.1 s; the w part alone
     pushes hard left and the pole passes +12 deg after ~0.03 s."""
-    from dual_learner.experiments import FIG9_RHO, FIG9_W, fixed_weight_run
+    from dual_learner.tasks.cartpole.experiments import FIG9_RHO, FIG9_W, fixed_weight_run
     both = fixed_weight_run(paper_cfg, FIG9_RHO, FIG9_W)
     assert len(both) == 50001
     assert np.abs(both[-1, 1:5]).max() < 1e-3  # at rest at the centre, upright

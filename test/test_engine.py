@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from dual_learner.engine.kernel import DIVERGED, SUCCESS
 from dual_learner.engine.sweep import run_batch
-from dual_learner.experiments import LEARNERS, areas, learner_cfg
+from dual_learner.tasks.cartpole.experiments import LEARNERS, areas, learner_cfg
+from dual_learner.tasks.common import DIVERGED, SUCCESS
 
 
 def _small(cfg, **ov):
@@ -76,8 +76,8 @@ def test_diverging_run_recorded_not_raised(paper_cfg):
 
 
 def test_divergence_reason(paper_cfg):
-    from dual_learner.engine.pack import pack
-    from dual_learner.engine.kernel import run_one, REC_COLS
+    from dual_learner.params import pack
+    from dual_learner.tasks.cartpole.kernel import REC_COLS, run_one
     cfg = _small(paper_cfg)
     pk = pack(cfg)
     rho = np.full(4, 1e308)
@@ -118,6 +118,7 @@ def test_resume_from_chunks(paper_cfg, tmp_path):
 
 def test_progress_rate_ignores_resumed_runs():
     import io
+
     from dual_learner.engine.sweep import Progress
     out = io.StringIO()
     p = Progress(100, "t", stream=out)
@@ -130,7 +131,7 @@ def test_progress_rate_ignores_resumed_runs():
 
 
 def test_shape_code_round_trip_and_limits():
-    from dual_learner.engine.borrow import shape_code, shape_of
+    from dual_learner.simd.borrow import shape_code, shape_of
     assert shape_of(shape_code([3, 3, 6, 3])) == [3, 3, 6, 3]
     assert shape_of(shape_code([255])) == [255]
     assert shape_code([256, 2]) == 0 and shape_code([1] * 8) == 0 and shape_code([]) == 0
@@ -139,9 +140,9 @@ def test_shape_code_round_trip_and_limits():
 def test_static_grid_shape_equals_runtime_shape(paper_cfg):
     """The kernel compiled for the grid's shape and the one reading it at run time perform the
     same arithmetic: every output bitwise equal."""
-    from dual_learner.engine.borrow import shape_code
-    from dual_learner.engine.kernel import REC_COLS, run_many
-    from dual_learner.engine.pack import pack
+    from dual_learner.params import pack
+    from dual_learner.simd.borrow import shape_code
+    from dual_learner.tasks.cartpole.kernel import REC_COLS, run_many
     cfg = paper_cfg.with_overrides({"cartpole_sim.max_trials": 30})
     pk = pack(cfg)
     inits = np.radians(np.array([[0.0, 0.0], [0.0, 5.0], [0.0, -9.0]]))

@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from dual_learner.core import actor, cartpole, critic, ico, learners, mixer, noise, td
+from dual_learner.core import actor, critic, ico, learners, mixer, noise, td
+from dual_learner.tasks.cartpole import dynamics as cartpole
 
 
 def test_reflex_signs_and_thresholds():

@@ -14,8 +14,8 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
 from dual_learner.engine.sweep import run_batch  # noqa: E402
-from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
 from dual_learner.nodes.common import STEP_QOS  # noqa: E402
+from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG, ROOT  # noqa: E402
 
@@ -128,7 +128,7 @@ def test_malformed_observation_dropped(ros_graph):
     pub = g.publisher("observation", JointState)
     g.wait_for(lambda: g.count_subscribers("observation") >= 1, 60, "ico subscribed")
     from dual_learner.nodes.common import observation_msg
-    from dual_learner.stepper import CartPoleSim
+    from dual_learner.tasks.cartpole.sim import CartPoleSim
     good = observation_msg(rclpy.time.Time(seconds=1).to_msg(), CartPoleSim(g.cfg).observation())
     bad = JointState(header=good.header, name=list(good.name), position=list(good.position)[:-3])
     good.header.stamp = rclpy.time.Time(seconds=2).to_msg()
@@ -156,7 +156,7 @@ def test_no_node_outlives_a_killed_harness(tmp_path):
     script.write_text(
         "import os, sys\n"
         f"sys.path.insert(0, {ROOT!r})\n"
-        "from dual_learner.harness import Graph\n"
+        "from dual_learner.tools.harness import Graph\n"
         f"g = Graph({PAPER!r}).start()\n"
         "g.wait_connected(90)\n"
         "print(' '.join(str(p.pid) for p in g.procs.values()), flush=True)\n"
@@ -194,7 +194,7 @@ def test_learners_are_task_agnostic(ros_graph):
     """The same executables with two inputs and two reflexes (the robot's shape), against the
     roles stepped in one process."""
     from dual_learner.nodes.common import observation_msg
-    from dual_learner.stepper import ActorCritic, IcoLearner, Mixer, Observation
+    from dual_learner.roles import ActorCritic, IcoLearner, Mixer, Observation
     g = ros_graph(PAPER, overrides=TWO_INPUTS, nodes=["ico_learner", "actor_critic", "mixer"])
     cmd = g.record("command", JointState)
     pub = g.publisher("observation", JointState)
@@ -218,6 +218,7 @@ def test_learners_are_task_agnostic(ros_graph):
 
 def test_runtime_parameter_changes_are_validated():
     from rclpy.parameter import Parameter
+
     from dual_learner.nodes.ico_learner import IcoNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=93)

@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dual_learner.core import lanes
-from dual_learner.engine.borrow import shape_code
-from dual_learner.engine.kernel import DIVERGED, SUCCESS, TRIAL_LIMIT
-from dual_learner.engine.lane_kernel import eligible
-from dual_learner.engine.pack import pack
 from dual_learner.engine.sweep import run_batch
-from dual_learner.experiments import learner_cfg
+from dual_learner.params import pack
+from dual_learner.simd import lanes
+from dual_learner.simd.borrow import shape_code
+from dual_learner.tasks.cartpole.experiments import learner_cfg
+from dual_learner.tasks.cartpole.lane_kernel import eligible
+from dual_learner.tasks.common import DIVERGED, SUCCESS, TRIAL_LIMIT
 
 INITS = [(1.0, -1.0), (-1.8, -5.0), (2.1, 11.0), (0.0, 0.0), (-2.2, 8.0), (0.5, 3.0), (1.5, -9.0)]
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dual_learner.core import lanes
-from dual_learner.core.libm import SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, exp, exp4, sin
-from dual_learner.core.simd import axpy4
+from dual_learner.simd import lanes
+from dual_learner.simd.arrays import axpy4
+from dual_learner.simd.libm import SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, exp, exp4, sin
 
 
 def _has_fma():

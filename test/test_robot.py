@@ -11,11 +11,12 @@ import pytest
 from dual_learner import config
 from dual_learner.cli import preset_paths
 from dual_learner.config import ConfigError
-from dual_learner.core import robot as R
-from dual_learner.engine import robot_kernel as K
-from dual_learner.engine.pack import pack, pack_world
 from dual_learner.engine.sweep import run_robot_batch
-from dual_learner.stepper import RobotSim, run_in_process
+from dual_learner.params import pack, pack_world
+from dual_learner.roles import run_in_process
+from dual_learner.tasks.robot import kernel as K
+from dual_learner.tasks.robot import world as R
+from dual_learner.tasks.robot.sim import RobotSim
 
 from .conftest import CONFIG
 
@@ -174,7 +175,7 @@ def test_combined_learner_reaches_the_goal(robot_cfg):
 
 
 def test_success_test_reached_goal_from_every_heading(robot_cfg):
-    from dual_learner.robot_experiments import trajectories
+    from dual_learner.tasks.robot.experiments import trajectories
     r = run_robot_batch(robot_cfg, np.arange(8), progress=False)
     i = int(np.nonzero(r["status"] == 1)[0][0])
     wts = r["weights"][i]
@@ -218,7 +219,7 @@ def test_wrong_task_refused():
 def test_goal_arrivals_lower_the_exploration(robot_cfg):
     # The actor-critic counts trials that end at a terminal step with positive reward (not in check
     # trials) and scales its exploration by exp(-arrivals / noise_decay).
-    from dual_learner.stepper import ActorCritic, Observation
+    from dual_learner.roles import ActorCritic, Observation
     ac = ActorCritic(robot_cfg)
     z = np.zeros(2)
 

@@ -15,8 +15,8 @@ from std_msgs.msg import String  # noqa: E402
 
 from dual_learner.cli import preset_paths  # noqa: E402
 from dual_learner.engine.sweep import run_robot_batch  # noqa: E402
-from dual_learner.engine.robot_kernel import R_RHO, R_STEPS, R_W  # noqa: E402
-from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
+from dual_learner.tasks.robot.kernel import R_RHO, R_STEPS, R_W  # noqa: E402
+from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG  # noqa: E402
 from .test_graph import readme_topics  # noqa: E402

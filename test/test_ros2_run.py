@@ -10,7 +10,7 @@ import pytest
 pytest.importorskip("rclpy")
 from sensor_msgs.msg import JointState  # noqa: E402
 
-from dual_learner.harness import Graph  # noqa: E402
+from dual_learner.tools.harness import Graph  # noqa: E402
 
 from .conftest import ROOT  # noqa: E402
 

@@ -18,7 +18,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
-from dual_learner.harness import ros_graph  # noqa: E402,F401  (the fixture)
+from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG, ROOT  # noqa: E402
 
@@ -240,7 +240,7 @@ def test_run_recorded_as_rosbag2(ros_graph, tmp_path):
     assert [list(m.data) for m in got["/cartpole/trial_stats"]] == [list(m.data) for m in stats]
     # Every recorded command is the run's command of that step: the graph's roles stepped in this
     # process give them all, stamped as the simulator stamps its steps (one dt per observation).
-    from dual_learner.stepper import ActorCritic, IcoLearner, Mixer, make_sim
+    from dual_learner.roles import ActorCritic, IcoLearner, Mixer, make_sim
     c = g.cfg
     sim, ico, ac, mx = make_sim(c), IcoLearner(c), ActorCritic(c), Mixer(c)
     expected, tick, dt_ns = {}, 0, int(round(c["cartpole_sim"]["dt"] * 1e9))

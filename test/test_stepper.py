@@ -3,9 +3,10 @@ weights after every trial, bitwise."""
 import numpy as np
 import pytest
 
-from dual_learner.engine.kernel import STATUS_NAMES
 from dual_learner.engine.sweep import run_batch
-from dual_learner.stepper import CartPoleSim, run_in_process
+from dual_learner.roles import run_in_process
+from dual_learner.tasks.cartpole.sim import CartPoleSim
+from dual_learner.tasks.common import STATUS_NAMES
 
 
 @pytest.mark.parametrize("preset,overrides", [

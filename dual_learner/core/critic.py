@@ -8,9 +8,9 @@ on the index of j along d, so a_j is a product of per-dimension factors: sum_d n
 import numpy as np
 from numba import njit, uint64
 
-from . import lanes
-from .libm import exp, exp4
-from .simd import axpy
+from ..simd import lanes
+from ..simd.arrays import axpy
+from ..simd.libm import exp, exp4
 
 # Unsigned indices in the hot loops: numba adds a negative-index check to every signed index it
 # cannot prove non-negative, which keeps LLVM from simplifying these short loops.

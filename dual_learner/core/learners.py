@@ -5,8 +5,7 @@ from collections import namedtuple
 
 from numba import njit
 
-from .actor import (EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma,
-                    learned_sigma_update, lowpass, reset_large)
+from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma, learned_sigma_update, lowpass, reset_large
 from .critic import exponentials, keep_next, update_value_kept, value_of
 from .ico import ico_update
 from .noise import normal

@@ -11,10 +11,10 @@ import numba
 import numpy as np
 
 from ..io import atomic_json, atomic_save, atomic_write_text  # noqa: F401  (re-exported)
-from .borrow import shape_code
-from .kernel import REC_COLS, run_many
-from .lane_kernel import eligible, run_lanes
-from .pack import pack
+from ..params import pack
+from ..simd.borrow import shape_code
+from ..tasks.cartpole.kernel import REC_COLS, run_many
+from ..tasks.cartpole.lane_kernel import eligible, run_lanes
 
 KERNELS = ("auto", "lanes", "scalar")
 
@@ -58,7 +58,7 @@ def _kernel_for(pk, kernel, static_shape):
     code = shape_code(pk.counts) if static_shape else 0
     covered = eligible(pk.P, pk.counts, code, pk.rho0)
     if kernel == "lanes" and not covered:
-        raise ValueError("the four-lane kernel does not cover this configuration (see engine.lane_kernel)")
+        raise ValueError("the four-lane kernel does not cover this configuration (see tasks.cartpole.lane_kernel)")
     return (run_lanes if covered and kernel != "scalar" else run_many), code
 
 
@@ -117,7 +117,7 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
 
 
 def _robot_kernel_call(pk, W, checks, runs, n_rec):
-    from .robot_kernel import R_COLS, run_many_robot
+    from ..tasks.robot.kernel import R_COLS, run_many_robot
     n = len(runs)
     out = {k: np.zeros(n, np.int64) for k in ("status", "success_trial", "steps", "trials", "arrivals")}
     out["weights"] = np.zeros((n, 4))
@@ -134,7 +134,7 @@ def run_robot_batch(cfg, runs, record_trials=False, threads=None, chunk=5, label
     (learning trials at the first passed success test, 0: none), steps, trials (learning trials
     run), arrivals (goal arrivals), weights (n, 4: rho_G, rho_B, w_G, w_B) and, with record_trials,
     recs (n, max_trials, robot_kernel.R_COLS)."""
-    from .pack import pack_world
+    from ..params import pack_world
     runs = np.asarray(runs, dtype=np.int64).reshape(-1)
     if len(runs) == 0:
         raise ValueError("no runs requested")

@@ -1,5 +1,5 @@
-"""ROS 2 nodes: thin wrappers around dual_learner.stepper (parameters in, messages in, a core call,
-messages out)."""
+"""ROS 2 nodes: thin wrappers around the roles (dual_learner.roles, tasks/<task>/sim.py):
+parameters in, messages in, a core call, messages out."""
 import os
 import signal
 import sys

@@ -1,7 +1,7 @@
 """actor_critic: the actor-critic learner (Eq. 3-9) as a node; publishes o_rl and rl_weights."""
 import sys
 
-from ..stepper import ActorCritic
+from ..roles import ActorCritic
 from .common import run_node
 from .learner import LearnerNode
 

@@ -4,8 +4,8 @@ import sys
 
 from sensor_msgs.msg import JointState
 
-from ..engine.pack import DT
-from ..stepper import CartPoleSim
+from ..params import DT
+from ..tasks.cartpole.sim import CartPoleSim
 from .common import STEP_QOS, run_node
 from .sim_node import SimNode
 

@@ -1,9 +1,9 @@
 """What every node shares: parameters from the schema, message packing, QoS, the main()."""
 import json
-from array import array
 import os
 import signal
 import sys
+from array import array
 
 import numpy as np
 import rclpy
@@ -166,7 +166,8 @@ class SchemaNode(Node):
         delay = sim["shutdown_delay"]
 
         def leave(_msg):
-            from rclpy.clock import Clock as RClock, ClockType
+            from rclpy.clock import Clock as RClock
+            from rclpy.clock import ClockType
             self.create_timer(delay, _exit, clock=RClock(clock_type=ClockType.STEADY_TIME))
         self.create_subscription(String, "run_summary", leave, LATCHED_QOS)
 
@@ -239,7 +240,7 @@ _LAYOUTS = {}
 
 def parse_observation(msg, n_inputs):
     """An Observation from the labelled JointState, or ValueError naming what is wrong."""
-    from ..stepper import Observation
+    from ..roles import Observation
     names = msg.name
     if len(names) != len(msg.position):
         raise ValueError(f"{len(names)} names but {len(msg.position)} values")

@@ -1,7 +1,7 @@
 """ico_learner: ICO learning (Eq. 1-2) as a node; publishes o_ico and ico_weights."""
 import sys
 
-from ..stepper import IcoLearner
+from ..roles import IcoLearner
 from .common import run_node
 from .learner import LearnerNode
 

@@ -4,7 +4,7 @@ import sys
 
 from sensor_msgs.msg import JointState
 
-from ..stepper import Mixer
+from ..roles import Mixer
 from .common import STEP_QOS, SchemaNode, labelled, run_node, stamp_key
 
 

@@ -9,7 +9,7 @@ import sys
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 
-from ..stepper import RobotSim
+from ..tasks.robot.sim import RobotSim
 from .common import STEP_QOS, run_node
 from .sim_node import SimNode
 

@@ -64,7 +64,8 @@ class SimNode(SchemaNode):
             self.create_timer(c["dt"] / c["real_time_factor"], self.on_free_tick, clock=self._wall_clock())
 
     def _wall_clock(self):
-        from rclpy.clock import Clock as RClock, ClockType
+        from rclpy.clock import Clock as RClock
+        from rclpy.clock import ClockType
         return RClock(clock_type=ClockType.STEADY_TIME)
 
     def stamp(self):

@@ -25,13 +25,13 @@ def main(argv=None):
     ap.add_argument("--record", default=None, metavar="DIR",
                     help="also record the run as a rosbag2 bag (MCAP storage) into this new folder")
     args = ap.parse_args(argv)
-    from .cli import preset_paths
-    from .config import ConfigError
+    from ..cli import preset_paths
+    from ..config import ConfigError
     try:
         path = preset_paths(args.config)
         os.makedirs(args.out, exist_ok=True)
         trace_file = os.path.abspath(os.path.join(args.out, "last_trial.npz"))
-        from . import config
+        from .. import config
         sim = config.sim_section(config.load(path))
         ov = {f"{sim}.trace_file": trace_file}
         if args.max_trials:
@@ -71,7 +71,7 @@ def main(argv=None):
 
 
     with g:
-        from .nodes.common import qos_for
+        from ..nodes.common import qos_for
         g.node.create_subscription(String, "trial_summary", on_trial, qos_for("trial_summary"))
         g.node.create_subscription(JointState, "ico_weights", on_weights("rho"), qos_for("ico_weights"))
         g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))
@@ -91,12 +91,12 @@ def main(argv=None):
     rho = np.array([weights[k]["rho"] for k in sorted(weights) if "rho" in weights[k]])
     w = np.array([weights[k]["w"] for k in sorted(weights) if "w" in weights[k]])
     if sim == "robot_sim":
-        from .plots import plot_robot_demo
+        from ..tasks.robot.plots import plot_robot_demo
         plot_robot_demo(g.cfg, rho, w, trials, tr, os.path.join(args.out, "robot_demo.png"))
     else:
-        from .plots import plot_graph_demo
+        from ..tasks.cartpole.plots import plot_graph_demo
         plot_graph_demo(rho, w, np.cumsum([s["steps"] for s in trials]), tr, os.path.join(args.out, "graph_demo.png"))
-    from .engine.sweep import atomic_json
+    from ..engine.sweep import atomic_json
     atomic_json(os.path.join(args.out, "summary.json"), {"run": summary, "trials": trials, "wall_time_s": wall})
     print(f"wrote {args.out}")
     return 0 if summary["status"] == "success" else 1

@@ -2,7 +2,7 @@
 its own ROS domain with localhost-only discovery; wait until it is connected; publish, record
 and wait for conditions; stop every process (SIGINT, then SIGKILL) even when a test fails.
 
-    from dual_learner.harness import Graph
+    from dual_learner.tools.harness import Graph
     with Graph("config/paper.yaml", overrides={"cartpole_sim.max_trials": 5}) as g:
         trials = g.record("trial_summary", String)
         g.wait_for(lambda: g.run_summary() is not None, timeout=120)
@@ -45,7 +45,7 @@ class Graph:
                  installed_prefix=None, log_dir=None, record=None):
         """params_file: a file, or a list applied in order (an overlay after its base). record: a
         folder (new) into which the `recorder` node writes the run as a rosbag2 bag."""
-        from . import config
+        from .. import config
         doc, name = config.read_merged(params_file)
         cfg = config.from_dict(doc, name)
         self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
@@ -159,7 +159,8 @@ class Graph:
         self._executor.add_node(self._node)
         self._run_summary = None
         from std_msgs.msg import String
-        from .nodes.common import LATCHED_QOS
+
+        from ..nodes.common import LATCHED_QOS
         self._node.create_subscription(String, "run_summary", self._on_run, LATCHED_QOS)
         self._recorders = {}
         self.trials = self.record("trial_summary", String)
@@ -194,7 +195,7 @@ class Graph:
     def record(self, topic, msg_type, qos=None):
         """The messages of a topic, as they arrive. trial_summary is recorded from the start (the
         simulator waits for that subscriber), so asking for it returns the same, complete list."""
-        from .nodes.common import deep_qos, qos_for
+        from ..nodes.common import deep_qos, qos_for
         key = (topic, msg_type, id(qos) if qos is not None else None)
         if key not in self._recorders:
             rec = self._recorders[key] = Recorder()
@@ -202,7 +203,7 @@ class Graph:
         return self._recorders[key]
 
     def publisher(self, topic, msg_type, qos=None):
-        from .nodes.common import qos_for
+        from ..nodes.common import qos_for
         return self._node.create_publisher(msg_type, topic, qos or qos_for(topic))
 
     def count_publishers(self, topic):

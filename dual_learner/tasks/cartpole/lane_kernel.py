@@ -2,7 +2,7 @@
 
 The runs are independent, so their RK4 steps and critic updates can share vector instructions.
 Each lane performs exactly the operations of `kernel._run` for its run, in the same order: the
-core's RK4 on `core.lanes` values, the critic's `*_lanes` forms, and the step's other equations
+core's RK4 on `simd.lanes` values, the critic's `*_lanes` forms, and the step's other equations
 (observation, reflex, Eq. 1-5, 9, 10) restated below on Lanes, where a branch of the scalar code
 becomes a lane-by-lane select. So every result is bitwise that of `kernel.run_many`;
 `test/test_lanes.py` checks it. The exploration noise is drawn lane by lane (`core.noise`), and
@@ -18,20 +18,66 @@ import math
 import numpy as np
 from numba import literally, njit
 
-from ..core import lanes
-from ..core.actor import EXPLORATION_DOYA
-from ..core.cartpole import reflex, rk4
-from ..core.critic import exponentials_lanes, update_value_lanes, value_of_lanes
-from ..core.ico import RULE_AUTHORS, RULE_LITERAL
-from ..core.noise import STREAM_EXPLORATION, normal, stream_key
-from ..core.td import TERMINAL_ABSORBING, TERMINAL_NONE, TERMINAL_ZERO
-from .borrow import borrowed, static_counts, static_offsets
-from .kernel import DIVERGED, REC_RHO, REC_STEPS, REC_W, SUCCESS, TRIAL_LIMIT, initial_velocities
-from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, EXPL, G, GAIN,
-                   GAMMA, ICO_ON, ICO_RAW, ICO_START, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
-                   MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, TD_CLIP, TD_TERM, TH_LIM,
-                   THRESH, TWO_TRIAL, VMAX, VMIN, X_LIM, XI, ZETA, ZETA_ALONE, TD_TIMING, ACTOR_RESET,
-                   RULE_SECOND_SUCCESS, EXPL_CAP, ELIG_DRAW)
+from ...core.actor import EXPLORATION_DOYA
+from ...core.critic import exponentials_lanes, update_value_lanes, value_of_lanes
+from ...core.ico import RULE_AUTHORS, RULE_LITERAL
+from ...core.noise import STREAM_EXPLORATION, normal, stream_key
+from ...core.td import TERMINAL_ABSORBING, TERMINAL_NONE, TERMINAL_ZERO
+from ...params import (
+    AC_ON,
+    AC_START,
+    ACTOR_RAW,
+    ACTOR_RESET,
+    ALPHA,
+    BETA,
+    CLIP,
+    CRITIC_RAW,
+    DT,
+    ELIG_DRAW,
+    EXPL,
+    EXPL_CAP,
+    GAIN,
+    GAMMA,
+    ICO_ON,
+    ICO_RAW,
+    ICO_START,
+    LAM,
+    MAX_STEPS,
+    MAX_TRIALS,
+    MP,
+    MU,
+    MU_C,
+    MU_P,
+    PRUNE,
+    R_TH,
+    R_THD,
+    R_X,
+    R_XD,
+    REF_TH,
+    REF_X,
+    RULE,
+    RULE_SECOND_SUCCESS,
+    TD_CLIP,
+    TD_TERM,
+    TD_TIMING,
+    TH_LIM,
+    THRESH,
+    TWO_TRIAL,
+    VMAX,
+    VMIN,
+    X_LIM,
+    XI,
+    ZETA,
+    ZETA_ALONE,
+    G,
+    L,
+    M,
+)
+from ...simd import lanes
+from ...simd.borrow import borrowed, static_counts, static_offsets
+from ..common import DIVERGED, SUCCESS, TRIAL_LIMIT
+from .dynamics import reflex, rk4
+from .kernel import REC_RHO, REC_STEPS, REC_W, initial_velocities
 
 W = lanes.WIDTH
 

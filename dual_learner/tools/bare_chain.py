@@ -8,7 +8,7 @@ import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from .nodes.common import STEP_QOS, stamp_key
+from ..nodes.common import STEP_QOS, stamp_key
 
 
 class Source(Node):

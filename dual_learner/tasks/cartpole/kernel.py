@@ -5,23 +5,64 @@ import math
 import numpy as np
 from numba import literally, njit
 
-from ..core.cartpole import failed, reflex, rk4, scale
-from ..core.actor import actor_output
-from ..core.ico import ico_output
-from ..core.learners import AcParams, ac_act, ac_begin, ac_learn, ico_learn
-from ..core.mixer import mix
-from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
-from ..core.td import TIMING_PROGRAM
-from .borrow import borrowed, static_counts, static_offsets
-from .pack import (AC_ON, AC_START, ACTOR_RAW, ALPHA, BETA, CLIP, CRITIC_RAW, DT, ELIG_DRAW, EXPL, EXPL_CAP, G, GAIN,
-                   GAMMA, ICO_ON, ICO_RAW, ICO_START, INIT_PER_TRIAL, INIT_SD_THD, INIT_SD_XD,
-                   INIT_UNIFORM, L, LAM, M, MAX_STEPS, MAX_TRIALS, MP, MU, MU_C,
-                   MU_P, PRUNE, R_TH, R_THD, R_X, R_XD, REF_TH, REF_X, RULE, SIG_RATE, TD_CLIP,
-                   TD_TERM, TD_TIMING, TH_LIM, THRESH, TWO_TRIAL, VMAX, VMIN, ACTOR_RESET, X_LIM, XI, ZETA,
-                   ZETA_ALONE, RULE_SECOND_SUCCESS)
+from ...core.actor import actor_output
+from ...core.ico import ico_output
+from ...core.learners import ac_act, ac_begin, ac_learn, ico_learn
+from ...core.mixer import mix
+from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
+from ...core.td import TIMING_PROGRAM
+from ...params import (
+    AC_ON,
+    AC_START,
+    ACTOR_RAW,
+    BETA,
+    CLIP,
+    CRITIC_RAW,
+    DT,
+    ELIG_DRAW,
+    EXPL,
+    EXPL_CAP,
+    GAIN,
+    ICO_ON,
+    ICO_RAW,
+    ICO_START,
+    INIT_PER_TRIAL,
+    INIT_SD_THD,
+    INIT_SD_XD,
+    INIT_UNIFORM,
+    MAX_STEPS,
+    MAX_TRIALS,
+    MP,
+    MU,
+    MU_C,
+    MU_P,
+    PRUNE,
+    R_TH,
+    R_THD,
+    R_X,
+    R_XD,
+    REF_TH,
+    REF_X,
+    RULE,
+    RULE_SECOND_SUCCESS,
+    TH_LIM,
+    THRESH,
+    TWO_TRIAL,
+    VMAX,
+    VMIN,
+    X_LIM,
+    XI,
+    ZETA,
+    ZETA_ALONE,
+    G,
+    L,
+    M,
+    ac_params,
+)
+from ...simd.borrow import borrowed, static_counts, static_offsets
+from ..common import DIVERGED, SUCCESS, TRIAL_LIMIT, pick
+from .dynamics import failed, reflex, rk4, scale
 
-TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
-STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diverged"}
 # Columns of the per-trial record.
 REC_STEPS, REC_RHO, REC_W = 0, 1, 5
 REC_COLS = 9
@@ -40,20 +81,6 @@ def observe(x, xd, th, thd, P, raw, scaled):
     scaled[3] = scale(thd, P[R_THD], clip)
 
 
-@njit(cache=True, inline="always")
-def pick(raw, scaled, use_raw, out):
-    src = raw if use_raw else scaled
-    for k in range(out.shape[0]):
-        out[k] = src[k]
-
-
-@njit(cache=True, inline="always")
-def copy(src, dst):
-    # An explicit loop: slice assignment costs reference counting on the hot path.
-    for k in range(dst.shape[0]):
-        dst[k] = src[k]
-
-
 @njit(cache=True)
 def initial_velocities(P, seed, run, trial):
     """Initial (x_dot, theta_dot): Gaussian or uniform noise, once per run or per trial."""
@@ -65,19 +92,12 @@ def initial_velocities(P, seed, run, trial):
     return P[INIT_SD_XD] * normal(key, 2 * c), P[INIT_SD_THD] * normal(key, 2 * c + 1)
 
 
-@njit(cache=True, inline="always")
-def ac_params(P):
-    """The actor-critic's constants from P, as core.learners.ac_learn takes them."""
-    return AcParams(int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]), P[TD_CLIP], P[SIG_RATE], P[XI],
-                    int(P[TD_TIMING]), P[ACTOR_RESET])
-
-
 @njit(cache=True, nogil=True)
 def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
             rho, w, v, rec, code):
     """One learning run from (x_init [m], th_init [rad]); rho, w, v are the starting weights and
     receive the final ones. rec (n_trials x REC_COLS, or 0 rows) receives the per-trial record.
-    Returns (status, trials, total_steps). code: the grid's shape_code (engine.borrow), or 0."""
+    Returns (status, trials, total_steps). code: the grid's shape_code (simd.borrow), or 0."""
     literally(code)
     Mb = v.shape[0]
     # Scratch for the critic's factors (outer and inner blocks), old and new state; the inputs
@@ -93,7 +113,7 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
 @njit(cache=True, nogil=True)
 def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
          rho, w, v, rec, y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, code):
-    # Every array as a view without an owner (engine.borrow): no atomic reference counting in
+    # Every array as a view without an owner (simd.borrow): no atomic reference counting in
     # the step loop. The caller keeps each array alive. With a shape code, the grid's counts
     # and offsets are constants.
     literally(code)

@@ -3,11 +3,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
-from ..config import critic_grid, sim_section
-from ..core.actor import EXPLORATIONS
-from ..core.ico import RULES
-from ..core.td import TERMINALS, TIMINGS, gamma_of
+from .config import critic_grid, sim_section
+from .core.actor import EXPLORATIONS
+from .core.ico import RULES
+from .core.learners import AcParams
+from .core.td import TERMINALS, TIMINGS, gamma_of
 
 # Slots of the float parameter vector P (numba reads module globals as constants).
 DT, G, M, MP, L, MU_C, MU_P, GAIN, X_LIM, TH_LIM, REF_X, REF_TH = range(12)
@@ -140,6 +142,13 @@ def pack_world(cfg):
     W[W_MAX_TRIALS] = r["max_trials"]
     W[W_CHECK_AFTER] = CHECK_AFTER[r["check_after"]]
     W[W_STOP] = r["stop_on_success"]
-    from ..core.robot import REWARD_MODES
+    from .tasks.robot.world import REWARD_MODES
     W[W_REWARD_MODE] = REWARD_MODES[r["reward_mode"]]
     return W, np.radians(np.asarray(r["check_headings_deg"], dtype=float))
+
+
+@njit(cache=True, inline="always")
+def ac_params(P):
+    """The actor-critic's constants from P, as core.learners.ac_learn takes them."""
+    return AcParams(int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]), P[TD_CLIP], P[SIG_RATE], P[XI],
+                    int(P[TD_TIMING]), P[ACTOR_RESET])

@@ -6,19 +6,75 @@ import math
 import numpy as np
 from numba import njit
 
-from ..core.ico import ico_output
-from ..core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
-from ..core.mixer import mix
-from ..core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
-from ..core.robot import (END_BLUE, END_GOAL, END_INVALID, END_NONE, END_WALL, advance, bearing, drive,
-                          proximity, reflex_of, reward_step, touches_wall, trial_end)
-from ..core.td import TIMING_PROGRAM
-from .kernel import DIVERGED, SUCCESS, TRIAL_LIMIT, ac_params, copy, pick
-from .pack import (AC_ON, AC_START, ACTOR_RAW, BETA, CRITIC_RAW, DECAY, DT, ELIG_DRAW, EXPL, EXPL_CAP, ICO_ON,
-                   ICO_RAW, ICO_START, LEARN_CHECK, MU, PRUNE, RULE, THRESH,
-                   VMAX, VMIN, W_BASE, W_BX, W_BY, W_CHECK_AFTER, W_GX, W_GY, W_HALF, W_HEAD, W_HRANGE,
-                   W_MAX_STEPS, W_MAX_TRIALS, W_RADIUS, W_REFLEX_GAIN, W_RESET_D, W_REWARD_D, W_REWARD_MODE, W_SENSE,
-                   W_SPEED, W_STOP, W_SX, W_SY, W_UCLIP, XI, ZETA, ZETA_ALONE)
+from ...core.ico import ico_output
+from ...core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
+from ...core.mixer import mix
+from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
+from ...core.td import TIMING_PROGRAM
+from ...params import (
+    AC_ON,
+    AC_START,
+    ACTOR_RAW,
+    BETA,
+    CRITIC_RAW,
+    DECAY,
+    DT,
+    ELIG_DRAW,
+    EXPL,
+    EXPL_CAP,
+    ICO_ON,
+    ICO_RAW,
+    ICO_START,
+    LEARN_CHECK,
+    MU,
+    PRUNE,
+    RULE,
+    THRESH,
+    VMAX,
+    VMIN,
+    W_BASE,
+    W_BX,
+    W_BY,
+    W_CHECK_AFTER,
+    W_GX,
+    W_GY,
+    W_HALF,
+    W_HEAD,
+    W_HRANGE,
+    W_MAX_STEPS,
+    W_MAX_TRIALS,
+    W_RADIUS,
+    W_REFLEX_GAIN,
+    W_RESET_D,
+    W_REWARD_D,
+    W_REWARD_MODE,
+    W_SENSE,
+    W_SPEED,
+    W_STOP,
+    W_SX,
+    W_SY,
+    W_UCLIP,
+    XI,
+    ZETA,
+    ZETA_ALONE,
+    ac_params,
+)
+from ..common import DIVERGED, SUCCESS, TRIAL_LIMIT, copy, pick
+from .world import (
+    END_BLUE,
+    END_GOAL,
+    END_INVALID,
+    END_NONE,
+    END_WALL,
+    advance,
+    bearing,
+    drive,
+    proximity,
+    reflex_of,
+    reward_step,
+    touches_wall,
+    trial_end,
+)
 
 # Columns of the per-learning-trial record.
 R_STEPS, R_END, R_TOTAL, R_CHECKS, R_RHO, R_W = 0, 1, 2, 3, 4, 6

@@ -6,9 +6,10 @@ import time
 
 import numpy as np
 
-from .engine.kernel import REC_RHO, REC_STEPS, REC_W, STATUS_NAMES, SUCCESS, rollout
-from .engine.pack import pack
-from .engine.sweep import atomic_json, atomic_save, run_batch
+from ...engine.sweep import atomic_json, atomic_save, run_batch
+from ...params import pack
+from ..common import STATUS_NAMES, SUCCESS
+from .kernel import REC_RHO, REC_STEPS, REC_W, rollout
 
 # Each learner's switches, set explicitly: a file that switches a learner off still gives the
 # three learners their own runs.

@@ -6,12 +6,12 @@ import time
 
 import numpy as np
 
-from .core.robot import END_GOAL, END_NAMES
-from .engine.kernel import STATUS_NAMES, SUCCESS
-from .engine.pack import W_MAX_STEPS, pack, pack_world
-from .engine.robot_kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
-from .engine.sweep import atomic_json, atomic_save, run_robot_batch
-from .experiments import LEARNERS, learner_cfg
+from ...engine.sweep import atomic_json, atomic_save, run_robot_batch
+from ...params import W_MAX_STEPS, pack, pack_world
+from ..cartpole.experiments import LEARNERS, learner_cfg
+from ..common import STATUS_NAMES, SUCCESS
+from .kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
+from .world import END_GOAL, END_NAMES
 
 # Fig. 20's learned weights (rho_G, rho_B, w_G, w_B) and the paper's converged ratio.
 FIG20_WEIGHTS = (0.245, 0.036, 0.224, 0.117)

@@ -2,7 +2,7 @@
 import numpy as np
 from numba import njit
 
-from .libm import cos, sin
+from ...simd.libm import cos, sin
 
 
 @njit(cache=True, inline="always")

@@ -1,0 +1,202 @@
+"""The graph's roles one step at a time, without ROS: the two learners and the mixer as small
+objects that call the same compiled core functions as the batch engine's kernels, in the same
+order; each task's simulator role is in its folder (tasks/cartpole/sim.py, tasks/robot/sim.py).
+The nodes wrap these; the equivalence with the engine is tested here and over the graph."""
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from . import params as L
+from .core.ico import ico_output
+from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
+from .core.mixer import mix
+from .core.noise import STREAM_EXPLORATION, stream_key
+from .core.td import TIMING_PROGRAM
+from .params import ac_params, pack
+
+
+@dataclass
+class Observation:
+    """What the simulator publishes each step (the fields a learner needs)."""
+    raw: np.ndarray          # x_k in SI units
+    scaled: np.ndarray       # x_k mapped onto [-1, 1]
+    reflex: np.ndarray       # x0 per reflex
+    reward: float
+    first: bool              # first step of a trial: no transition to learn from
+    terminal: bool           # failure: TD error without bootstrap
+    last: bool               # the trial ends here: no command is needed
+    check: bool              # the two-trial rule's check trial: exploration and ICO learning off
+    trial: int
+    step: int                # steps taken so far in the run (the noise counter)
+
+
+class IcoLearner:
+    """O_ICO (Eq. 1) and the rho update (Eq. 2) from successive observations."""
+
+    def __init__(self, cfg, rho=None):
+        self.pk = pack(cfg, cartpole=False)
+        P = self.P = self.pk.P
+        n = cfg["ico_learner"]["n_inputs"]
+        self.use_raw = P[L.ICO_RAW] != 0.0
+        self.mu, self.rule, self.thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
+        self.start = P[L.ICO_START]
+        self.rho = np.zeros(n) if rho is None else np.array(rho, dtype=float)
+        if self.rho.shape != (n,):
+            raise ValueError(f"ico_learner: {self.rho.size} saved weights for n_inputs = {n}")
+        self.prev = None
+
+    def retune(self, cfg):
+        """Live parameters (config.LIVE) from the next step on."""
+        self.P[:] = pack(cfg, cartpole=False).P
+        self.mu, self.thresh = self.P[L.MU], self.P[L.THRESH]
+
+    def active(self, obs):
+        return obs.trial >= self.start
+
+    def on_observation(self, obs):
+        """Returns O_ICO(t), or None for the last observation of a trial."""
+        z = obs.raw if self.use_raw else obs.scaled
+        if not obs.first and self.prev is not None:
+            z_prev, x0_prev, check, act = self.prev
+            if act and not check:
+                ico_learn(self.rho, z_prev, x0_prev, obs.reflex, self.pk.mask, self.mu, self.rule, self.thresh)
+        self.prev = None
+        if obs.last:
+            return None
+        act = self.active(obs)
+        self.prev = (z.copy(), obs.reflex.copy(), obs.check, act)
+        return ico_output(self.pk.rho0, obs.reflex, self.rho, z) if act else 0.0
+
+
+class ActorCritic:
+    """O_RL (Eq. 3-4) and the actor and critic updates (Eq. 5-9) from successive observations."""
+
+    def __init__(self, cfg, w=None, v=None, s=0.0, arrivals=0):
+        pk = self.pk = pack(cfg, cartpole=False)
+        n = cfg["actor_critic"]["n_inputs"]
+        if len(cfg["actor_critic"]["critic_counts"]) != n:
+            raise ValueError(f"actor_critic.critic_counts: the critic's grid needs one dimension per input "
+                             f"({n}), got {len(cfg['actor_critic']['critic_counts'])}")
+        P = self.P = pk.P
+        self.key = np.uint64(stream_key(cfg["actor_critic"]["seed"], cfg["actor_critic"]["run"], STREAM_EXPLORATION))
+        self.actor_raw, self.critic_raw = P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
+        self.start = P[L.AC_START]
+        Mb = pk.M
+        self.w = np.zeros(n) if w is None else np.array(w, dtype=float)
+        self.v = np.zeros(Mb) if v is None else np.array(v, dtype=float)
+        if self.w.shape != (n,) or self.v.shape != (Mb,):
+            raise ValueError(f"actor_critic: saved weights do not fit {n} inputs and {Mb} critic bases")
+        self.S = np.zeros(9)
+        self.S[S_SIG] = float(s)
+        self.S[S_ARR] = float(arrivals)
+        self.ua_prev = np.zeros(n)
+        self.e_old = np.empty(pk.centres.shape[0])
+        self.e_new = np.empty(pk.centres.shape[0])
+        self.y_old = np.empty(3 * Mb + 1)
+        self.y_new = np.empty(3 * Mb + 1)
+
+    def on_observation(self, obs):
+        """Returns O_RL(t), or None for the last observation of a trial."""
+        if (obs.first or not self.S[S_PREV]) and obs.trial < self.start:
+            self.S[S_PREV] = 0.0
+            return 0.0
+        pk = self.pk
+        uc = obs.raw if self.critic_raw else obs.scaled
+        ua = obs.raw if self.actor_raw else obs.scaled
+        # One compiled call per observation: a numba call from Python costs per argument.
+        o = ac_observation_step(self.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, self.key, self.v, self.w,
+                                self.e_old, self.e_new, self.y_old, self.y_new, self.S, uc, ua, self.ua_prev,
+                                obs.first, obs.last, obs.terminal, obs.reward, obs.check, obs.step)
+        return None if obs.last else o
+
+    def retune(self, cfg):
+        """Live parameters (config.LIVE) from the next step on: the compiled step reads P."""
+        self.P[:] = pack(cfg, cartpole=False).P
+
+    @property
+    def s(self):
+        return self.S[S_SIG]
+
+    @property
+    def arrivals(self):
+        """Trials ended at a terminal step with positive reward (the robot's goal arrivals), which
+        lower the exploration by exp(-arrivals / noise_decay)."""
+        return int(self.S[S_ARR])
+
+
+S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV, S_ARR = range(9)
+
+
+@njit(cache=True)
+def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_old, e_new, y_old, y_new, S,
+                        uc, ua, ua_prev, first, last, terminal, reward, check, step):
+    """ActorCritic.on_observation's arithmetic: the kernel's calls, in the kernel's order."""
+    hp = ac_params(P)
+    if first or S[S_PREV] == 0.0:
+        S[S_INVZ], S[S_V] = ac_begin(v, uc, centres, inv_widths, offsets, counts, P[L.PRUNE], e_old, y_old,
+                                     hp.timing)
+        S[S_FILT] = 0.0
+    else:
+        ua_learn = ua if hp.timing == TIMING_PROGRAM else ua_prev
+        learn = (not check) or P[L.LEARN_CHECK] != 0.0
+        _, S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
+            v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
+            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, hp)
+    S[S_PREV] = 0.0
+    if last:
+        if terminal and reward > 0.0 and not check:
+            S[S_ARR] += 1.0
+        return 0.0
+    o_rl, S[S_EPS], S[S_N], S[S_FILT], S[S_SIGMA] = ac_act(
+        key, step, S[S_V], w, ua, S[S_FILT], S[S_SIG], P[L.XI], P[L.VMAX], P[L.VMIN], int(P[L.EXPL]),
+        P[L.BETA], 0.0 if check else decay_scale(S[S_ARR], P[L.DECAY]), P[L.EXPL_CAP], P[L.ELIG_DRAW] != 0.0)
+    for k in range(ua.shape[0]):
+        ua_prev[k] = ua[k]
+    S[S_PREV] = 1.0
+    return o_rl
+
+
+class Mixer:
+    """O_COM = zeta (O_ICO + O_RL) (Eq. 10)."""
+
+    def __init__(self, cfg):
+        self.P = pack(cfg, cartpole=False).P
+
+    def retune(self, cfg):
+        self.P[:] = pack(cfg, cartpole=False).P
+
+    def combine(self, o_ico, o_rl, ico_active, rl_active):
+        return mix(o_ico, o_rl, ico_active, rl_active, self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0)
+
+
+def run_in_process(cfg):
+    """One learning run through the four roles in turn, as the lockstep graph performs it.
+    Returns the simulator's per-trial log, the final weights (rho, w) and the run summary."""
+    sim, ico, ac, mx = make_sim(cfg), IcoLearner(cfg), ActorCritic(cfg), Mixer(cfg)
+    use_ico, use_rl = cfg["mixer"]["use_ico"], cfg["mixer"]["use_rl"]
+    weights = []
+    while True:
+        obs = sim.observation()
+        o_i = ico.on_observation(obs) if use_ico else 0.0
+        o_r = ac.on_observation(obs) if use_rl else 0.0
+        if obs.last:
+            # The learners have learned from the trial's last step: the trial's weights.
+            weights.append(np.concatenate([ico.rho, ac.w]))
+            if sim.done:
+                break
+            sim.next_trial()
+            continue
+        ico_on = use_ico and obs.trial >= ico.start
+        rl_on = use_rl and obs.trial >= ac.start
+        sim.step(mx.combine(o_i, o_r, ico_on, rl_on))
+    return sim.trial_log, np.array(weights), sim.run_summary()
+
+
+def make_sim(cfg):
+    """The task's simulator role."""
+    if cfg["mixer"]["task"] == "robot":
+        from .tasks.robot.sim import RobotSim
+        return RobotSim(cfg)
+    from .tasks.cartpole.sim import CartPoleSim
+    return CartPoleSim(cfg)

@@ -1,0 +1,103 @@
+"""The cart-pole simulator role (Sec. 5.1), one step at a time, without ROS: the node wraps it."""
+import math
+
+import numpy as np
+
+from ... import params as L
+from ...params import pack
+from ...roles import Observation
+from .dynamics import failed, reflex, rk4
+from .kernel import initial_velocities, observe
+
+
+class CartPoleSim:
+    """Trials from one initial condition until success or the trial limit (Sec. 5.1)."""
+
+    def __init__(self, cfg):
+        self.pk = pack(cfg)
+        self.P = self.pk.P
+        self.seed = cfg["cartpole_sim"]["seed"]
+        self.run = cfg["cartpole_sim"]["run"]
+        self.max_steps = int(self.P[L.MAX_STEPS])
+        self.max_trials = int(self.P[L.MAX_TRIALS])
+        self.two_trial = self.P[L.TWO_TRIAL] != 0.0
+        self.for_good = int(self.P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
+        self.total = 0
+        self.trial = 0
+        self.checking = False
+        self.done = False
+        self.status = None
+        self.trial_log = []
+        self._start_trial()
+
+    def _start_trial(self):
+        xd, thd = initial_velocities(self.P, self.seed, self.run, self.trial)
+        self.obs_trial = self.trial  # the trial's index on all its observations, the last included
+        self.state = (self.P[L.INIT_X], xd, self.P[L.INIT_TH], thd)
+        self.steps = 0
+        self.reward = 0.0
+        self.first = True
+        self.terminal = False
+        self.last = False
+
+    def observation(self):
+        raw, sc = np.empty(4), np.empty(4)
+        x, xd, th, thd = self.state
+        observe(x, xd, th, thd, self.P, raw, sc)
+        x0 = np.array([reflex(x, th, self.P[L.REF_X], self.P[L.REF_TH])])
+        return Observation(raw, sc, x0, self.reward, self.first, self.terminal, self.last, self.checking,
+                           self.obs_trial, self.total)
+
+    def force(self, o_com):
+        return self.P[L.GAIN] * o_com
+
+    def step(self, o_com):
+        """Apply the command; returns the trial summary when the trial ended, else None.
+        A non-finite command is refused: the trial ends as failed, the state is not integrated."""
+        if self.done or self.last:
+            raise RuntimeError("the trial has ended; call next_trial()")
+        P = self.P
+        F = self.force(o_com)
+        self.first = False
+        if not math.isfinite(F):
+            self.terminal = self.last = True
+            self.reward = -1.0
+            return self._end(False, "invalid command")
+        self.state = rk4(*self.state, F, P[L.DT], P[L.G], P[L.M], P[L.MP], P[L.L], P[L.MU_C], P[L.MU_P])
+        self.total += 1
+        self.steps += 1
+        x, _, th, _ = self.state
+        fail = failed(x, th, P[L.X_LIM], P[L.TH_LIM])
+        self.reward = -1.0 if fail else 0.0
+        self.terminal = bool(fail)
+        if not all(math.isfinite(s) for s in self.state):
+            self.terminal = self.last = True
+            return self._end(False, "diverged")
+        if fail:
+            self.last = True
+            return self._end(False, "failure")
+        if self.steps >= self.max_steps:
+            self.last = True
+            return self._end(True, "balanced")
+        return None
+
+    def _end(self, ok, reason):
+        summary = {"trial": self.trial, "steps": self.steps, "success": ok, "reason": reason,
+                   "check_trial": self.checking, "total_steps": self.total}
+        self.trial_log.append(summary)
+        self.trial += 1
+        if reason == "diverged":
+            self.done, self.status = True, "diverged"
+        elif ok and not (self.two_trial and not self.checking):
+            self.done, self.status = True, "success"
+        elif self.trial >= self.max_trials:
+            self.done, self.status = True, "trial_limit"
+        self.checking = (ok and self.two_trial and not self.checking) or (self.checking and self.for_good)
+        return summary
+
+    def next_trial(self):
+        if not self.done:
+            self._start_trial()
+
+    def run_summary(self):
+        return {"status": self.status, "trials": self.trial, "total_steps": self.total}

@@ -1,0 +1,134 @@
+"""The mobile robot's figures (Figs. 13-20 and the robot graph demo), drawn like the paper's."""
+import numpy as np
+
+from dual_learner.plots import TITLES, plt, save
+
+END_COLOURS = {"goal": "tab:green", "blue": "tab:blue", "wall": "0.35", "time": "tab:orange",
+               "invalid command": "red"}
+
+
+def _arena(ax, cfg):
+    from matplotlib.patches import Circle, Rectangle
+    r = cfg["robot_sim"]
+    h = 0.5 * r["arena_size"]
+    ax.add_patch(Rectangle((-h, -h), 2 * h, 2 * h, fill=False, lw=2, color="k"))
+    circle = (1 - r["reward_d"]) * r["sense_range"]
+    reach = (1 - r["reset_d"]) * r["sense_range"]
+    for key, col in (("goal", "tab:green"), ("blue", "tab:blue")):
+        x, y = r[key]
+        ax.add_patch(Circle((x, y), r["object_radius"], color=col))
+        ax.add_patch(Circle((x, y), circle, fill=False, ls="--", color=col))
+        ax.add_patch(Circle((x, y), reach, fill=False, ls=":", lw=0.8, color=col))
+    ax.plot(*r["start"], "ko", ms=6)
+    ax.set_xlim(-h - 0.1, h + 0.1)
+    ax.set_ylim(-h - 0.1, h + 0.1)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def plot_arena(cfg, path, title=None):
+    r = cfg["robot_sim"]
+    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    _arena(ax, cfg)
+    sx, sy = r["start"]
+    for dh in (-r["heading_range_deg"], 0.0, r["heading_range_deg"]):
+        a = np.radians(r["start_heading_deg"] + dh)
+        ax.annotate("", (sx + 0.8 * np.cos(a), sy + 0.8 * np.sin(a)), (sx, sy),
+                    arrowprops=dict(arrowstyle="->", color="0.4"))
+    circle = (1 - r["reward_d"]) * r["sense_range"]
+    ax.set_title(title or "Arena", fontsize=9)
+    ax.text(0, -0.5 * r["arena_size"] + 0.15, f"reward circles r = {circle:.2f} m (dashed), reset r = "
+            f"{(1 - r['reset_d']) * r['sense_range']:.2f} m (dotted)", ha="center", fontsize=7)
+    save(fig, path)
+
+
+def plot_fig14(summary, path):
+    names = list(summary["learners"])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 3.2))
+    fig.subplots_adjust(wspace=0.35)
+    rates = [100 * summary["learners"][n]["success_rate"] for n in names]
+    trials = [summary["learners"][n]["mean_trials_to_success"] or 0 for n in names]
+    sds = [summary["learners"][n]["sd_trials_to_success"] or 0 for n in names]
+    labels = [TITLES.get(n, n) for n in names]
+    a1.bar(labels, rates, color="0.5")
+    a1.set_ylabel(f"success rate over {summary['runs']} runs [%]")
+    a1.set_ylim(0, 100)
+    a2.bar(labels, trials, yerr=sds, color="0.5", capsize=4)
+    a2.set_ylabel("trials to success (mean, sd)")
+    for ax in (a1, a2):
+        ax.tick_params(axis="x", labelsize=8)
+    save(fig, path)
+
+
+def plot_robot_weights(runs, path):
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.4))
+    for name, r in runs.items():
+        thick = name == "combined"
+        kw = dict(lw=2.0 if thick else 1.0, alpha=1.0 if thick else 0.45)
+        t = r["cum_steps"]
+        if name != "actor_critic":
+            a1.plot(t, r["rho"][:, 0], color="tab:green", **kw, label=f"rho_G ({TITLES[name]})")
+            a1.plot(t, r["rho"][:, 1], color="tab:blue", **kw, label=f"rho_B ({TITLES[name]})")
+        if name != "ico":
+            a2.plot(t, r["w"][:, 0], color="tab:green", **kw, label=f"w_G ({TITLES[name]})")
+            a2.plot(t, r["w"][:, 1], color="tab:blue", **kw, label=f"w_B ({TITLES[name]})")
+        if thick and r["success_trial"]:
+            for ax in (a1, a2):
+                ax.axvline(t[r["success_trial"] - 1], color="k", ls="--", lw=0.8)
+    a1.set_title("ICO weights", fontsize=9)
+    a2.set_title("actor weights", fontsize=9)
+    for ax in (a1, a2):
+        ax.set_xlabel("time steps")
+        ax.legend(fontsize=6)
+    save(fig, path)
+
+
+def plot_trajectories(cfg, panels, summary, path):
+    states = list(summary["states"])
+    cnames = list(next(iter(summary["states"].values()))["controllers"])
+    fig, axes = plt.subplots(len(states), len(cnames), figsize=(3.2 * len(cnames), 3.3 * len(states)),
+                             squeeze=False)
+    for i, key in enumerate(states):
+        st = summary["states"][key]
+        wt = st["weights"]
+        for j, cn in enumerate(cnames):
+            ax = axes[i, j]
+            _arena(ax, cfg)
+            for end, tr in panels[(key, cn)]:
+                ax.plot(tr[:, 1], tr[:, 2], color=END_COLOURS.get(end, "k"), lw=0.9)
+            rate = st["controllers"][cn]["goal_rate"]
+            where = f"after trial {st['after_trial']} ({st['at_step']} steps)" if "after_trial" in st else "paper's Fig. 20"
+            ax.set_title(f"{key}: {cn}\n{where}, goal {100 * rate:.0f} %\nrho=({wt['rho_G']:.3f}, {wt['rho_B']:.3f}) "
+                         f"w=({wt['w_G']:.3f}, {wt['w_B']:.3f})", fontsize=6.5)
+    save(fig, path, dpi=80)
+
+
+def plot_robot_demo(cfg, rho, w, trials, trace, path):
+    """Weights after every trial, and the paths: learning trials thin, the last success test bold."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    n = min(len(rho), len(w)) if len(rho) and len(w) else max(len(rho), len(w))
+    t = np.arange(1, n + 1)
+    for arr, labels, ls in ((rho, ("rho_G", "rho_B"), "-"), (w, ("w_G", "w_B"), "--")):
+        if len(arr):
+            a1.plot(t, arr[:n, 0], ls, color="tab:green", label=labels[0])
+            a1.plot(t, arr[:n, 1], ls, color="tab:blue", label=labels[1])
+    a1.set_xlabel("trial (learning and check)")
+    a1.set_ylabel("weight")
+    a1.legend(fontsize=7)
+    _arena(a2, cfg)
+    ends = {s["trial"]: s["end"] for s in trials}
+    checks = [s["trial"] for s in trials if s["check_trial"]]
+    last_test = []
+    for s in reversed(trials):  # the trials of the last success test
+        if not s["check_trial"]:
+            break
+        last_test.append(s["trial"])
+    for k in np.unique(trace[:, 0]).astype(int):
+        seg = trace[trace[:, 0] == k]
+        bold = k in last_test
+        a2.plot(seg[:, 3], seg[:, 4], color=END_COLOURS.get(ends.get(k), "k"), lw=1.6 if bold else 0.5,
+                alpha=1.0 if bold else (0.25 if k in checks else 0.4))
+    a2.set_title(f"{sum(not s['check_trial'] for s in trials)} learning trials; bold: the last success test",
+                 fontsize=8)
+    save(fig, path)
