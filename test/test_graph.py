@@ -13,6 +13,7 @@ rclpy = pytest.importorskip("rclpy")
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
+from dual_learner.cli import preset_paths  # noqa: E402
 from dual_learner.engine.sweep import run_batch  # noqa: E402
 from dual_learner.nodes.common import STEP_QOS  # noqa: E402
 from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
@@ -42,8 +43,9 @@ def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
 
-def test_lockstep_graph_equals_engine(ros_graph):
-    g = ros_graph(PAPER, overrides=SHORT)
+@pytest.mark.parametrize("preset", ["paper", "authors_code"])
+def test_lockstep_graph_equals_engine(ros_graph, preset):
+    g = ros_graph(preset_paths(preset), overrides=SHORT)
     trials = g.record("trial_summary", String)
     rho = g.record("ico_weights", JointState)
     w = g.record("rl_weights", JointState)

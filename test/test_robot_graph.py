@@ -31,7 +31,7 @@ def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
 
-@pytest.mark.parametrize("preset", ["robot", "robot_eq5_draw"])
+@pytest.mark.parametrize("preset", ["robot", "robot_eq5_draw", "robot_group_code"])
 def test_robot_graph_equals_engine(ros_graph, preset):
     g = ros_graph(preset_paths(preset), overrides=SHORT)
     assert g.namespace == "/robot" and g.nodes[0] == "robot_sim"
@@ -64,7 +64,8 @@ def test_robot_graph_equals_engine(ros_graph, preset):
     assert odom and ir
     o = odom[-1]
     assert o.header.frame_id == "odom" and o.child_frame_id == "base_link"
-    assert abs(o.pose.pose.position.x) < 3.0 and abs(o.pose.pose.position.y) < 3.0
+    half = g.cfg["robot_sim"]["arena_size"] / 2.0
+    assert abs(o.pose.pose.position.x) < half and abs(o.pose.pose.position.y) < half
     assert o.twist.twist.linear.x == pytest.approx(g.cfg["robot_sim"]["speed"])
     s = ir[-1]
     assert len(s.ranges) == len(s.intensities) == 8 and all(-1.0 <= v <= 1.0 for v in s.intensities)
@@ -74,7 +75,8 @@ def test_robot_graph_equals_engine(ros_graph, preset):
     assert all(m.header.frame_id == "base_link" and m.range_min == pytest.approx(r)
                and m.range_max == pytest.approx(r + reach) for m in ir)
     hits = [(rg, it) for m in ir for rg, it in zip(m.ranges, m.intensities) if math.isfinite(rg)]
-    assert hits, "no IR ray saw a wall in this run"
+    if preset != "robot_group_code":  # its 35 m arena has no wall within reach of four 4 s trials
+        assert hits, "no IR ray saw a wall in this run"
     assert all(rg == pytest.approx(r + (1.0 - it) * reach / 2.0, abs=1e-6) and r - 1e-6 <= rg <= r + reach + 1e-6
                for rg, it in hits)
     g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 30, "the graph shut down")
