@@ -14,22 +14,22 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
 
 def graph_rate(seconds, extra=None):
-    """Steps per second from the trial summaries (one message a trial carries the run's step count),
-    so that the measurement adds no per-step subscriber to the graph."""
-    import json
-
-    from std_msgs.msg import String
+    """Steps per second from /clock (the simulator's time, published every clock_every steps), so
+    that the measurement neither depends on trials ending (from (0, 0) one trial can last 50,000
+    steps) nor adds a per-step subscriber to the graph."""
+    from rosgraph_msgs.msg import Clock
     with Graph(os.path.join(ROOT, "config", "paper.yaml"),
                overrides={"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
                           "cartpole_sim.init_theta_deg": 0.0, **(extra or {})}) as g:
+        dt = g.cfg["cartpole_sim"]["dt"]
         marks = []
-        g.node.create_subscription(String, "trial_summary", lambda m: marks.append(
-            (time.monotonic(), json.loads(m.data)["total_steps"])), 100)
-        g.wait_for(lambda: len(marks) >= 3, 90, "graph running")
-        t0, n0 = marks[-1]
+        g.node.create_subscription(Clock, "/clock", lambda m: marks.append(
+            (time.monotonic(), m.clock.sec + 1e-9 * m.clock.nanosec)), 100)
+        g.wait_for(lambda: len(marks) >= 20, 90, "graph running")
+        t0, s0 = marks[-1]
         g.wait_for(lambda: marks[-1][0] - t0 >= seconds, seconds + 60, "the measuring window")
-        t1, n1 = marks[-1]
-        return (n1 - n0) / (t1 - t0)
+        t1, s1 = marks[-1]
+        return (s1 - s0) / dt / (t1 - t0)
 
 
 def bare_rate(seconds):
@@ -56,7 +56,7 @@ def main():
     lean = graph_rate(args.seconds, {"cartpole_sim.state_every": 10})
     print(f"bare 4-process rclpy chain            : {bare:6.0f} round trips/s")
     print(f"lockstep graph, joint_states each step: {graph:6.0f} steps/s ({graph / 100:.1f}x real time), "
-          f"graph / bare = {graph / bare:.2f} (target >= 0.70)")
+          f"graph / bare = {graph / bare:.2f} (goal >= 1.0)")
     print(f"lockstep graph, joint_states every 10 : {lean:6.0f} steps/s ({lean / 100:.1f}x real time), "
           f"graph / bare = {lean / bare:.2f}")
 
