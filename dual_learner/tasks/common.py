@@ -2,6 +2,7 @@
 from numba import njit
 
 TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
+RUNNING = -1  # the run goes on
 STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diverged"}
 
 

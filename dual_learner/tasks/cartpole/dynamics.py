@@ -1,8 +1,10 @@
-"""Cart-pole of Sec. 5.1: Eq. 11-12, RK4, reflex, reward, failure, input scaling."""
+"""Cart-pole of Sec. 5.1: Eq. 11-12, RK4, reflex, reward, failure, input scaling, and the run's
+success rule after each trial."""
 import numpy as np
 from numba import njit
 
 from ...simd.libm import cos, sin
+from ..common import DIVERGED, RUNNING, SUCCESS, TRIAL_LIMIT
 
 
 @njit(cache=True, inline="always")
@@ -58,6 +60,20 @@ def reflex(x, th, reflex_x, reflex_th):
 @njit(cache=True, inline="always")
 def failed(x, th, x_limit, th_limit):
     return abs(x) > x_limit or abs(th) > th_limit
+
+
+@njit(cache=True, inline="always")
+def trial_result(diverged, ok, checking, two_trial, for_good, trials_done, max_trials):
+    """The run's status after a trial (RUNNING while it goes on) and whether the next trial is a
+    check trial. ok: the trial lasted max_trial_steps. Under the two-trial rules a success starts a
+    check trial (exploration and ICO learning off) whose success ends the run; a failed check
+    trial returns to learning, unless for_good (the authors' second_success rule)."""
+    if diverged:
+        return DIVERGED, checking
+    if ok and not (two_trial and not checking):
+        return SUCCESS, checking
+    checking = (ok and two_trial and not checking) or (checking and for_good)
+    return (TRIAL_LIMIT if trials_done >= max_trials else RUNNING), checking
 
 
 @njit(cache=True, inline="always")

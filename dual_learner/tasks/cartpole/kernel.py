@@ -60,8 +60,8 @@ from ...params import (
     ac_params,
 )
 from ...simd.borrow import borrowed, static_counts, static_offsets
-from ..common import DIVERGED, SUCCESS, TRIAL_LIMIT, pick
-from .dynamics import failed, reflex, rk4, scale
+from ..common import RUNNING, TRIAL_LIMIT, pick
+from .dynamics import failed, reflex, rk4, scale, trial_result
 
 # Columns of the per-trial record.
 REC_STEPS, REC_RHO, REC_W = 0, 1, 5
@@ -137,7 +137,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     expl, beta, prune = int(P[EXPL]), P[BETA], P[PRUNE]
     cap, draw = P[EXPL_CAP], P[ELIG_DRAW] != 0.0
     zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
-    for_good = int(P[TWO_TRIAL]) == RULE_SECOND_SUCCESS
+    two_trial, for_good = P[TWO_TRIAL] != 0.0, int(P[TWO_TRIAL]) == RULE_SECOND_SUCCESS
     hp = ac_params(P)
     program = hp.timing == TIMING_PROGRAM
     s_sig = 0.0
@@ -209,14 +209,9 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
         for k in range(4):
             if not (math.isfinite(rho[k]) and math.isfinite(w[k])):
                 diverged = True
-        if diverged:
-            return DIVERGED, trial, total
-        if ok:
-            if P[TWO_TRIAL] != 0.0 and not checking:
-                checking = True
-                continue
-            return SUCCESS, trial, total
-        checking = checking and for_good
+        status, checking = trial_result(diverged, ok, checking, two_trial, for_good, trial, max_trials)
+        if status != RUNNING:
+            return status, trial, total
     return TRIAL_LIMIT, trial, total
 
 

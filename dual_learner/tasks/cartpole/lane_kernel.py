@@ -75,8 +75,8 @@ from ...params import (
 )
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
-from ..common import DIVERGED, SUCCESS, TRIAL_LIMIT
-from .dynamics import reflex, rk4
+from ..common import RUNNING
+from .dynamics import reflex, rk4, trial_result
 from .kernel import REC_RHO, REC_STEPS, REC_W, initial_velocities
 
 W = lanes.WIDTH
@@ -364,19 +364,10 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             for q in range(4):
                 if not (math.isfinite(rhoA[q, k]) and math.isfinite(wA[q, k])):
                     diverged = True
-            result = -1
-            if diverged:
-                result = DIVERGED
-            elif ends == ENDS_LIMIT:
-                if two_trial and ist[I_CHECK, k] == 0:
-                    ist[I_CHECK, k] = 1
-                else:
-                    result = SUCCESS
-            else:
-                ist[I_CHECK, k] = 0
-            if result < 0 and trial >= max_trials:
-                result = TRIAL_LIMIT
-            if result >= 0:
+            result, chk = trial_result(diverged, ends == ENDS_LIMIT, ist[I_CHECK, k] != 0, two_trial, False,
+                                       trial, max_trials)
+            ist[I_CHECK, k] = 1 if chk else 0
+            if result != RUNNING:
                 status[i] = result
                 trials[i] = trial
                 steps[i] = ist[I_TOTAL, k]

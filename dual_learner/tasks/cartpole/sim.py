@@ -6,7 +6,8 @@ import numpy as np
 from ... import params as L
 from ...params import pack
 from ...roles import Observation
-from .dynamics import failed, reflex, rk4
+from ..common import RUNNING, STATUS_NAMES
+from .dynamics import failed, reflex, rk4, trial_result
 from .kernel import initial_velocities, observe
 
 
@@ -86,13 +87,10 @@ class CartPoleSim:
                    "check_trial": self.checking, "total_steps": self.total}
         self.trial_log.append(summary)
         self.trial += 1
-        if reason == "diverged":
-            self.done, self.status = True, "diverged"
-        elif ok and not (self.two_trial and not self.checking):
-            self.done, self.status = True, "success"
-        elif self.trial >= self.max_trials:
-            self.done, self.status = True, "trial_limit"
-        self.checking = (ok and self.two_trial and not self.checking) or (self.checking and self.for_good)
+        status, self.checking = trial_result(reason == "diverged", ok, self.checking, self.two_trial,
+                                             self.for_good, self.trial, self.max_trials)
+        if status != RUNNING:
+            self.done, self.status = True, STATUS_NAMES[status]
         return summary
 
     def next_trial(self):
