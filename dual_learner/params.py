@@ -12,7 +12,7 @@ from .core.learners import AcParams
 from .core.td import TERMINALS, TIMINGS, gamma_of
 
 # Slots of the float parameter vector P (numba reads module globals as constants).
-DT, G, M, MP, L, MU_C, MU_P, GAIN, X_LIM, TH_LIM, REF_X, REF_TH = range(12)
+DT, G, M_CART, M_POLE, L_HALF, MU_C, MU_P, GAIN, X_LIM, TH_LIM, REF_X, REF_TH = range(12)
 R_X, R_XD, R_TH, R_THD, CLIP, INIT_X, INIT_TH, INIT_UNIFORM, INIT_SD_XD, INIT_SD_THD = range(12, 22)
 MAX_STEPS, MAX_TRIALS, TWO_TRIAL, INIT_PER_TRIAL = range(22, 26)
 ICO_ON, ICO_RAW, MU, RULE, THRESH, ICO_START = range(26, 32)
@@ -55,9 +55,9 @@ def pack(cfg, init=None, cartpole=True):
     dt = cfg[sim_section(cfg)]["dt"]
     P[DT] = dt
     P[G] = sim["gravity"]
-    P[M] = sim["cart_mass"]
-    P[MP] = sim["pole_mass"]
-    P[L] = sim["half_length"]
+    P[M_CART] = sim["cart_mass"]
+    P[M_POLE] = sim["pole_mass"]
+    P[L_HALF] = sim["half_length"]
     P[MU_C] = sim["mu_c"] if sim["friction"] else 0.0
     P[MU_P] = sim["mu_p"] if sim["friction"] else 0.0
     P[GAIN] = sim["force_gain"]

@@ -30,9 +30,11 @@ from ...params import (
     INIT_SD_THD,
     INIT_SD_XD,
     INIT_UNIFORM,
+    L_HALF,
+    M_CART,
+    M_POLE,
     MAX_STEPS,
     MAX_TRIALS,
-    MP,
     MU,
     MU_C,
     MU_P,
@@ -55,8 +57,6 @@ from ...params import (
     ZETA,
     ZETA_ALONE,
     G,
-    L,
-    M,
     ac_params,
 )
 from ...simd.borrow import borrowed, static_counts, static_offsets
@@ -126,7 +126,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     x0, x0_n = borrowed(x0), borrowed(x0_n)
     inv_z = 0.0
     key = stream_key(seed, run, STREAM_EXPLORATION)
-    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P]
+    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M_CART], P[M_POLE], P[L_HALF], P[MU_C], P[MU_P]
     gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
     max_steps = int(P[MAX_STEPS])
     max_trials = int(P[MAX_TRIALS])
@@ -262,5 +262,5 @@ def rollout(P, rho, w, rho0, x_init, th_init, steps, use_ico, use_rl, trace):
         if i == steps or (i > 0 and failed(x, th, P[X_LIM], P[TH_LIM])):
             trace[i, 5] = 0.0
             return i
-        x, xd, th, thd = rk4(x, xd, th, thd, F, dt, P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P])
+        x, xd, th, thd = rk4(x, xd, th, thd, F, dt, P[G], P[M_CART], P[M_POLE], P[L_HALF], P[MU_C], P[MU_P])
     return steps

@@ -41,10 +41,12 @@ from ...params import (
     ICO_ON,
     ICO_RAW,
     ICO_START,
+    L_HALF,
     LAM,
+    M_CART,
+    M_POLE,
     MAX_STEPS,
     MAX_TRIALS,
-    MP,
     MU,
     MU_C,
     MU_P,
@@ -70,8 +72,6 @@ from ...params import (
     ZETA,
     ZETA_ALONE,
     G,
-    L,
-    M,
 )
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
@@ -166,7 +166,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     n_e = centres.shape[0]
     Mb = vL.shape[0] // W
     AB = f_old.shape[0] // W
-    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M], P[MP], P[L], P[MU_C], P[MU_P]
+    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M_CART], P[M_POLE], P[L_HALF], P[MU_C], P[MU_P]
     gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
     r_x, r_xd, r_th, r_thd, clip = P[R_X], P[R_XD], P[R_TH], P[R_THD], P[CLIP] != 0.0
     max_steps = int(P[MAX_STEPS])

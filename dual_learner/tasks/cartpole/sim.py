@@ -64,7 +64,7 @@ class CartPoleSim:
             self.terminal = self.last = True
             self.reward = -1.0
             return self._end(False, "invalid command")
-        self.state = rk4(*self.state, F, P[L.DT], P[L.G], P[L.M], P[L.MP], P[L.L], P[L.MU_C], P[L.MU_P])
+        self.state = rk4(*self.state, F, P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P])
         self.total += 1
         self.steps += 1
         x, _, th, _ = self.state
