@@ -100,6 +100,19 @@ def sense(x, y, a, W, raw, sc, x0):
     return dg, db
 
 
+@njit(cache=True, inline="always")
+def trace_row(trace, steps, dt, x, y, a, raw, u):
+    """Row `steps` of a trajectory trace (if the trace has one): time, pose, phi_G, phi_B, command."""
+    if steps < trace.shape[0]:
+        trace[steps, T_T] = steps * dt
+        trace[steps, T_X] = x
+        trace[steps, T_Y] = y
+        trace[steps, T_A] = a
+        trace[steps, T_PHI_G] = raw[0]
+        trace[steps, T_PHI_B] = raw[1]
+        trace[steps, T_U] = u
+
+
 @njit(cache=True)
 def start_heading(W, seed, run, trial):
     """A learning trial's start heading, uniform within +-heading_range of the mean."""
@@ -124,7 +137,6 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     scale = 0.0 if check else decay_scale(arrivals, P[DECAY])
     speed, base, uclip, half, radius = W[W_SPEED], W[W_BASE], W[W_UCLIP], W[W_HALF], W[W_RADIUS]
     max_steps = int(W[W_MAX_STEPS])
-    n_tr = trace.shape[0]
     x, y, a = W[W_SX], W[W_SY], heading
     dg_prev, db_prev = sense(x, y, a, W, raw, sc, x0)
     reward_mode = int(W[W_REWARD_MODE])
@@ -146,14 +158,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
             o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, P[XI], P[VMAX], P[VMIN],
                                                  int(P[EXPL]), P[BETA], scale, P[EXPL_CAP], P[ELIG_DRAW] != 0.0)
         u = mix(o_ico, o_rl, ico_act, ac_active, P[ZETA], P[ZETA_ALONE] != 0.0)
-        if steps < n_tr:
-            trace[steps, T_T] = steps * dt
-            trace[steps, T_X] = x
-            trace[steps, T_Y] = y
-            trace[steps, T_A] = a
-            trace[steps, T_PHI_G] = raw[0]
-            trace[steps, T_PHI_B] = raw[1]
-            trace[steps, T_U] = u
+        trace_row(trace, steps, dt, x, y, a, raw, u)
         if not math.isfinite(u):
             end = END_INVALID
             break
@@ -179,14 +184,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
         copy(x0_n, x0)
         if end != END_NONE:
             break
-    if steps < n_tr:
-        trace[steps, T_T] = steps * dt
-        trace[steps, T_X] = x
-        trace[steps, T_Y] = y
-        trace[steps, T_A] = a
-        trace[steps, T_PHI_G] = raw[0]
-        trace[steps, T_PHI_B] = raw[1]
-        trace[steps, T_U] = 0.0
+    trace_row(trace, steps, dt, x, y, a, raw, 0.0)
     return end, steps, total, s_sig, arrived
 
 
