@@ -10,6 +10,7 @@ from .core.actor import EXPLORATIONS
 from .core.ico import RULES
 from .core.learners import AcParams
 from .core.td import TERMINALS, TIMINGS, gamma_of
+from .tasks.robot.world import CHECK_AFTER
 
 # Slots of the float parameter vector P (numba reads module globals as constants).
 DT, G, M_CART, M_POLE, L_HALF, MU_C, MU_P, GAIN, X_LIM, TH_LIM, REF_X, REF_TH = range(12)
@@ -28,7 +29,6 @@ SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_suc
 (W_HALF, W_SX, W_SY, W_HEAD, W_HRANGE, W_GX, W_GY, W_BX, W_BY, W_SENSE, W_REWARD_D, W_RESET_D, W_SPEED,
  W_BASE, W_UCLIP, W_RADIUS, W_REFLEX_GAIN, W_MAX_STEPS, W_MAX_TRIALS, W_CHECK_AFTER, W_STOP, W_REWARD_MODE) = range(22)
 NW = 22
-CHECK_AFTER = {"goal": 0, "every": 1, "never": 2}
 
 
 @dataclass

@@ -59,7 +59,7 @@ from ...params import (
     ZETA_ALONE,
     ac_params,
 )
-from ..common import DIVERGED, SUCCESS, TRIAL_LIMIT, copy, pick
+from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, copy, pick
 from .world import (
     END_BLUE,
     END_GOAL,
@@ -72,6 +72,8 @@ from .world import (
     proximity,
     reflex_of,
     reward_step,
+    run_status,
+    starts_success_test,
     touches_wall,
     trial_end,
 )
@@ -227,7 +229,7 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
         for k in range(rho.shape[0]):
             bad = bad or not (math.isfinite(rho[k]) and math.isfinite(w[k]))
         passed = -1
-        if not bad and first_pass == 0 and (check_after == 1 or (check_after == 0 and end == END_GOAL)):
+        if not bad and starts_success_test(end, first_pass, check_after):
             passed = 0
             for j in range(checks.shape[0]):
                 ico_act = ico_on and n_all >= P[ICO_START]
@@ -252,9 +254,10 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
                 r[R_W + k] = w[k]
         if bad:
             return DIVERGED, first_pass, total, trial, arrivals
-        if first_pass > 0 and W[W_STOP] != 0.0:
-            return SUCCESS, first_pass, total, trial, arrivals
-    return (SUCCESS if first_pass > 0 else TRIAL_LIMIT), first_pass, total, trial, arrivals
+        status = run_status(first_pass, W[W_STOP] != 0.0, trial, max_trials)
+        if status != RUNNING:
+            return status, first_pass, total, trial, arrivals
+    return TRIAL_LIMIT, first_pass, total, trial, arrivals
 
 
 @njit(cache=True, nogil=True)

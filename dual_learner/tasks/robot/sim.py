@@ -6,6 +6,7 @@ import numpy as np
 from ... import params as L
 from ...params import pack
 from ...roles import Observation
+from ..common import RUNNING, STATUS_NAMES
 
 
 class RobotSim:
@@ -158,14 +159,12 @@ class RobotSim:
                 summary["success_test_passed"] = True
         else:
             self.learning += 1
-            if self.first_pass == 0 and end != R.END_INVALID and (
-                    self.check_after == "every" or (self.check_after == "goal" and end == R.END_GOAL)):
+            if R.starts_success_test(end, self.first_pass, R.CHECK_AFTER[self.check_after]):
                 self.queue = list(self.checks)
         self.trial_log.append(summary)
-        if self.first_pass and self.stop:
-            self.done, self.status = True, "success"
-        elif not self.queue and self.learning >= self.max_trials:
-            self.done, self.status = True, "success" if self.first_pass else "trial_limit"
+        status = RUNNING if self.queue else R.run_status(self.first_pass, self.stop, self.learning, self.max_trials)
+        if status != RUNNING:
+            self.done, self.status = True, STATUS_NAMES[status]
         return summary
 
     def next_trial(self):

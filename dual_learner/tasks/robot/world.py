@@ -1,6 +1,7 @@
 """The mobile robot task of Sec. 5.2 as plain compiled functions: the differential drive's
-kinematics, the object sensors (phi, D), reward, reflexes and the trial-end rules. The pymunk
-simulator (stepper.RobotSim) moves the same body and reads the same sensors; the batch engine
+kinematics, the object sensors (phi, D), reward, reflexes, the trial-end rules and the run's
+success test rules. The pymunk
+simulator (tasks/robot/sim.py) moves the same body and reads the same sensors; the batch engine
 calls these directly.
 
 Conventions: world frame x right, y up; heading a counter-clockwise from +x. phi is the object's
@@ -12,6 +13,11 @@ import math
 
 from numba import njit
 
+from ..common import RUNNING, SUCCESS, TRIAL_LIMIT
+
+# When the success test runs (robot_sim.check_after).
+CHECK_GOAL, CHECK_EVERY, CHECK_NEVER = 0, 1, 2
+CHECK_AFTER = {"goal": CHECK_GOAL, "every": CHECK_EVERY, "never": CHECK_NEVER}
 # Trial ends.
 END_NONE, END_GOAL, END_BLUE, END_WALL, END_TIME, END_INVALID = range(6)
 END_NAMES = {END_GOAL: "goal", END_BLUE: "blue", END_WALL: "wall", END_TIME: "time",
@@ -114,3 +120,22 @@ def trial_end(D_G, D_B, wall, steps, max_steps, reset_d):
     if steps >= max_steps:
         return END_TIME
     return END_NONE
+
+
+@njit(cache=True, inline="always")
+def starts_success_test(end, first_pass, check_after):
+    """Whether the success test (check trials from the fixed headings) follows a learning trial
+    that ended with `end`: until it has passed once, after every trial or after goal arrivals."""
+    return first_pass == 0 and end != END_INVALID and (
+        check_after == CHECK_EVERY or (check_after == CHECK_GOAL and end == END_GOAL))
+
+
+@njit(cache=True, inline="always")
+def run_status(first_pass, stop_on_success, learning_trials, max_trials):
+    """The run's status once no check trial is pending (RUNNING while it goes on); first_pass:
+    the learning trials at the first passed success test, 0 for none."""
+    if first_pass > 0 and stop_on_success:
+        return SUCCESS
+    if learning_trials >= max_trials:
+        return SUCCESS if first_pass > 0 else TRIAL_LIMIT
+    return RUNNING
