@@ -6,10 +6,12 @@ import numpy as np
 import pytest
 from numba import njit
 
+from dual_learner.core import actor, mixer, td
 from dual_learner.engine.sweep import run_batch
 from dual_learner.params import pack
-from dual_learner.simd import lanes
+from dual_learner.simd import generic, lanes
 from dual_learner.simd.borrow import shape_code
+from dual_learner.tasks.cartpole import dynamics
 from dual_learner.tasks.cartpole.experiments import learner_cfg
 from dual_learner.tasks.cartpole.lane_kernel import eligible
 from dual_learner.tasks.common import DIVERGED, SUCCESS, TRIAL_LIMIT
@@ -117,5 +119,45 @@ def test_lane_arithmetic_is_scalar_arithmetic():
             with np.errstate(all="ignore"):
                 want = np.array(_scalar_ops(float(a[k]), float(b[k])))
             for i in range(15):
+                g, w = got[i, k], want[i]
+                assert (math.isnan(g) and math.isnan(w)) or np.float64(g).view(np.uint64) == np.float64(w).view(np.uint64), (i, a[k], b[k], g, w)
+
+
+@njit(cache=True)
+def _generic_on_lanes(a, b, out):
+    x, y = lanes.load(a, 0), lanes.load(b, 0)
+    res = (generic.select(x > y, x, y), generic.either(x < 0.0, y > 1.0), generic.absolute(x),
+           generic.zero_like(x) + y, td.td_error(x, y, 2.0 * y, 0.95, x > 0.0, td.TERMINAL_ZERO, 0.5),
+           td.td_error(x, y, y, 0.95, x > 0.0, td.TERMINAL_ABSORBING, 0.0), actor.doya_factor(x, 1.0, -1.0),
+           mixer.mix(x, y, True, True, 0.5, True), mixer.mix(x, y, False, True, 0.5, False),
+           dynamics.reflex(x, y, 2.35, 0.2), dynamics.scale(x, 2.4, True), dynamics.failed(x, y, 2.4, 0.2))
+    for i in range(len(res)):
+        lanes.store(out, 4 * i, res[i])
+
+
+@njit(cache=True)
+def _generic_on_floats(x, y):
+    return (generic.select(x > y, x, y), 1.0 if generic.either(x < 0.0, y > 1.0) else 0.0, generic.absolute(x),
+            generic.zero_like(x) + y, td.td_error(x, y, 2.0 * y, 0.95, x > 0.0, td.TERMINAL_ZERO, 0.5),
+            td.td_error(x, y, y, 0.95, x > 0.0, td.TERMINAL_ABSORBING, 0.0), actor.doya_factor(x, 1.0, -1.0),
+            mixer.mix(x, y, True, True, 0.5, True), mixer.mix(x, y, False, True, 0.5, False),
+            dynamics.reflex(x, y, 2.35, 0.2), dynamics.scale(x, 2.4, True), 1.0 if dynamics.failed(x, y, 2.4, 0.2) else 0.0)
+
+
+def test_generic_equations_on_lanes_equal_them_on_floats():
+    """The functions the scalar and the four-lane kernels share (simd.generic's helpers, Eq. 4's
+    factor, Eq. 9, Eq. 10, the reflex, scaling and failure test) give in each lane, bit for bit,
+    what they give on that lane's floats, for ordinary and special values."""
+    rng = np.random.default_rng(11)
+    special = [0.0, -0.0, 3.0, -3.0, 0.3, -0.3, math.inf, -math.inf, math.nan]
+    for _ in range(40):
+        a = rng.choice(np.concatenate([rng.normal(0, 3, 8), special]), 4)
+        b = rng.choice(np.concatenate([rng.normal(0, 1, 8), special]), 4)
+        out = np.empty(4 * 12)
+        _generic_on_lanes(a, b, out)
+        got = out.reshape(12, 4)
+        for k in range(4):
+            want = _generic_on_floats(float(a[k]), float(b[k]))
+            for i in range(12):
                 g, w = got[i, k], want[i]
                 assert (math.isnan(g) and math.isnan(w)) or np.float64(g).view(np.uint64) == np.float64(w).view(np.uint64), (i, a[k], b[k], g, w)

@@ -3,6 +3,8 @@ import math
 
 from numba import njit
 
+from ..simd.generic import select
+
 EXPLORATION_DOYA = 0     # Eq. 4: eps = xi n clip((Vmax - V)/(Vmax - Vmin), 0, 1)
 EXPLORATION_LEARNED = 1  # authors' code: eps = sigma n, sigma = xi / (1 + e^-s), s learned from eps
 EXPLORATIONS = {"doya": EXPLORATION_DOYA, "learned_sigma": EXPLORATION_LEARNED}
@@ -10,12 +12,9 @@ EXPLORATIONS = {"doya": EXPLORATION_DOYA, "learned_sigma": EXPLORATION_LEARNED}
 
 @njit(cache=True, inline="always")
 def doya_factor(V, v_max, v_min):
+    """Eq. 4's min[1, max[0, (V_max - V) / (V_max - V_min)]] (floats or Lanes)."""
     f = (v_max - V) / (v_max - v_min)
-    if f < 0.0:
-        return 0.0
-    if f > 1.0:
-        return 1.0
-    return f
+    return select(f < 0.0, 0.0, select(f > 1.0, 1.0, f))
 
 
 @njit(cache=True, inline="always")

@@ -1,6 +1,8 @@
 """TD error of Eq. 9, discrete: delta = R + gamma V(x') - V(x), gamma = 1 - dt/tau."""
 from numba import njit
 
+from ..simd.generic import select
+
 TERMINAL_ZERO = 0       # at failure delta = R - V(x): the failed state has no future
 TERMINAL_BOOTSTRAP = 1  # at failure delta = R + gamma V(x') - V(x), as Eq. 9 is printed
 TERMINAL_ABSORBING = 2  # the terminal state keeps its reward forever: delta = R / (1 - gamma) - V(x)
@@ -22,18 +24,14 @@ def gamma_of(dt, tau):
 
 @njit(cache=True, inline="always")
 def td_error(R, V, V_next, gamma, terminal, terminal_rule, clip):
-    """clip <= 0 means no clipping."""
-    if terminal and terminal_rule == TERMINAL_ZERO:
-        d = R - V
-    elif terminal and terminal_rule == TERMINAL_ABSORBING:
-        d = R / (1.0 - gamma) - V
-    elif terminal and terminal_rule == TERMINAL_NONE:
-        d = 0.0
-    else:
-        d = R + gamma * V_next - V
+    """Floats or Lanes (terminal: a bool or a Lanes mask); clip <= 0 means no clipping."""
+    d = R + gamma * V_next - V
+    if terminal_rule == TERMINAL_ZERO:
+        d = select(terminal, R - V, d)
+    elif terminal_rule == TERMINAL_ABSORBING:
+        d = select(terminal, R / (1.0 - gamma) - V, d)
+    elif terminal_rule == TERMINAL_NONE:
+        d = select(terminal, 0.0, d)
     if clip > 0.0:
-        if d > clip:
-            d = clip
-        elif d < -clip:
-            d = -clip
+        d = select(d > clip, clip, select(d < -clip, -clip, d))
     return d

@@ -3,6 +3,7 @@ success rule after each trial."""
 import numpy as np
 from numba import njit
 
+from ...simd.generic import absolute, either, select
 from ...simd.libm import cos, sin
 from ..common import DIVERGED, RUNNING, SUCCESS, TRIAL_LIMIT
 
@@ -49,17 +50,15 @@ def rk4(x, xd, th, thd, F, dt, g, M, m, l, mu_c, mu_p):
 
 @njit(cache=True, inline="always")
 def reflex(x, th, reflex_x, reflex_th):
-    """x0 of Sec. 5.1: +1 if x < -2.35 or th > 11.5 deg, -1 if x > 2.35 or th < -11.5 deg."""
-    if x < -reflex_x or th > reflex_th:
-        return 1.0
-    if x > reflex_x or th < -reflex_th:
-        return -1.0
-    return 0.0
+    """x0 of Sec. 5.1: +1 if x < -2.35 or th > 11.5 deg, -1 if x > 2.35 or th < -11.5 deg (floats or
+    Lanes)."""
+    return select(either(x < -reflex_x, th > reflex_th), 1.0,
+                  select(either(x > reflex_x, th < -reflex_th), -1.0, 0.0))
 
 
 @njit(cache=True, inline="always")
 def failed(x, th, x_limit, th_limit):
-    return abs(x) > x_limit or abs(th) > th_limit
+    return either(absolute(x) > x_limit, absolute(th) > th_limit)
 
 
 @njit(cache=True, inline="always")
@@ -78,13 +77,10 @@ def trial_result(diverged, ok, checking, two_trial, for_good, trials_done, max_t
 
 @njit(cache=True, inline="always")
 def scale(v, half_range, clip):
-    """Linear map of [-half_range, half_range] onto [-1, 1], optionally clipped."""
+    """Linear map of [-half_range, half_range] onto [-1, 1], optionally clipped (floats or Lanes)."""
     z = v / half_range
     if clip:
-        if z > 1.0:
-            return 1.0
-        if z < -1.0:
-            return -1.0
+        return select(z > 1.0, 1.0, select(z < -1.0, -1.0, z))
     return z
 
 

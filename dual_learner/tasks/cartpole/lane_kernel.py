@@ -1,28 +1,30 @@
 """Four cart-pole learning runs side by side in one thread, one per SIMD lane.
 
 The runs are independent, so their RK4 steps and critic updates can share vector instructions.
-Each lane performs exactly the operations of `kernel._run` for its run, in the same order: the
-core's RK4 on `simd.lanes` values, the critic's `*_lanes` forms, and the step's other equations
-(observation, reflex, Eq. 1-5, 9, 10) restated below on Lanes, where a branch of the scalar code
-becomes a lane-by-lane select. So every result is bitwise that of `kernel.run_many`;
+Each lane performs exactly the operations of `kernel._run` for its run, in the same order. The
+same functions as the scalar kernel's run on `simd.lanes` values (written with `simd.generic`,
+where a float's branch is a lane's select): RK4, the scaling, the reflex and the failure test
+(`dynamics`), Eq. 4's factor, Eq. 9 and Eq. 10 (`core`), and the trial's result. The critic has its
+`*_lanes` forms; Eq. 1-3 and 5 are restated here on the weights held one Lanes per input. So every result is bitwise that of `kernel.run_many`;
 `test/test_lanes.py` checks it. The exploration noise is drawn lane by lane (`core.noise`), and
 the ends of trials and runs are handled lane by lane. A lane whose run ends takes the next run
 of the batch; at the end of a batch lanes stand idle.
 
 Covered: learners switched on from the first trial, Doya's exploration (Eq. 4), no critic
-pruning, one reflex, a four-dimensional critic grid with a static shape. `eligible` says whether a configuration is; the sweep runs the
-others with `kernel.run_many`.
+pruning, one reflex, a four-dimensional critic grid with a static shape. `eligible` says whether a
+configuration is; the sweep runs the others with `kernel.run_many`.
 """
 import math
 
 import numpy as np
 from numba import literally, njit
 
-from ...core.actor import EXPLORATION_DOYA
+from ...core.actor import EXPLORATION_DOYA, doya_factor
 from ...core.critic import exponentials_lanes, update_value_lanes, value_of_lanes
 from ...core.ico import RULE_AUTHORS, RULE_LITERAL
+from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, normal, stream_key
-from ...core.td import TERMINAL_ABSORBING, TERMINAL_NONE, TERMINAL_ZERO
+from ...core.td import TERMINAL_NONE, td_error
 from ...params import (
     AC_ON,
     AC_START,
@@ -76,7 +78,7 @@ from ...params import (
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ..common import RUNNING
-from .dynamics import reflex, rk4, trial_result
+from .dynamics import failed, reflex, rk4, scale, trial_result
 from .kernel import REC_RHO, REC_STEPS, REC_W, initial_velocities
 
 W = lanes.WIDTH
@@ -114,18 +116,9 @@ PARK = (0.1, 0.1, 0.01, 0.1)
 
 
 @njit(cache=True, inline="always")
-def _scale(v, half_range, clip):
-    """cartpole.scale on Lanes."""
-    z = v / half_range
-    if clip:
-        return lanes.where(z > 1.0, 1.0, lanes.where(z < -1.0, -1.0, z))
-    return z
-
-
-@njit(cache=True, inline="always")
 def _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip):
     """kernel.observe's scaled inputs on Lanes (the raw ones are the state itself)."""
-    return _scale(x, r_x, clip), _scale(xd, r_xd, clip), _scale(th, r_th, clip), _scale(thd, r_thd, clip)
+    return scale(x, r_x, clip), scale(xd, r_xd, clip), scale(th, r_th, clip), scale(thd, r_thd, clip)
 
 
 @njit(cache=True, inline="always")
@@ -138,14 +131,6 @@ def _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts, e,
     lanes.store(uL, 3 * W, c3)
     iz = exponentials_lanes(uL, centres, inv_widths, offsets, counts, e)
     return iz, value_of_lanes(vL, e, iz, offsets, counts, f)
-
-
-@njit(cache=True, inline="always")
-def _reflex(x, th, ref_x, ref_th):
-    """cartpole.reflex on Lanes."""
-    pos = lanes.where(x < -ref_x, 1.0, th > ref_th)
-    neg = lanes.where(x > ref_x, 1.0, th < -ref_th)
-    return lanes.where(pos, 1.0, lanes.where(neg, -1.0, 0.0))
 
 
 @njit(cache=True, nogil=True)
@@ -266,24 +251,17 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             if beta < 1.0:
                 e_filt = (1.0 - beta) * e_filt + beta * n
                 n = e_filt
-            f = (vmax - V) / (vmax - vmin)
-            sigma = xi * lanes.where(f < 0.0, 0.0, lanes.where(f > 1.0, 1.0, f))
+            sigma = xi * doya_factor(V, vmax, vmin)
             eps = explore * sigma * n
             o_rl = (((eps + w0 * a0) + w1 * a1) + w2 * a2) + w3 * a3
-        if ico_on and ac_on:
-            o = zeta * ((zero + o_ico) + o_rl)
-        else:
-            o = zero + o_ico if ico_on else zero + o_rl
-            if zeta_alone:
-                o = zeta * o
-        F = gain * o
+        F = gain * mix(o_ico, o_rl, ico_on, ac_on, zeta, zeta_alone)
         # A lane whose F is not finite ends its run before the step (as kernel._run).
         stepping = lanes.where(active, lanes.finite(F), 0.0)
         F = lanes.where(stepping, F, 0.0)
         xn, xdn, thn, thdn = rk4(x, xd, th, thd, F, dt, g, Mc, m, l, mu_c, mu_p)
         x, xd = lanes.where(stepping, xn, x), lanes.where(stepping, xdn, xd)
         th, thd = lanes.where(stepping, thn, th), lanes.where(stepping, thdn, thd)
-        fail = lanes.where(lanes.fabs(x) > x_lim, 1.0, lanes.fabs(th) > th_lim)
+        fail = failed(x, th, x_lim, th_lim)
         s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
         if ac_on:
             # learners.ac_learn: factors of x', TD error (Eq. 9), actor (Eq. 5), critic (Eq. 8).
@@ -291,13 +269,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             iz_new, V_next = _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts,
                                          e_new, f_new)
             R = lanes.where(fail, -1.0, 0.0)
-            delta = R + gamma * V_next - V
-            if td_term == TERMINAL_ZERO:
-                delta = lanes.where(fail, R - V, delta)
-            elif td_term == TERMINAL_ABSORBING:
-                delta = lanes.where(fail, R / (1.0 - gamma) - V, delta)
-            if td_clip > 0.0:
-                delta = lanes.where(delta > td_clip, td_clip, lanes.where(delta < -td_clip, -td_clip, delta))
+            delta = td_error(R, V, V_next, gamma, fail, td_term, td_clip)
             ga = alpha * delta * eps
             lanes.store(wA[0], 0, lanes.where(stepping, w0 + ga * a0, w0))
             lanes.store(wA[1], 0, lanes.where(stepping, w1 + ga * a1, w1))
@@ -310,7 +282,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                 lanes.store(e_old, W * j, lanes.load(e_new, W * j))
             for j in range(AB):
                 lanes.store(f_old, W * j, lanes.load(f_new, W * j))
-        x0n = _reflex(x, th, ref_x, ref_th)
+        x0n = reflex(x, th, ref_x, ref_th)
         if ico_on:
             # ico.ico_update (Eq. 2) where the rule lets it learn, outside two-trial checks.
             dx0 = x0n - x0

@@ -1,0 +1,55 @@
+"""The core's equations on floats and on `lanes` Lanes alike: where a float takes a branch, Lanes
+take the lane-by-lane select, with the same operations in each lane. A function written with these
+helpers compiles for either type, so one function serves the one-run kernel, the graph's roles and
+the four-lane kernel. (Not inlined at numba's IR level, whose inliner warns on their branches; LLVM
+inlines them.)"""
+from numba.extending import overload
+
+from .lanes import LanesType, fabs, splat, where
+
+
+def select(c, a, b):
+    """a where c holds, else b."""
+    return a if c else b
+
+
+def either(a, b):
+    """a or b (for Lanes: masks of 1.0 / 0.0)."""
+    return a or b
+
+
+def absolute(x):
+    return abs(x)
+
+
+def zero_like(x):
+    """0.0 of x's type."""
+    return 0.0
+
+
+@overload(select)
+def _ov_select(c, a, b):
+    if isinstance(c, LanesType):
+        return lambda c, a, b: where(c, a, b)
+    return lambda c, a, b: a if c else b
+
+
+@overload(either)
+def _ov_either(a, b):
+    if isinstance(a, LanesType):
+        return lambda a, b: where(a, 1.0, b)
+    return lambda a, b: a or b
+
+
+@overload(absolute)
+def _ov_absolute(x):
+    if isinstance(x, LanesType):
+        return lambda x: fabs(x)
+    return lambda x: abs(x)
+
+
+@overload(zero_like)
+def _ov_zero_like(x):
+    if isinstance(x, LanesType):
+        return lambda x: splat(0.0)
+    return lambda x: 0.0
