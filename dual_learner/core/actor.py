@@ -3,7 +3,7 @@ import math
 
 from numba import njit
 
-from ..simd.generic import select
+from ..simd.generic import select, weight
 
 EXPLORATION_DOYA = 0     # Eq. 4: eps = xi n clip((Vmax - V)/(Vmax - Vmin), 0, 1)
 EXPLORATION_LEARNED = 1  # authors' code: eps = sigma n, sigma = xi / (1 + e^-s), s learned from eps
@@ -45,10 +45,11 @@ def clip1(v):
 
 @njit(cache=True, inline="always")
 def actor_output(eps, w, x):
-    """O_RL = eps + sum_k w_k x_k (Eq. 3)."""
+    """O_RL = eps + sum_k w_k x_k (Eq. 3). x: an array of floats, or a tuple of Lanes with w an
+    (n, WIDTH) array."""
     o = eps
-    for k in range(x.shape[0]):
-        o += w[k] * x[k]
+    for k in range(len(x)):
+        o = o + weight(w, k) * x[k]
     return o
 
 

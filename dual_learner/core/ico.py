@@ -4,6 +4,8 @@ Several reflexes are supported; reflex r trains only the inputs with mask[r, k] 
 """
 from numba import njit
 
+from ..simd.generic import weight, zero_like
+
 # Update rules (docs/OPEN_CHOICES.md §2 and the authors' program).
 RULE_LITERAL = 0  # only where dx0 > threshold (the paper's text read literally)
 RULE_ONSET = 1    # where |x0| rises by more than threshold, signed: mu * x_k * dx0
@@ -13,12 +15,13 @@ RULES = {"literal": RULE_LITERAL, "onset": RULE_ONSET, "authors": RULE_AUTHORS}
 
 @njit(cache=True, inline="always")
 def ico_output(rho0, x0, rho, x):
-    """O_ICO = sum_r rho0_r x0_r + sum_k rho_k x_k (Eq. 1)."""
-    o = 0.0
-    for r in range(x0.shape[0]):
-        o += rho0[r] * x0[r]
-    for k in range(x.shape[0]):
-        o += rho[k] * x[k]
+    """O_ICO = sum_r rho0_r x0_r + sum_k rho_k x_k (Eq. 1). x0, x: arrays of floats, or tuples of
+    Lanes with rho an (n, WIDTH) array."""
+    o = zero_like(x0[0])
+    for r in range(len(x0)):
+        o = o + rho0[r] * x0[r]
+    for k in range(len(x)):
+        o = o + weight(rho, k) * x[k]
     return o
 
 

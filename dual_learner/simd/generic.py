@@ -3,9 +3,10 @@ take the lane-by-lane select, with the same operations in each lane. A function 
 helpers compiles for either type, so one function serves the one-run kernel, the graph's roles and
 the four-lane kernel. (Not inlined at numba's IR level, whose inliner warns on their branches; LLVM
 inlines them.)"""
+from numba import types
 from numba.extending import overload
 
-from .lanes import LanesType, fabs, splat, where
+from .lanes import LanesType, fabs, load, splat, where
 
 
 def select(c, a, b):
@@ -25,6 +26,19 @@ def absolute(x):
 def zero_like(x):
     """0.0 of x's type."""
     return 0.0
+
+
+def weight(w, k):
+    """Weight k: w[k] of an (n,) array, or the Lanes of row k of an (n, WIDTH) array (one value
+    per lane)."""
+    return w[k]
+
+
+@overload(weight)
+def _ov_weight(w, k):
+    if isinstance(w, types.Array) and w.ndim == 2:
+        return lambda w, k: load(w[k], 0)
+    return lambda w, k: w[k]
 
 
 @overload(select)

@@ -4,8 +4,8 @@ The runs are independent, so their RK4 steps and critic updates can share vector
 Each lane performs exactly the operations of `kernel._run` for its run, in the same order. The
 same functions as the scalar kernel's run on `simd.lanes` values (written with `simd.generic`,
 where a float's branch is a lane's select): RK4, the scaling, the reflex and the failure test
-(`dynamics`), Eq. 4's factor, Eq. 9 and Eq. 10 (`core`), and the trial's result. The critic has its
-`*_lanes` forms; Eq. 1-3 and 5 are restated here on the weights held one Lanes per input. So every result is bitwise that of `kernel.run_many`;
+(`dynamics`), Eqs. 1 and 3, Eq. 4's factor, Eq. 9 and Eq. 10 (`core`), and the trial's result. The
+critic has its `*_lanes` forms; the updates of Eqs. 2 and 5 are restated here, masked lane by lane. So every result is bitwise that of `kernel.run_many`;
 `test/test_lanes.py` checks it. The exploration noise is drawn lane by lane (`core.noise`), and
 the ends of trials and runs are handled lane by lane. A lane whose run ends takes the next run
 of the batch; at the end of a batch lanes stand idle.
@@ -19,9 +19,9 @@ import math
 import numpy as np
 from numba import literally, njit
 
-from ...core.actor import EXPLORATION_DOYA, doya_factor
+from ...core.actor import EXPLORATION_DOYA, actor_output, doya_factor
 from ...core.critic import exponentials_lanes, update_value_lanes, value_of_lanes
-from ...core.ico import RULE_AUTHORS, RULE_LITERAL
+from ...core.ico import RULE_AUTHORS, RULE_LITERAL, ico_output
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, normal, stream_key
 from ...core.td import TERMINAL_NONE, td_error
@@ -164,7 +164,6 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     td_term, td_clip = int(P[TD_TERM]), P[TD_CLIP]
     zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
     two_trial = P[TWO_TRIAL] != 0.0
-    r0 = rho0[0]
     zero = lanes.splat(0.0)
     # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
     # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
@@ -233,14 +232,12 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         z2, z3 = (th, thd) if ico_raw else (s2, s3)
         a0, a1 = (x, xd) if actor_raw else (s0, s1)
         a2, a3 = (th, thd) if actor_raw else (s2, s3)
-        rho_0, rho_1 = lanes.load(rhoA[0], 0), lanes.load(rhoA[1], 0)
-        rho_2, rho_3 = lanes.load(rhoA[2], 0), lanes.load(rhoA[3], 0)
         w0, w1, w2, w3 = lanes.load(wA[0], 0), lanes.load(wA[1], 0), lanes.load(wA[2], 0), lanes.load(wA[3], 0)
         # O_ICO (Eq. 1), exploration (Eq. 4) and O_RL (Eq. 3), O_COM (Eq. 10): ico.ico_output,
         # learners.ac_act, mixer.mix.
         o_ico = zero
         if ico_on:
-            o_ico = (((((zero + r0 * x0) + rho_0 * z0) + rho_1 * z1) + rho_2 * z2) + rho_3 * z3)
+            o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
         o_rl = zero
         eps = zero
         if ac_on:
@@ -253,7 +250,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                 n = e_filt
             sigma = xi * doya_factor(V, vmax, vmin)
             eps = explore * sigma * n
-            o_rl = (((eps + w0 * a0) + w1 * a1) + w2 * a2) + w3 * a3
+            o_rl = actor_output(eps, wA, (a0, a1, a2, a3))
         F = gain * mix(o_ico, o_rl, ico_on, ac_on, zeta, zeta_alone)
         # A lane whose F is not finite ends its run before the step (as kernel._run).
         stepping = lanes.where(active, lanes.finite(F), 0.0)
