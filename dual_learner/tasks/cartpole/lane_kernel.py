@@ -5,9 +5,10 @@ Each lane performs exactly the operations of `kernel._run` for its run, in the s
 same functions as the scalar kernel's run on `simd.lanes` values (written with `simd.generic`,
 where a float's branch is a lane's select): RK4, the scaling, the reflex and the failure test
 (`dynamics`), Eqs. 1 and 3, Eq. 4's factor, Eq. 9 and Eq. 10 (`core`), and the trial's result. The
-critic has its `*_lanes` forms; the updates of Eqs. 2 and 5 are restated here, masked lane by lane. So every result is bitwise that of `kernel.run_many`;
-`test/test_lanes.py` checks it. The exploration noise is drawn lane by lane (`core.noise`), and
-the ends of trials and runs are handled lane by lane. A lane whose run ends takes the next run
+critic has its `*_lanes` forms; the updates of Eqs. 2 and 5 are restated here, masked lane by
+lane. So every result is bitwise that of `kernel.run_many`; `test/test_lanes.py` checks it. The
+exploration noise is drawn lane by lane (`core.noise`), and the ends of trials and runs are handled
+lane by lane. A lane whose run ends takes the next run
 of the batch; at the end of a batch lanes stand idle.
 
 Covered: learners switched on from the first trial, Doya's exploration (Eq. 4), no critic
