@@ -1,4 +1,5 @@
-"""What every task's compiled run shares: the run statuses and two array helpers."""
+"""What every task shares: the run statuses, two array helpers for the compiled runs, and the
+simulator roles' run bookkeeping."""
 from numba import njit
 
 TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
@@ -18,3 +19,19 @@ def copy(src, dst):
     # An explicit loop: slice assignment costs reference counting on the hot path.
     for k in range(dst.shape[0]):
         dst[k] = src[k]
+
+
+class SimRole:
+    """The run bookkeeping both simulator roles share (each provides _start_trial)."""
+
+    done = False
+    status = None
+
+    def settle(self, status):
+        """The run ends once a trial's result is not RUNNING."""
+        if status != RUNNING:
+            self.done, self.status = True, STATUS_NAMES[status]
+
+    def next_trial(self):
+        if not self.done:
+            self._start_trial()

@@ -6,12 +6,12 @@ import numpy as np
 from ... import params as L
 from ...params import pack
 from ...roles import Observation
-from ..common import RUNNING, STATUS_NAMES
+from ..common import SimRole
 from .dynamics import failed, reflex, rk4, trial_result
 from .kernel import initial_velocities, observe
 
 
-class CartPoleSim:
+class CartPoleSim(SimRole):
     """Trials from one initial condition until success or the trial limit (Sec. 5.1)."""
 
     def __init__(self, cfg):
@@ -89,13 +89,8 @@ class CartPoleSim:
         self.trial += 1
         status, self.checking = trial_result(reason == "diverged", ok, self.checking, self.two_trial,
                                              self.for_good, self.trial, self.max_trials)
-        if status != RUNNING:
-            self.done, self.status = True, STATUS_NAMES[status]
+        self.settle(status)
         return summary
-
-    def next_trial(self):
-        if not self.done:
-            self._start_trial()
 
     def run_summary(self):
         return {"status": self.status, "trials": self.trial, "total_steps": self.total}

@@ -6,10 +6,10 @@ import numpy as np
 from ... import params as L
 from ...params import pack
 from ...roles import Observation
-from ..common import RUNNING, STATUS_NAMES
+from ..common import RUNNING, SimRole
 
 
-class RobotSim:
+class RobotSim(SimRole):
     """The mobile robot of Sec. 5.2 in pymunk: a kinematic disc driven by the differential drive,
     the arena's walls as static segments (contact by pymunk's shape query), the IR sensors as
     pymunk ray queries. The pose is integrated by pymunk; the sensors and rules are the core's, so
@@ -162,14 +162,8 @@ class RobotSim:
             if R.starts_success_test(end, self.first_pass, R.CHECK_AFTER[self.check_after]):
                 self.queue = list(self.checks)
         self.trial_log.append(summary)
-        status = RUNNING if self.queue else R.run_status(self.first_pass, self.stop, self.learning, self.max_trials)
-        if status != RUNNING:
-            self.done, self.status = True, STATUS_NAMES[status]
+        self.settle(RUNNING if self.queue else R.run_status(self.first_pass, self.stop, self.learning, self.max_trials))
         return summary
-
-    def next_trial(self):
-        if not self.done:
-            self._start_trial()
 
     def run_summary(self):
         return {"status": self.status, "trials": self.learning, "success_trial": self.first_pass,
