@@ -43,7 +43,7 @@ def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
 
-@pytest.mark.parametrize("preset", ["paper", "authors_code"])
+@pytest.mark.parametrize("preset", ["paper", "paper_range15", "authors_code"])
 def test_lockstep_graph_equals_engine(ros_graph, preset):
     g = ros_graph(preset_paths(preset), overrides=SHORT)
     trials = g.record("trial_summary", String)
