@@ -10,7 +10,7 @@ from .core.actor import EXPLORATIONS
 from .core.ico import RULES
 from .core.learners import AcParams
 from .core.td import TERMINALS, TIMINGS, gamma_of
-from .tasks.robot.world import CHECK_AFTER
+from .tasks.robot.world import CHECK_AFTER, REWARD_MODES
 
 # Slots of the float parameter vector P (numba reads module globals as constants).
 DT, G, M_CART, M_POLE, L_HALF, MU_C, MU_P, GAIN, X_LIM, TH_LIM, REF_X, REF_TH = range(12)
@@ -142,7 +142,6 @@ def pack_world(cfg):
     W[W_MAX_TRIALS] = r["max_trials"]
     W[W_CHECK_AFTER] = CHECK_AFTER[r["check_after"]]
     W[W_STOP] = r["stop_on_success"]
-    from .tasks.robot.world import REWARD_MODES
     W[W_REWARD_MODE] = REWARD_MODES[r["reward_mode"]]
     return W, np.radians(np.asarray(r["check_headings_deg"], dtype=float))
 

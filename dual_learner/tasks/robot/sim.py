@@ -33,7 +33,6 @@ class RobotSim(SimRole):
         self.ir_range = c["ir_range"]
         self.max_steps = int(self.W[L.W_MAX_STEPS])
         self.max_trials = c["max_trials"]
-        self.check_after = c["check_after"]
         self.stop = c["stop_on_success"]
         self.space = pymunk.Space()
         half = 0.5 * c["arena_size"]
@@ -159,7 +158,7 @@ class RobotSim(SimRole):
                 summary["success_test_passed"] = True
         else:
             self.learning += 1
-            if R.starts_success_test(end, self.first_pass, R.CHECK_AFTER[self.check_after]):
+            if R.starts_success_test(end, self.first_pass, int(self.W[L.W_CHECK_AFTER])):
                 self.queue = list(self.checks)
         self.trial_log.append(summary)
         self.settle(RUNNING if self.queue else R.run_status(self.first_pass, self.stop, self.learning, self.max_trials))
