@@ -131,6 +131,19 @@ def test_command_line_override_wins_over_the_file():
         ctx.try_shutdown()
 
 
+def test_sigint_while_importing_is_noted_and_the_node_leaves_cleanly():
+    # The signal lands after the package's first import and before rclpy's and numpy's C
+    # extensions load. An exception raised from the handler inside an extension's initialisation
+    # becomes an ImportError (status 1), so the handler only notes it and the imports go on.
+    code = ("import sys; sys.argv[0] = 'cartpole_sim'; import dual_learner.nodes, os, signal; "
+            "os.kill(os.getpid(), signal.SIGINT); print('imports go on', flush=True); "
+            "from dual_learner.nodes.cartpole_sim import main; sys.exit(main(['cartpole_sim']))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                       env=dict(os.environ, ROS_DOMAIN_ID="95"))
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
+    assert r.stdout.strip() == "imports go on"
+
+
 def _moment_cases():
     cases = [("start", k) for k in (1, 2, 3)]                         # nodes up, graph not yet connected
     cases += [("steps", n) for n in (3, 20, 60, 150, 300, 600, 900)]  # mid-trial

@@ -7,13 +7,18 @@ import sys
 EXECUTABLES = ("cartpole_sim", "robot_sim", "ico_learner", "actor_critic", "mixer", "recorder")
 
 
-def _leave(*_):
-    raise SystemExit(0)
+# Signals that arrived while the executable was still importing; run_node reads them.
+EARLY_STOP = []
+
+
+def _note(*_):
+    EARLY_STOP.append(True)
 
 
 # An executable interrupted while it still imports (before its node exists) has nothing to save:
-# it leaves with status 0 instead of a KeyboardInterrupt traceback. run_node installs the real
-# handlers. Only in a node's own process (`python -m dual_learner.nodes.X` or an installed node).
+# it leaves with status 0 once the imports are done. The handler only notes the signal: an
+# exception raised inside a C extension's initialisation (rclpy's, numpy's) would turn into an
+# ImportError. Only in a node's own process (`python -m dual_learner.nodes.X` or an installed node).
 if sys.argv and (sys.argv[0] == "-m" or os.path.basename(sys.argv[0]) in EXECUTABLES):
-    signal.signal(signal.SIGINT, _leave)
-    signal.signal(signal.SIGTERM, _leave)
+    signal.signal(signal.SIGINT, _note)
+    signal.signal(signal.SIGTERM, _note)

@@ -19,6 +19,7 @@ from std_msgs.msg import String
 
 from .. import config as config_mod
 from ..config import ConfigError
+from . import EARLY_STOP
 
 # Per-step topics: reliable, so lockstep never loses a step; a few messages of depth cover the
 # one or two in flight (re-sends included).
@@ -287,10 +288,12 @@ def run_node(factory, args=None):
 
     def ask_stop(*_):
         stop.append(True)
+    signal.signal(signal.SIGINT, ask_stop)
+    signal.signal(signal.SIGTERM, ask_stop)
+    if EARLY_STOP:
+        return 0
     with rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO):
         ctx = rclpy.get_default_context()
-        signal.signal(signal.SIGINT, ask_stop)
-        signal.signal(signal.SIGTERM, ask_stop)
         try:
             node = factory(args)
         except ParamError as exc:
