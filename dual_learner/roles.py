@@ -142,7 +142,7 @@ def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_ol
         learn = (not check) or P[L.LEARN_CHECK] != 0.0
         _, S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
             v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
-            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, hp)
+            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, True, hp)
     S[S_PREV] = 0.0
     if last:
         if terminal and reward > 0.0 and not check:

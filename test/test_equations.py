@@ -37,7 +37,7 @@ def _seq(rule, x0_seq, x, mu=0.1, thr=0.0, rho_start=(0.0, 0.0)):
     rho = np.array(rho_start, float)
     mask = np.ones((1, 2), np.int64)
     for a, b in zip(x0_seq[:-1], x0_seq[1:]):
-        ico.ico_update(rho, np.array(x, float), np.array([a]), np.array([b]), mask, mu, rule, thr)
+        ico.ico_update(rho, np.array(x, float), np.array([a]), np.array([b]), mask, mu, rule, thr, True)
     return rho
 
 
@@ -70,7 +70,10 @@ def test_ico_threshold_and_mask():
     rho = np.zeros(2)
     mask = np.array([[1, 0], [0, 1]], np.int64)
     ico.ico_update(rho, np.array([0.5, -0.8]), np.array([0.0, 0.0]), np.array([0.6, 0.0]), mask, 0.1,
-                   ico.RULE_AUTHORS, 0.0)
+                   ico.RULE_AUTHORS, 0.0, True)
+    assert rho == pytest.approx([0.03, 0.0])
+    ico.ico_update(rho, np.array([0.5, -0.8]), np.array([0.0, 0.0]), np.array([0.6, 0.0]), mask, 0.1,
+                   ico.RULE_AUTHORS, 0.0, False)  # switched off
     assert rho == pytest.approx([0.03, 0.0])
 
 
@@ -83,7 +86,9 @@ def test_actor_eq3_eq4_eq5():
     w = np.array([1.0, -2.0])
     x = np.array([0.5, 0.25])
     assert actor.actor_output(0.3, w, x) == pytest.approx(0.3 + 0.5 - 0.5)
-    actor.actor_update(w, x, 0.5, -0.4, 2.0)
+    actor.actor_update(w, x, 0.5, -0.4, 2.0, True)
+    assert w == pytest.approx([1.0 - 0.2, -2.0 - 0.1])
+    actor.actor_update(w, x, 0.5, -0.4, 2.0, False)
     assert w == pytest.approx([1.0 - 0.2, -2.0 - 0.1])
 
 
@@ -93,12 +98,12 @@ def test_lowpass_and_learned_sigma():
     # One step by hand: sigma = 2.5, unit draw n = 0.4, applied noise eps = sigma n = 1.0,
     # alpha = sigma_rate = 0.5, delta = 0.8, x = 2.
     w = np.zeros(1)
-    s = actor.learned_sigma_update(w, np.array([2.0]), 0.0, 2.5 * 0.4, 2.5, 0.5, 0.5, 5.0, 0.8)
+    s = actor.learned_sigma_update(w, np.array([2.0]), 0.0, 2.5 * 0.4, 2.5, 0.5, 0.5, 5.0, 0.8, True)
     assert w[0] == pytest.approx(0.5 * 0.8 * (1.0 / 6.25) * 2.0)
     assert s == pytest.approx(0.5 * 0.8 * ((1.0 - 6.25) * 0.5 / 6.25))
     # Clipping of both gradients at +-1: eps = 10 gives eps / sigma^2 = 1.6 and a sigma term of 7.5.
     w = np.zeros(1)
-    s = actor.learned_sigma_update(w, np.array([1.0]), 0.0, 10.0, 2.5, 0.5, 0.5, 5.0, 1.0)
+    s = actor.learned_sigma_update(w, np.array([1.0]), 0.0, 10.0, 2.5, 0.5, 0.5, 5.0, 1.0, True)
     assert w[0] == pytest.approx(0.5) and s == pytest.approx(0.5)
 
 
@@ -111,7 +116,7 @@ def test_learned_sigma_step_is_unbiased():
     s0 = math.log(sigma / (5.0 - sigma))
     assert actor.learned_sigma(s0, 5.0) == pytest.approx(sigma)
     w, x = np.zeros(1), np.zeros(1)
-    steps = np.array([actor.learned_sigma_update(w, x, s0, sigma * k, sigma, 0.5, 1.0, 5.0, 1.0) - s0 for k in n])
+    steps = np.array([actor.learned_sigma_update(w, x, s0, sigma * k, sigma, 0.5, 1.0, 5.0, 1.0, True) - s0 for k in n])
     se = steps.std() / math.sqrt(steps.size)
     assert abs(steps.mean()) < 3.0 * se, (steps.mean(), se)
     biased = np.clip((n * n - sigma * sigma) * (1.0 - sigma / 5.0) / sigma ** 2, -1.0, 1.0)

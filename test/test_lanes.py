@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dual_learner.core import actor, mixer, td
+from dual_learner.core import actor, ico, learners, mixer, td
 from dual_learner.engine.sweep import run_batch
 from dual_learner.params import pack
 from dual_learner.simd import generic, lanes
@@ -92,7 +92,7 @@ def test_single_run_and_uncovered_configurations(paper_cfg, authors_cfg):
 def _lane_ops(a, b, out):
     x, y = lanes.load(a, 0), lanes.load(b, 0)
     res = (x + y, x - y, x * y, x / y, -x, 2.5 * x, x - 1.5, 3.0 / y, x > y, x < 0.0, x >= y, x <= 0.5,
-           lanes.where(x > y, x, y), lanes.fabs(x), lanes.finite(x))
+           lanes.where(x > y, x, y), lanes.fabs(x), lanes.finite(x), x != y)
     for i in range(len(res)):
         lanes.store(out, 4 * i, res[i])
     return lanes.any_set(x > 1e300)
@@ -102,7 +102,7 @@ def _scalar_ops(x, y):
     """The same operations on float64 scalars (numpy: IEEE results for 0, inf, NaN operands)."""
     x, y = np.float64(x), np.float64(y)
     return [x + y, x - y, x * y, x / y, -x, 2.5 * x, x - 1.5, 3.0 / y, float(x > y), float(x < 0.0),
-            float(x >= y), float(x <= 0.5), x if x > y else y, abs(x), float(np.isfinite(x))]
+            float(x >= y), float(x <= 0.5), x if x > y else y, abs(x), float(np.isfinite(x)), float(x != y)]
 
 
 def test_lane_arithmetic_is_scalar_arithmetic():
@@ -111,14 +111,14 @@ def test_lane_arithmetic_is_scalar_arithmetic():
     for _ in range(50):
         a = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), 4)
         b = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), 4)
-        out = np.empty(4 * 15)
+        out = np.empty(4 * 16)
         big = _lane_ops(a, b, out)
         assert big == bool((a > 1e300).any())
-        got = out.reshape(15, 4)
+        got = out.reshape(16, 4)
         for k in range(4):
             with np.errstate(all="ignore"):
                 want = np.array(_scalar_ops(float(a[k]), float(b[k])))
-            for i in range(15):
+            for i in range(16):
                 g, w = got[i, k], want[i]
                 assert (math.isnan(g) and math.isnan(w)) or np.float64(g).view(np.uint64) == np.float64(w).view(np.uint64), (i, a[k], b[k], g, w)
 
@@ -161,3 +161,51 @@ def test_generic_equations_on_lanes_equal_them_on_floats():
             for i in range(12):
                 g, w = got[i, k], want[i]
                 assert (math.isnan(g) and math.isnan(w)) or np.float64(g).view(np.uint64) == np.float64(w).view(np.uint64), (i, a[k], b[k], g, w)
+
+
+@njit(cache=True)
+def _updates_on_lanes(a, b, rhoA, wA, mask, rule, expl, draw, out):
+    x, y = lanes.load(a, 0), lanes.load(b, 0)
+    on = x > -1.0
+    z = (x, y, x * y, y - x)
+    ico.ico_update(rhoA, z, (y,), (x,), mask, 0.1, rule, 0.05, on)
+    actor.actor_update(wA, z, 0.5, y, x, on)
+    res = learners.exploration_noise(x, y, 0.5 * x, y, 2.0, 0.5, -1.0, expl, 0.3, x > 0.0, 0.7, draw)
+    for i in range(5):
+        lanes.store(out, 4 * i, res[i])
+
+
+@njit(cache=True)
+def _updates_on_floats(x, y, rho, w, mask, rule, expl, draw):
+    on = x > -1.0
+    z = np.array([x, y, x * y, y - x])
+    ico.ico_update(rho, z, np.array([y]), np.array([x]), mask, 0.1, rule, 0.05, on)
+    actor.actor_update(w, z, 0.5, y, x, on)
+    return learners.exploration_noise(x, y, 0.5 * x, y, 2.0, 0.5, -1.0, expl, 0.3, 1.0 if x > 0.0 else 0.0, 0.7,
+                                      draw)
+
+
+@pytest.mark.parametrize("rule", sorted(ico.RULES.values()))
+@pytest.mark.parametrize("expl", sorted(actor.EXPLORATIONS.values()))
+def test_updates_and_exploration_on_lanes_equal_them_on_floats(rule, expl):
+    """Eq. 2 and Eq. 5 (masked by a lane's `on`) and the exploration (Eq. 4 filtered and capped,
+    or the learned sigma) give in each lane, bit for bit, what they give on that lane's floats."""
+    rng = np.random.default_rng(12 + rule)
+    bits = lambda v: np.asarray(v, np.float64).view(np.uint64)  # noqa: E731
+    learnt = held = 0
+    for trial in range(30):
+        a, b = rng.normal(0, 1.5, 4), rng.normal(0, 0.8, 4)
+        rho0, w0 = rng.normal(0, 1, (4, 4)), rng.normal(0, 1, (4, 4))
+        mask = np.array([[1, 0, 1, 1]], np.int64)
+        rhoA, wA, out = rho0.copy(), w0.copy(), np.empty(20)
+        draw = trial % 2 == 1
+        _updates_on_lanes(a, b, rhoA, wA, mask, rule, expl, draw, out)
+        got = out.reshape(5, 4)
+        for k in range(4):
+            rho, w = rho0[:, k].copy(), w0[:, k].copy()
+            want = _updates_on_floats(float(a[k]), float(b[k]), rho, w, mask, rule, expl, draw)
+            assert (bits(rhoA[:, k]) == bits(rho)).all() and (bits(wA[:, k]) == bits(w)).all()
+            assert (bits(got[:, k]) == bits(np.array(want))).all(), (k, got[:, k], want)
+        learnt += int((rhoA != rho0).any(axis=0).sum())
+        held += int(((rhoA == rho0).all(axis=0) & (wA == w0).all(axis=0)).sum())
+    assert learnt > 10 and held > 10  # lanes that learn and lanes left as they were, side by side

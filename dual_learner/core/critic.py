@@ -3,13 +3,18 @@
 a_j = exp(-sum_d ((u_d - c_{j,d}) / sigma_{j,d})^2). On a grid, c_{j,d} and sigma_{j,d} depend only
 on the index of j along d, so a_j is a product of per-dimension factors: sum_d n_d exponentials and
 ~M products replace M * D exponentials, and sum_j a_j = prod_d sum_i e_{d,i}.
+
+The compiled functions serve one run (arrays of shape (n,), inputs u an array) and several runs in
+SIMD lanes (arrays of shape (n, WIDTH), one row per entry and one lane per run, u a tuple of Lanes)
+with the same operations in each lane (`simd.generic`).
 """
 
 import numpy as np
-from numba import njit, uint64
+from numba import njit, types, uint64
+from numba.extending import overload
 
-from ..simd import lanes
 from ..simd.arrays import axpy
+from ..simd.generic import put_weight, select, weight, zero_like
 from ..simd.libm import exp, exp4
 
 # Unsigned indices in the hot loops: numba adds a negative-index check to every signed index it
@@ -83,28 +88,47 @@ def exponentials(u, centres, inv_widths, offsets, counts, e):
     D = counts.shape[0]
     for d in range(D):
         o = uint64(offsets[d])
-        ud = u[d]
+        ud = weight(u, d)
         for i in range(uint64(counts[d])):
             q = (ud - centres[o + i]) * inv_widths[o + i]
-            e[o + i] = -q * q
-    # All the dimensions' exponentials in one pass, four at a time; n = sum(counts), a constant
-    # with a static grid shape (centres.shape[0] is not).
-    n = uint64(offsets[D - 1] + counts[D - 1])
-    j = uint64(0)
-    while j + uint64(4) <= n:
-        exp4(e, j)
-        j += uint64(4)
-    while j < n:
-        e[j] = exp(e[j])
-        j += uint64(1)
-    Z = 1.0
+            put_weight(e, o + i, -q * q)
+    # All the dimensions' exponentials in one pass; n = sum(counts), a constant with a static
+    # grid shape (centres.shape[0] is not).
+    exp_first(e, uint64(offsets[D - 1] + counts[D - 1]))
+    Z = zero_like(weight(u, 0)) + 1.0
     for d in range(D):
-        s = 0.0
+        s = zero_like(Z)
         o = uint64(offsets[d])
         for i in range(uint64(counts[d])):
-            s += e[o + i]
-        Z *= s
-    return 1.0 / Z if Z > Z_MIN else 0.0
+            s = s + weight(e, o + i)
+        Z = Z * s
+    # The inner select keeps a float's division away from 0 (numba raises there).
+    return select(Z > Z_MIN, 1.0 / select(Z > Z_MIN, Z, 1.0), 0.0)
+
+
+def exp_first(e, n):
+    """e[:n] = exp(e[:n]): for (n,) arrays four entries at a time, for (n, WIDTH) arrays row by row."""
+    for j in range(n):
+        e[j] = np.exp(e[j])
+
+
+@overload(exp_first)
+def _ov_exp_first(e, n):
+    if isinstance(e, types.Array) and e.ndim == 2:
+        def rows(e, n):
+            for j in range(n):
+                exp4(e[j], uint64(0))
+        return rows
+
+    def flat(e, n):
+        j = uint64(0)
+        while j + uint64(4) <= n:
+            exp4(e, j)
+            j += uint64(4)
+        while j < n:
+            e[j] = exp(e[j])
+            j += uint64(1)
+    return flat
 
 
 @njit(cache=True, inline="always")
@@ -118,21 +142,21 @@ def outer_dims(e, scale, offsets, counts, d0, d1, out, base):
         n0, n1 = uint64(counts[d0]), uint64(counts[d0 + 1])
         ub = uint64(base)
         for i in range(n0):
-            si = scale * e[o0 + i]
+            si = scale * weight(e, o0 + i)
             row = ub + i * n1
             for k in range(n1):
-                out[row + k] = si * e[o1 + k]
+                put_weight(out, row + k, si * weight(e, o1 + k))
         return counts[d0] * counts[d0 + 1]
     L = 1
-    out[base] = scale
+    put_weight(out, base, scale)
     for d in range(d0, d1):
         n = counts[d]
         o = offsets[d]
         # Backwards, so that no entry is overwritten before it is read.
         for i in range(L - 1, -1, -1):
-            val = out[base + i]
+            val = weight(out, base + i)
             for k in range(n - 1, -1, -1):
-                out[base + i * n + k] = val * e[o + k]
+                put_weight(out, base + i * n + k, val * weight(e, o + k))
         L *= n
     return L
 
@@ -174,11 +198,11 @@ def keep_next(e_new, f_new, e_old, f_old, counts, prune):
     """x' becomes the next step's x: e_old := e_new, and f_old := what `value_of` of x' wrote
     into f_new (the factors, or with pruning all M activations), so they are not formed again."""
     for k in range(e_old.shape[0]):
-        e_old[k] = e_new[k]
+        put_weight(e_old, k, weight(e_new, k))
     A, B = blocks(counts)
     n = A * B if prune > 0.0 else A + B
     for j in range(n):
-        f_old[j] = f_new[j]
+        put_weight(f_old, j, weight(f_new, j))
 
 
 def scratch_size(counts):
@@ -195,8 +219,8 @@ def outer(e, inv_z, offsets, counts, prune, y):
     L = outer_dims(e, inv_z, offsets, counts, 0, counts.shape[0], y, 0)
     if prune > 0.0:
         for j in range(L):
-            if y[j] < prune:
-                y[j] = 0.0
+            yj = weight(y, j)
+            put_weight(y, j, select(yj < prune, 0.0, yj))
 
 
 @njit(cache=True)
@@ -216,18 +240,19 @@ def value_of(v, e, inv_z, offsets, counts, prune, f):
     Ai, Bi = factors(e, inv_z, offsets, counts, f)
     A, B = uint64(Ai), uint64(Bi)
     t = A + B
+    zero = zero_like(inv_z)
     for b in range(B):
-        f[t + b] = 0.0
+        put_weight(f, t + b, zero)
     for a in range(A):
-        axpy(f, t, f[a], v, a * B, B)
-    s0 = s1 = 0.0
+        axpy(f, t, weight(f, a), v, a * B, B)
+    s0 = s1 = zero
     b = uint64(0)
     while b + uint64(2) <= B:
-        s0 += f[t + b] * f[A + b]
-        s1 += f[t + b + uint64(1)] * f[A + b + uint64(1)]
+        s0 = s0 + weight(f, t + b) * weight(f, A + b)
+        s1 = s1 + weight(f, t + b + uint64(1)) * weight(f, A + b + uint64(1))
         b += uint64(2)
     if b < B:
-        s0 += f[t + b] * f[A + b]
+        s0 = s0 + weight(f, t + b) * weight(f, A + b)
     return s0 + s1
 
 
@@ -237,10 +262,10 @@ def overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts):
     p = inv_z_old * inv_z_new
     for d in range(counts.shape[0]):
         o = offsets[d]
-        s = 0.0
+        s = zero_like(p)
         for i in range(counts[d]):
-            s += e_old[o + i] * e_new[o + i]
-        p *= s
+            s = s + weight(e_old, o + i) * weight(e_new, o + i)
+        p = p * s
     return p
 
 
@@ -263,12 +288,12 @@ def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, 
     pruning, f_new what `value_of` of x' wrote): the same arithmetic, without forming them again."""
     if prune > 0.0:
         for j in range(v.shape[0]):
-            v[j] += g * f_old[j]
+            put_weight(v, j, weight(v, j) + g * weight(f_old, j))
         return value(v, f_new)
     Ai, Bi = blocks(counts)
     A, B = uint64(Ai), uint64(Bi)
     for a in range(A):
-        axpy(v, a * B, g * f_old[a], f_old, A, B)
+        axpy(v, a * B, g * weight(f_old, a), f_old, A, B)
     return V_new + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
 
 
@@ -283,98 +308,15 @@ def value(v, y):
     """V = sum_j v_j y_j (Eq. 6). Four partial sums in a fixed order: deterministic, and they
     break the chain of dependent additions that would otherwise set the speed."""
     n = v.shape[0]
-    s0 = s1 = s2 = s3 = 0.0
+    s0 = s1 = s2 = s3 = zero_like(weight(y, 0))
     j = 0
     while j + 4 <= n:
-        s0 += v[j] * y[j]
-        s1 += v[j + 1] * y[j + 1]
-        s2 += v[j + 2] * y[j + 2]
-        s3 += v[j + 3] * y[j + 3]
+        s0 = s0 + weight(v, j) * weight(y, j)
+        s1 = s1 + weight(v, j + 1) * weight(y, j + 1)
+        s2 = s2 + weight(v, j + 2) * weight(y, j + 2)
+        s3 = s3 + weight(v, j + 3) * weight(y, j + 3)
         j += 4
     while j < n:
-        s0 += v[j] * y[j]
+        s0 = s0 + weight(v, j) * weight(y, j)
         j += 1
     return (s0 + s1) + (s2 + s3)
-
-
-# Four learning runs side by side (engine.lanes): the same arithmetic in the same order as
-# `exponentials`, `value_of` (prune = 0) and `update_value_kept` (prune = 0), one run per lane.
-# Per-basis arrays hold the four lanes of entry j at [4 j, 4 j + 4). The grid has four
-# dimensions, split into two blocks of two (as `split` does).
-
-
-@njit(cache=True, inline="always")
-def exponentials_lanes(uL, centres, inv_widths, offsets, counts, eL):
-    """`exponentials` of the inputs uL[4 d: 4 d + 4] into eL; returns 1/Z as Lanes."""
-    D = counts.shape[0]
-    for d in range(D):
-        o = uint64(offsets[d])
-        ud = lanes.load(uL, uint64(4) * uint64(d))
-        for i in range(uint64(counts[d])):
-            q = (ud - centres[o + i]) * inv_widths[o + i]
-            lanes.store(eL, uint64(4) * (o + i), -q * q)
-    n = uint64(offsets[D - 1] + counts[D - 1])
-    for j in range(n):
-        exp4(eL, uint64(4) * j)
-    Z = lanes.splat(1.0)
-    for d in range(D):
-        s = lanes.splat(0.0)
-        o = uint64(offsets[d])
-        for i in range(uint64(counts[d])):
-            s = s + lanes.load(eL, uint64(4) * (o + i))
-        Z = Z * s
-    return lanes.where(Z > Z_MIN, 1.0 / Z, 0.0)
-
-
-@njit(cache=True, inline="always")
-def _block_lanes(eL, scale, o0, n0, o1, n1, fL, base):
-    """`outer_dims` of one two-dimension block: fL[base + i n1 + k] = (scale e_{o0+i}) e_{o1+k}."""
-    for i in range(n0):
-        si = scale * lanes.load(eL, uint64(4) * (o0 + i))
-        row = base + i * n1
-        for k in range(n1):
-            lanes.store(fL, uint64(4) * (row + k), si * lanes.load(eL, uint64(4) * (o1 + k)))
-
-
-@njit(cache=True, inline="always")
-def value_of_lanes(vL, eL, inv_z, offsets, counts, fL):
-    """`value_of` (prune = 0) in each lane: factors into fL[:A + B], returns V as Lanes."""
-    c0, c1, c2, c3 = uint64(counts[0]), uint64(counts[1]), uint64(counts[2]), uint64(counts[3])
-    A, B = c0 * c1, c2 * c3
-    _block_lanes(eL, inv_z, uint64(offsets[0]), c0, uint64(offsets[1]), c1, fL, uint64(0))
-    _block_lanes(eL, lanes.splat(1.0), uint64(offsets[2]), c2, uint64(offsets[3]), c3, fL, A)
-    s0 = lanes.splat(0.0)
-    s1 = lanes.splat(0.0)
-    for b in range(B):
-        # t_b = sum_a f_a v_{aB+b}, accumulated over a in order, as value_of's axpy does.
-        t = lanes.splat(0.0)
-        for a in range(A):
-            t = t + lanes.load(fL, uint64(4) * a) * lanes.load(vL, uint64(4) * (a * B + b))
-        p = t * lanes.load(fL, uint64(4) * (A + b))
-        if b % uint64(2) == uint64(0):
-            s0 = s0 + p
-        else:
-            s1 = s1 + p
-    return s0 + s1
-
-
-@njit(cache=True, inline="always")
-def update_value_lanes(vL, eL_old, inv_z_old, g, eL_new, inv_z_new, V_new, offsets, counts, fL_old):
-    """`update_value_kept` (prune = 0) in each lane, g = lambda delta as Lanes; fL_old holds
-    what value_of_lanes wrote for x. Returns V(x') after the update."""
-    A = uint64(counts[0]) * uint64(counts[1])
-    B = uint64(counts[2]) * uint64(counts[3])
-    for a in range(A):
-        ga = g * lanes.load(fL_old, uint64(4) * a)
-        for b in range(B):
-            j = uint64(4) * (a * B + b)
-            lanes.store(vL, j, lanes.load(vL, j) + ga * lanes.load(fL_old, uint64(4) * (A + b)))
-    p = inv_z_old * inv_z_new
-    for d in range(4):
-        o = uint64(offsets[d])
-        s = lanes.splat(0.0)
-        for i in range(uint64(counts[d])):
-            j = uint64(4) * (o + i)
-            s = s + lanes.load(eL_old, j) * lanes.load(eL_new, j)
-        p = p * s
-    return V_new + g * p

@@ -4,7 +4,7 @@ Several reflexes are supported; reflex r trains only the inputs with mask[r, k] 
 """
 from numba import njit
 
-from ..simd.generic import weight, zero_like
+from ..simd.generic import absolute, any_of, both, put_weight, select, weight, zero_like
 
 # Update rules (docs/OPEN_CHOICES.md §2 and the authors' program).
 RULE_LITERAL = 0  # only where dx0 > threshold (the paper's text read literally)
@@ -26,23 +26,30 @@ def ico_output(rho0, x0, rho, x):
 
 
 @njit(cache=True, inline="always")
-def ico_update(rho, x, x0, x0_next, mask, mu, rule, threshold):
-    """Eq. 2 as rho_k += mu x_k (x0' - x0), gated by the named rule. Returns True if any change."""
-    changed = False
-    for r in range(x0.shape[0]):
+def ico_gate(x0, x0_next, rule, threshold):
+    """Whether Eq. 2 learns at a step where the reflex goes from x0 to x0_next, by the named rule."""
+    d = x0_next - x0
+    if rule == RULE_LITERAL:
+        return d > threshold
+    return both(absolute(x0_next) > absolute(x0), absolute(d) > threshold)
+
+
+@njit(cache=True, inline="always")
+def ico_update(rho, x, x0, x0_next, mask, mu, rule, threshold, on):
+    """Eq. 2 as rho_k += mu x_k (x0' - x0) where `ico_gate` and `on` hold (the authors' rule:
+    mu |x0' - x0| |x_k|). Arrays of floats, or tuples of Lanes with rho an (n, WIDTH) array and
+    `on` a lane mask."""
+    for r in range(len(x0)):
         d = x0_next[r] - x0[r]
-        if rule == RULE_LITERAL:
-            if not d > threshold:
-                continue
-        else:
-            if not (abs(x0_next[r]) > abs(x0[r]) and abs(d) > threshold):
-                continue
-        changed = True
-        for k in range(x.shape[0]):
+        learn = both(ico_gate(x0[r], x0_next[r], rule, threshold), on)
+        if not any_of(learn):
+            continue
+        for k in range(len(x)):
             if mask[r, k] == 0:
                 continue
+            rk = weight(rho, k)
             if rule == RULE_AUTHORS:
-                rho[k] += mu * abs(d) * abs(x[k])
+                up = rk + mu * absolute(d) * absolute(x[k])
             else:
-                rho[k] += mu * x[k] * d
-    return changed
+                up = rk + mu * x[k] * d
+            put_weight(rho, k, select(learn, up, rk))

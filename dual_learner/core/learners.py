@@ -5,6 +5,7 @@ from collections import namedtuple
 
 from numba import njit
 
+from ..simd.generic import any_of, both, select, zero_like
 from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma, learned_sigma_update, lowpass, reset_large
 from .critic import exponentials, keep_next, update_value_kept, value_of
 from .ico import ico_update
@@ -13,13 +14,12 @@ from .td import TIMING_PROGRAM, td_error
 
 
 @njit(cache=True, inline="always")
-def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, beta, scale, cap, draw):
-    """Exploration (Eq. 4 or learned sigma) and O_RL (Eq. 3).
+def exploration_noise(n, V, e_filt, s, xi, v_max, v_min, exploration, beta, scale, cap, draw):
+    """Eq. 4 (or the learned sigma) for a standard-normal draw n; floats or Lanes.
 
-    Returns (o_rl, eps, n, e_filt, sigma): eps is Eq. 5's epsilon, n the draw it uses (after the
-    low-pass filter; before it if draw), scale multiplies the exploration (0 switches it off, the
-    robot's decay lowers it), cap caps Eq. 4's factor."""
-    n = normal(key, counter)
+    Returns (the applied noise, Eq. 5's eps, the draw eps uses, e_filt, sigma): the draw is low-pass
+    filtered when beta < 1 and Eq. 5's eps uses the filtered one unless draw; scale multiplies the
+    exploration (0 switches it off, the robot's decay lowers it); cap caps Eq. 4's factor."""
     n_applied = n
     if beta < 1.0:
         e_filt = lowpass(e_filt, n, beta)
@@ -28,10 +28,18 @@ def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, bet
             n = e_filt
     if exploration == EXPLORATION_DOYA:
         f = doya_factor(V, v_max, v_min)
-        sigma = xi * (f if f < cap else cap)
+        sigma = xi * select(f < cap, f, cap)
     else:
         sigma = learned_sigma(s, xi)
-    return actor_output(scale * sigma * n_applied, w, ua), scale * sigma * n, n, e_filt, sigma
+    return scale * sigma * n_applied, scale * sigma * n, n, e_filt, sigma
+
+
+@njit(cache=True, inline="always")
+def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, beta, scale, cap, draw):
+    """The draw, its exploration (`exploration_noise`) and O_RL (Eq. 3): (o_rl, eps, n, e_filt, sigma)."""
+    applied, eps, n, e_filt, sigma = exploration_noise(normal(key, counter), V, e_filt, s, xi, v_max, v_min,
+                                                       exploration, beta, scale, cap, draw)
+    return actor_output(applied, w, ua), eps, n, e_filt, sigma
 
 
 @njit(cache=True, inline="always")
@@ -46,7 +54,7 @@ def ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e, y, timing):
     """A trial's first state: `ac_observe`, and the V(x) its first TD error uses, which the
     program's timing sets to 0 at every trial's start."""
     inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y)
-    return inv_z, 0.0 if timing == TIMING_PROGRAM else V
+    return inv_z, select(timing == TIMING_PROGRAM, zero_like(V), V)
 
 
 # The actor-critic's constants as ac_learn takes them (one record, not ten arguments).
@@ -55,7 +63,7 @@ AcParams = namedtuple("AcParams", "exploration alpha lam gamma terminal_rule td_
 
 @njit(cache=True, inline="always")
 def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_widths, offsets,
-             counts, prune, ua, R, terminal, V, eps, sigma, s, learn, hp):
+             counts, prune, ua, R, terminal, V, eps, sigma, s, learn, on, hp):
     """Critic factors of x' (into e_new), TD error (Eq. 9), actor (Eq. 5) and critic (Eq. 8)
     updates. e_old, inv_z_old hold the factors of x, and y_old what `ac_observe` (or the previous
     call) wrote for x; on return e_old and y_old hold those of x', the next call's x. ua: the
@@ -64,15 +72,17 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
 
     timing TIMING_PAPER: the critic learns at x and V(x') is re-read after the update;
     TIMING_PROGRAM (the authors' program): it learns at x' and the next step keeps V(x') as it
-    was before the update. hp: the learner's AcParams."""
+    was before the update. learn: whether the learners learn at this step; on: where the actor
+    does (True, or a lane mask). hp: the learner's AcParams. Floats, or Lanes with (n, WIDTH)
+    arrays (the critic's and the actor's) and tuples of Lanes (uc_next, ua)."""
     exploration, alpha, lam, gamma, terminal_rule, td_clip, sigma_rate, xi, timing, w_reset = hp
     inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new)
     delta = td_error(R, V, V_next, gamma, terminal, terminal_rule, td_clip)
     if learn:
         if exploration == EXPLORATION_DOYA:
-            actor_update(w, ua, alpha, delta, eps)
-        elif sigma > 0.0 and eps != 0.0:
-            s = learned_sigma_update(w, ua, s, eps, sigma, alpha, sigma_rate, xi, delta)
+            actor_update(w, ua, alpha, delta, eps, on)
+        elif any_of(both(sigma > 0.0, eps != 0.0)):
+            s = learned_sigma_update(w, ua, s, eps, sigma, alpha, sigma_rate, xi, delta, on)
         reset_large(w, w_reset)
         if timing == TIMING_PROGRAM:
             update_value_kept(v, e_new, inv_z_new, lam * delta, e_new, inv_z_new, V_next, offsets,
@@ -86,7 +96,7 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
 
 @njit(cache=True, inline="always")
 def ico_learn(rho, z, x0, x0_next, mask, mu, rule, threshold):
-    return ico_update(rho, z, x0, x0_next, mask, mu, rule, threshold)
+    ico_update(rho, z, x0, x0_next, mask, mu, rule, threshold, True)
 
 
 @njit(cache=True, inline="always")

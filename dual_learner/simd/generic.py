@@ -6,7 +6,7 @@ inlines them.)"""
 from numba import types
 from numba.extending import overload
 
-from .lanes import LanesType, fabs, load, splat, where
+from .lanes import LanesType, any_set, fabs, load, splat, store, where
 
 
 def select(c, a, b):
@@ -17,6 +17,16 @@ def select(c, a, b):
 def either(a, b):
     """a or b (for Lanes: masks of 1.0 / 0.0)."""
     return a or b
+
+
+def both(a, b):
+    """a and b (for Lanes: masks of 1.0 / 0.0)."""
+    return a and b
+
+
+def any_of(c):
+    """Whether c holds (for Lanes: in any lane); a shortcut past work that would change nothing."""
+    return c
 
 
 def absolute(x):
@@ -41,6 +51,23 @@ def _ov_weight(w, k):
     return lambda w, k: w[k]
 
 
+def put_weight(w, k, value):
+    """The inverse of `weight`: w[k] = value, or the lanes of row k."""
+    w[k] = value
+
+
+@overload(put_weight)
+def _ov_put_weight(w, k, value):
+    if isinstance(w, types.Array) and w.ndim == 2:
+        if isinstance(value, LanesType):
+            return lambda w, k, value: store(w[k], 0, value)
+        return lambda w, k, value: store(w[k], 0, splat(value))
+
+    def put(w, k, value):
+        w[k] = value
+    return put
+
+
 @overload(select)
 def _ov_select(c, a, b):
     if isinstance(c, LanesType):
@@ -53,6 +80,20 @@ def _ov_either(a, b):
     if isinstance(a, LanesType):
         return lambda a, b: where(a, 1.0, b)
     return lambda a, b: a or b
+
+
+@overload(both)
+def _ov_both(a, b):
+    if isinstance(a, LanesType):
+        return lambda a, b: where(a, b, 0.0)
+    return lambda a, b: a and b
+
+
+@overload(any_of)
+def _ov_any_of(c):
+    if isinstance(c, LanesType):
+        return lambda c: any_set(c)
+    return lambda c: c
 
 
 @overload(absolute)

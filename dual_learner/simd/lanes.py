@@ -64,7 +64,7 @@ def _binary(op):
     return _op
 
 
-def _compare(cmp):
+def _compare(cmp, ordered=True):
     @intrinsic
     def _op(typingctx, a, b):
         if not _operands(a, b):
@@ -73,13 +73,15 @@ def _compare(cmp):
         def codegen(context, builder, sig, args):
             x = _as_vec(context, builder, sig.args[0], args[0])
             y = _as_vec(context, builder, sig.args[1], args[1])
-            return builder.uitofp(builder.fcmp_ordered(cmp, x, y), _VEC)
+            fcmp = builder.fcmp_ordered if ordered else builder.fcmp_unordered
+            return builder.uitofp(fcmp(cmp, x, y), _VEC)
         return lanes_t(a, b), codegen
     return _op
 
 
 _add, _sub, _mul, _div = (_binary(op) for op in ("fadd", "fsub", "fmul", "fdiv"))
 _gt, _lt, _ge, _le = (_compare(c) for c in (">", "<", ">=", "<="))
+_ne = _compare("!=", ordered=False)  # as for floats, NaN != x holds
 
 
 def _register(pyop, impl):
@@ -91,7 +93,7 @@ def _register(pyop, impl):
 
 for _pyop, _impl in ((operator.add, _add), (operator.sub, _sub), (operator.mul, _mul),
                      (operator.truediv, _div), (operator.gt, _gt), (operator.lt, _lt),
-                     (operator.ge, _ge), (operator.le, _le)):
+                     (operator.ge, _ge), (operator.le, _le), (operator.ne, _ne)):
     _register(_pyop, _impl)
 
 

@@ -187,7 +187,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
                     pick(raw, sc, actor_raw, ua)
                 delta, V, s_sig, inv_z = ac_learn(
                     v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets,
-                    counts, prune, ua, R, fail, V, eps, sigma, s_sig, True, hp)
+                    counts, prune, ua, R, fail, V, eps, sigma, s_sig, True, True, hp)
             x0_n[0] = reflex(x, th, ref_x, ref_th)
             if ico_act and not checking:
                 ico_learn(rho, z, x0, x0_n, mask, mu, rule, thresh)

@@ -1,15 +1,15 @@
 """Four cart-pole learning runs side by side in one thread, one per SIMD lane.
 
 The runs are independent, so their RK4 steps and critic updates can share vector instructions.
-Each lane performs exactly the operations of `kernel._run` for its run, in the same order. The
-same functions as the scalar kernel's run on `simd.lanes` values (written with `simd.generic`,
-where a float's branch is a lane's select): RK4, the scaling, the reflex and the failure test
-(`dynamics`), Eqs. 1 and 3, Eq. 4's factor, Eq. 9 and Eq. 10 (`core`), and the trial's result. The
-critic has its `*_lanes` forms; the updates of Eqs. 2 and 5 are restated here, masked lane by
-lane. So every result is bitwise that of `kernel.run_many`; `test/test_lanes.py` checks it. The
-exploration noise is drawn lane by lane (`core.noise`), and the ends of trials and runs are handled
-lane by lane. A lane whose run ends takes the next run
-of the batch; at the end of a batch lanes stand idle.
+Each lane performs exactly the operations of `kernel._run` for its run, in the same order: the
+scalar kernel's functions run on `simd.lanes` values (written with `simd.generic`, where a
+float's branch is a lane's select). RK4, the scaling, the reflex and the failure test
+(`dynamics`); Eqs. 1 to 10 and the learner's step (`core`), the critic's arrays holding one row
+per entry and one lane per run, the updates of Eqs. 2 and 5 masked lane by lane; the trial's
+result. So every result is bitwise that of `kernel.run_many`; `test/test_lanes.py` checks it.
+The exploration noise is drawn lane by lane (`core.noise`), and the ends of trials and runs are
+handled lane by lane. A lane whose run ends takes the next run of the batch; at the end of a
+batch lanes stand idle.
 
 Covered: learners switched on from the first trial, Doya's exploration (Eq. 4), no critic
 pruning, one reflex, a four-dimensional critic grid with a static shape. `eligible` says whether a
@@ -20,18 +20,17 @@ import math
 import numpy as np
 from numba import literally, njit
 
-from ...core.actor import EXPLORATION_DOYA, actor_output, doya_factor
-from ...core.critic import exponentials_lanes, update_value_lanes, value_of_lanes
-from ...core.ico import RULE_AUTHORS, RULE_LITERAL, ico_output
+from ...core.actor import EXPLORATION_DOYA, actor_output
+from ...core.ico import ico_output, ico_update
+from ...core.learners import ac_begin, ac_learn, exploration_noise
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, normal, stream_key
-from ...core.td import TERMINAL_NONE, td_error
+from ...core.td import TERMINAL_NONE
 from ...params import (
     AC_ON,
     AC_START,
     ACTOR_RAW,
     ACTOR_RESET,
-    ALPHA,
     BETA,
     CLIP,
     CRITIC_RAW,
@@ -40,12 +39,10 @@ from ...params import (
     EXPL,
     EXPL_CAP,
     GAIN,
-    GAMMA,
     ICO_ON,
     ICO_RAW,
     ICO_START,
     L_HALF,
-    LAM,
     M_CART,
     M_POLE,
     MAX_STEPS,
@@ -62,7 +59,6 @@ from ...params import (
     REF_X,
     RULE,
     RULE_SECOND_SUCCESS,
-    TD_CLIP,
     TD_TERM,
     TD_TIMING,
     TH_LIM,
@@ -75,9 +71,11 @@ from ...params import (
     ZETA,
     ZETA_ALONE,
     G,
+    ac_params,
 )
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
+from ...simd.generic import put_weight, weight
 from ..common import RUNNING
 from .dynamics import failed, reflex, rk4, scale, trial_result
 from .kernel import REC_RHO, REC_STEPS, REC_W, initial_velocities
@@ -102,11 +100,12 @@ def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, i
     for d in range(counts.shape[0]):
         Mb *= counts[d]
     n_e = centres.shape[0]
-    AB = counts[0] * counts[1] + counts[2] * counts[3]
-    # Scratch, allocated and kept alive here so that _lanes may use views without an owner.
+    n_f = counts[0] * counts[1] + 2 * counts[2] * counts[3]  # critic.value_of's scratch
+    # Per-entry arrays hold one row per entry, one lane per run. Scratch, allocated and kept alive
+    # here so that _lanes may use views without an owner.
     _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
-           steps, weights, recs, np.zeros(W * Mb), np.zeros(W * n_e), np.zeros(W * n_e),
-           np.zeros(W * n_e), np.zeros(W * AB), np.zeros(W * AB), np.zeros(W * AB), np.zeros(W * 4),
+           steps, weights, recs, np.zeros((Mb, W)), np.zeros((n_e, W)), np.zeros((n_e, W)),
+           np.zeros((n_e, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)),
            np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64), code)
 
 
@@ -122,22 +121,9 @@ def _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip):
     return scale(x, r_x, clip), scale(xd, r_xd, clip), scale(th, r_th, clip), scale(thd, r_thd, clip)
 
 
-@njit(cache=True, inline="always")
-def _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts, e, f):
-    """learners.ac_observe on Lanes: the critic's factors of the inputs c into e and f; returns
-    (1/Z, V)."""
-    lanes.store(uL, 0, c0)
-    lanes.store(uL, W, c1)
-    lanes.store(uL, 2 * W, c2)
-    lanes.store(uL, 3 * W, c3)
-    iz = exponentials_lanes(uL, centres, inv_widths, offsets, counts, e)
-    return iz, value_of_lanes(vL, e, iz, offsets, counts, f)
-
-
 @njit(cache=True, nogil=True)
 def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
-           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, uL, rhoA, wA, ist, keys,
-           code):
+           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, rhoA, wA, ist, keys, code):
     literally(code)
     offsets, counts = static_offsets(code, offsets), static_counts(code, counts)
     P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
@@ -145,13 +131,13 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     status, trials, steps, weights, recs = (borrowed(status), borrowed(trials), borrowed(steps),
                                             borrowed(weights), borrowed(recs))
     vL, e_old, e_new, e_tmp = borrowed(vL), borrowed(e_old), borrowed(e_new), borrowed(e_tmp)
-    f_old, f_new, f_tmp, uL = borrowed(f_old), borrowed(f_new), borrowed(f_tmp), borrowed(uL)
+    f_old, f_new, f_tmp = borrowed(f_old), borrowed(f_new), borrowed(f_tmp)
     rhoA, wA, ist, keys = borrowed(rhoA), borrowed(wA), borrowed(ist), borrowed(keys)
     n_runs = runs.shape[0]
     n_rec = recs.shape[1]
     n_e = centres.shape[0]
-    Mb = vL.shape[0] // W
-    AB = f_old.shape[0] // W
+    Mb = vL.shape[0]
+    AB = counts[0] * counts[1] + counts[2] * counts[3]
     dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M_CART], P[M_POLE], P[L_HALF], P[MU_C], P[MU_P]
     gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
     r_x, r_xd, r_th, r_thd, clip = P[R_X], P[R_XD], P[R_TH], P[R_THD], P[CLIP] != 0.0
@@ -160,9 +146,8 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
     ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
     mu, rule, thresh = P[MU], int(P[RULE]), P[THRESH]
-    alpha, lam, gamma, xi, vmax, vmin = P[ALPHA], P[LAM], P[GAMMA], P[XI], P[VMAX], P[VMIN]
-    beta = P[BETA]
-    td_term, td_clip = int(P[TD_TERM]), P[TD_CLIP]
+    xi, vmax, vmin, beta = P[XI], P[VMAX], P[VMIN], P[BETA]
+    hp = ac_params(P)
     zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
     two_trial = P[TWO_TRIAL] != 0.0
     zero = lanes.splat(0.0)
@@ -195,7 +180,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                     rhoA[q, k] = 0.0
                     wA[q, k] = 0.0
                 for j in range(Mb):
-                    vL[W * j + k] = 0.0
+                    vL[j, k] = 0.0
                 active = lanes.with_lane(active, k, 1.0)
             if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
                 i = ist[I_RUN, k]
@@ -217,15 +202,13 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         if lanes.any_set(starting):
             s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
             if ac_on:
-                # ac_observe of the new trials' first states, kept only in their lanes.
-                c0, c1, c2, c3 = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
-                iz, Vs = _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts, e_tmp, f_tmp)
+                # ac_begin of the new trials' first states, kept only in their lanes.
+                uc = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
+                iz, Vs = ac_begin(vL, uc, centres, inv_widths, offsets, counts, 0.0, e_tmp, f_tmp, hp.timing)
                 for j in range(n_e):
-                    lanes.store(e_old, W * j, lanes.where(starting, lanes.load(e_tmp, W * j),
-                                                          lanes.load(e_old, W * j)))
+                    put_weight(e_old, j, lanes.where(starting, weight(e_tmp, j), weight(e_old, j)))
                 for j in range(AB):
-                    lanes.store(f_old, W * j, lanes.where(starting, lanes.load(f_tmp, W * j),
-                                                          lanes.load(f_old, W * j)))
+                    put_weight(f_old, j, lanes.where(starting, weight(f_tmp, j), weight(f_old, j)))
                 inv_z = lanes.where(starting, iz, inv_z)
                 V = lanes.where(starting, Vs, V)
         # Inputs of ICO (z) and of the actor (ua).
@@ -233,9 +216,8 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         z2, z3 = (th, thd) if ico_raw else (s2, s3)
         a0, a1 = (x, xd) if actor_raw else (s0, s1)
         a2, a3 = (th, thd) if actor_raw else (s2, s3)
-        w0, w1, w2, w3 = lanes.load(wA[0], 0), lanes.load(wA[1], 0), lanes.load(wA[2], 0), lanes.load(wA[3], 0)
         # O_ICO (Eq. 1), exploration (Eq. 4) and O_RL (Eq. 3), O_COM (Eq. 10): ico.ico_output,
-        # learners.ac_act, mixer.mix.
+        # learners.ac_act (the draw lane by lane), mixer.mix.
         o_ico = zero
         if ico_on:
             o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
@@ -246,12 +228,9 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             for k in range(W):
                 if ist[I_RUN, k] >= 0:
                     n = lanes.with_lane(n, k, normal(keys[k], ist[I_TOTAL, k]))
-            if beta < 1.0:
-                e_filt = (1.0 - beta) * e_filt + beta * n
-                n = e_filt
-            sigma = xi * doya_factor(V, vmax, vmin)
-            eps = explore * sigma * n
-            o_rl = actor_output(eps, wA, (a0, a1, a2, a3))
+            applied, eps, n, e_filt, _ = exploration_noise(n, V, e_filt, zero, xi, vmax, vmin, EXPLORATION_DOYA,
+                                                           beta, explore, 1.0, False)
+            o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
         F = gain * mix(o_ico, o_rl, ico_on, ac_on, zeta, zeta_alone)
         # A lane whose F is not finite ends its run before the step (as kernel._run).
         stepping = lanes.where(active, lanes.finite(F), 0.0)
@@ -262,44 +241,16 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         fail = failed(x, th, x_lim, th_lim)
         s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
         if ac_on:
-            # learners.ac_learn: factors of x', TD error (Eq. 9), actor (Eq. 5), critic (Eq. 8).
-            c0, c1, c2, c3 = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
-            iz_new, V_next = _ac_observe(uL, c0, c1, c2, c3, vL, centres, inv_widths, offsets, counts,
-                                         e_new, f_new)
-            R = lanes.where(fail, -1.0, 0.0)
-            delta = td_error(R, V, V_next, gamma, fail, td_term, td_clip)
-            ga = alpha * delta * eps
-            lanes.store(wA[0], 0, lanes.where(stepping, w0 + ga * a0, w0))
-            lanes.store(wA[1], 0, lanes.where(stepping, w1 + ga * a1, w1))
-            lanes.store(wA[2], 0, lanes.where(stepping, w2 + ga * a2, w2))
-            lanes.store(wA[3], 0, lanes.where(stepping, w3 + ga * a3, w3))
-            V = update_value_lanes(vL, e_old, inv_z, lam * delta, e_new, iz_new, V_next, offsets, counts,
-                                   f_old)
-            inv_z = iz_new
-            for j in range(n_e):
-                lanes.store(e_old, W * j, lanes.load(e_new, W * j))
-            for j in range(AB):
-                lanes.store(f_old, W * j, lanes.load(f_new, W * j))
+            # Factors of x', TD error (Eq. 9), actor (Eq. 5, in the lanes that stepped), critic (Eq. 8).
+            uc = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
+            _, V, _, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths, offsets,
+                                      counts, 0.0, (a0, a1, a2, a3), lanes.where(fail, -1.0, 0.0), fail, V, eps,
+                                      zero, zero, True, stepping, hp)
         x0n = reflex(x, th, ref_x, ref_th)
         if ico_on:
-            # ico.ico_update (Eq. 2) where the rule lets it learn, outside two-trial checks.
-            dx0 = x0n - x0
-            if rule == RULE_LITERAL:
-                learn = dx0 > thresh
-            else:
-                learn = lanes.where(lanes.fabs(x0n) > lanes.fabs(x0), lanes.fabs(dx0) > thresh, 0.0)
-            learn = lanes.where(learn, lanes.where(notcheck, stepping, 0.0), 0.0)
-            if lanes.any_set(learn):
-                for q in range(4):
-                    if mask[0, q] == 0:
-                        continue
-                    zq = z0 if q == 0 else (z1 if q == 1 else (z2 if q == 2 else z3))
-                    rq = lanes.load(rhoA[q], 0)
-                    if rule == RULE_AUTHORS:
-                        up = rq + mu * lanes.fabs(dx0) * lanes.fabs(zq)
-                    else:
-                        up = rq + mu * zq * dx0
-                    lanes.store(rhoA[q], 0, lanes.where(learn, up, rq))
+            # Eq. 2 where the rule lets it learn, outside two-trial checks.
+            ico_update(rhoA, (z0, z1, z2, z3), (x0,), (x0n,), mask, mu, rule, thresh,
+                       lanes.where(notcheck, stepping, 0.0))
         x0 = x0n
         fin = lanes.where(lanes.where(lanes.finite(x), lanes.finite(xd), 0.0),
                           lanes.where(lanes.finite(th), lanes.finite(thd), 0.0), 0.0)

@@ -180,7 +180,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
                 pick(raw, sc, actor_raw, ua)
             _, V, s_sig, inv_z = ac_learn(
                 v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
-                R, terminal, V, eps, sigma, s_sig, learn_ac, hp)
+                R, terminal, V, eps, sigma, s_sig, learn_ac, True, hp)
         if ico_act and not check:
             ico_learn(rho, z, x0, x0_n, mask, P[MU], int(P[RULE]), P[THRESH])
         copy(x0_n, x0)
