@@ -34,6 +34,9 @@ class Param:
     lo_open: bool = False
     choices: tuple = ()
     length: int = None  # exact length for arrays, if fixed
+    # Its slot (or, for an array, slots) in the kernels' packed vectors (params.py): P, or the
+    # robot's world vector W for names that begin with W_. None: not packed as it is.
+    slot: object = None
 
 
 def _p(*a, **k):
@@ -80,143 +83,144 @@ SIM_PROTOCOL = [
 SCHEMA = {
     "cartpole_sim": SIM_PROTOCOL + [
         _p("dt", "float", 0.01, "Integration step [s] (RK4).", lo=0.0, hi=1.0, lo_open=True),
-        _p("gravity", "float", 9.8, "g [m/s^2].", lo=0.0, hi=100.0, lo_open=True),
-        _p("cart_mass", "float", 1.0, "M [kg].", lo=0.0, hi=1e3, lo_open=True),
-        _p("pole_mass", "float", 0.1, "m [kg].", lo=0.0, hi=1e3, lo_open=True),
-        _p("half_length", "float", 0.5, "l, half the pole length [m].", lo=0.0, hi=100.0, lo_open=True),
-        _p("mu_c", "float", 5e-4, "Cart friction coefficient.", lo=0.0, hi=10.0),
-        _p("mu_p", "float", 2e-6, "Pole friction coefficient.", lo=0.0, hi=10.0),
+        _p("gravity", "float", 9.8, "g [m/s^2].", lo=0.0, hi=100.0, lo_open=True, slot="G"),
+        _p("cart_mass", "float", 1.0, "M [kg].", lo=0.0, hi=1e3, lo_open=True, slot="M_CART"),
+        _p("pole_mass", "float", 0.1, "m [kg].", lo=0.0, hi=1e3, lo_open=True, slot="M_POLE"),
+        _p("half_length", "float", 0.5, "l, half the pole length [m].", lo=0.0, hi=100.0, lo_open=True, slot="L_HALF"),
+        _p("mu_c", "float", 5e-4, "Cart friction coefficient.", lo=0.0, hi=10.0, slot="MU_C"),
+        _p("mu_p", "float", 2e-6, "Pole friction coefficient.", lo=0.0, hi=10.0, slot="MU_P"),
         _p("friction", "bool", True, "Use the friction terms of Eq. 11-12."),
-        _p("force_gain", "float", 10.0, "F = force_gain * O_COM [N].", lo=0.0, hi=1e4, lo_open=True),
-        _p("x_limit", "float", 2.4, "Failure at |x| > x_limit [m].", lo=0.0, hi=100.0, lo_open=True),
-        _p("theta_limit_deg", "float", 12.0, "Failure at |theta| > theta_limit [deg].", lo=0.0, hi=90.0, lo_open=True),
-        _p("reflex_x", "float", 2.35, "Reflex x0 = +-1 beyond |x| > reflex_x [m].", lo=0.0, hi=100.0, lo_open=True),
-        _p("reflex_theta_deg", "float", 11.5, "Reflex x0 = +-1 beyond |theta| > reflex_theta [deg].", lo=0.0, hi=90.0, lo_open=True),
+        _p("force_gain", "float", 10.0, "F = force_gain * O_COM [N].", lo=0.0, hi=1e4, lo_open=True, slot="GAIN"),
+        _p("x_limit", "float", 2.4, "Failure at |x| > x_limit [m].", lo=0.0, hi=100.0, lo_open=True, slot="X_LIM"),
+        _p("theta_limit_deg", "float", 12.0, "Failure at |theta| > theta_limit [deg].", lo=0.0, hi=90.0, lo_open=True, slot="TH_LIM"),
+        _p("reflex_x", "float", 2.35, "Reflex x0 = +-1 beyond |x| > reflex_x [m].", lo=0.0, hi=100.0, lo_open=True, slot="REF_X"),
+        _p("reflex_theta_deg", "float", 11.5, "Reflex x0 = +-1 beyond |theta| > reflex_theta [deg].", lo=0.0, hi=90.0, lo_open=True, slot="REF_TH"),
         _p("input_range", "float_array", [2.4, 3.5, 0.20943951023931956, 2.0],
            "Half ranges (x [m], x_dot [m/s], theta [rad], theta_dot [rad/s]) mapped onto [-1, 1].",
-           lo=0.0, lo_open=True, length=4),
-        _p("input_clip", "bool", True, "Clip the scaled inputs to [-1, 1]."),
-        _p("init_x", "float", 2.1, "Initial cart position [m].", lo=-100.0, hi=100.0),
-        _p("init_theta_deg", "float", 11.0, "Initial pole angle [deg].", lo=-90.0, hi=90.0),
+           lo=0.0, lo_open=True, length=4, slot=("R_X", "R_XD", "R_TH", "R_THD")),
+        _p("input_clip", "bool", True, "Clip the scaled inputs to [-1, 1].", slot="CLIP"),
+        _p("init_x", "float", 2.1, "Initial cart position [m].", lo=-100.0, hi=100.0, slot="INIT_X"),
+        _p("init_theta_deg", "float", 11.0, "Initial pole angle [deg].", lo=-90.0, hi=90.0, slot="INIT_TH"),
         _p("init_noise", "str", "gaussian", "Distribution of the initial x_dot and theta_dot.",
-           choices=("gaussian", "uniform")),
-        _p("init_noise_xdot", "float", 0.007, "Std (gaussian) or half width (uniform) of the initial x_dot [m/s].", lo=0.0, hi=10.0),
-        _p("init_noise_thetadot", "float", 0.004, "Std or half width of the initial theta_dot [rad/s].", lo=0.0, hi=10.0),
+           choices=("gaussian", "uniform"), slot="INIT_UNIFORM"),
+        _p("init_noise_xdot", "float", 0.007, "Std (gaussian) or half width (uniform) of the initial x_dot [m/s].",
+           lo=0.0, hi=10.0, slot="INIT_SD_XD"),
+        _p("init_noise_thetadot", "float", 0.004, "Std or half width of the initial theta_dot [rad/s].", lo=0.0, hi=10.0, slot="INIT_SD_THD"),
         _p("init_noise_per_trial", "bool", False, "Draw the initial velocities anew every trial "
-           "(false: once per run, so every trial restarts from the same state)."),
-        _p("max_trial_steps", "int", 50000, "A trial that lasts this many steps is a success.", lo=1),
-        _p("max_trials", "int", 1000, "Trials per learning run at most.", lo=1),
+           "(false: once per run, so every trial restarts from the same state).", slot="INIT_PER_TRIAL"),
+        _p("max_trial_steps", "int", 50000, "A trial that lasts this many steps is a success.", lo=1, slot="MAX_STEPS"),
+        _p("max_trials", "int", 1000, "Trials per learning run at most.", lo=1, slot="MAX_TRIALS"),
         _p("success_rule", "str", "single", "single: one trial of max_trial_steps; two_trial: then at once a "
            "second one with exploration and ICO learning off (if it fails, learning resumes as before); "
            "second_success: after the first such trial exploration and ICO learning are off for good, and "
            "the run succeeds at the next one (the authors' program).",
-           choices=("single", "two_trial", "second_success")),
+           choices=("single", "two_trial", "second_success"), slot="TWO_TRIAL"),
     ],
     "robot_sim": SIM_PROTOCOL + [
         _p("dt", "float", 0.01, "Simulator step [s] (pymunk).", lo=0.0, hi=1.0, lo_open=True),
         _p("arena_size", "float", 6.0, "Side of the square arena [m], centred on the origin.", lo=0.0, hi=1e3,
            lo_open=True),
-        _p("start", "float_array", [0.0, -2.0], "Start and reset point (x, y) [m].", lo=-1e3, hi=1e3, length=2),
+        _p("start", "float_array", [0.0, -2.0], "Start and reset point (x, y) [m].", lo=-1e3, hi=1e3, length=2, slot=("W_SX", "W_SY")),
         _p("start_heading_deg", "float", 90.0, "Mean start heading, counter-clockwise from +x [deg].",
-           lo=-360.0, hi=360.0),
+           lo=-360.0, hi=360.0, slot="W_HEAD"),
         _p("heading_range_deg", "float", 45.0, "Start heading drawn uniformly within +-this of the mean [deg].",
-           lo=0.0, hi=180.0),
+           lo=0.0, hi=180.0, slot="W_HRANGE"),
         _p("goal", "float_array", [-1.4, 1.2], "Green object (the goal), centre (x, y) [m].", lo=-1e3, hi=1e3,
-           length=2),
+           length=2, slot=("W_GX", "W_GY")),
         _p("blue", "float_array", [1.4, 1.2], "Blue object (undesired), centre (x, y) [m].", lo=-1e3, hi=1e3,
-           length=2),
+           length=2, slot=("W_BX", "W_BY")),
         _p("object_radius", "float", 0.15, "Radius of the objects as drawn [m] (they are sensed, not collided "
            "with).", lo=0.0, hi=100.0, lo_open=True),
         _p("sense_range", "float", 4.0, "D = 1 - distance / sense_range, clipped to [0, 1] (1 = near) [m].",
-           lo=0.0, hi=1e3, lo_open=True),
+           lo=0.0, hi=1e3, lo_open=True, slot="W_SENSE"),
         _p("reward_d", "float", 0.7, "Reward and reflex inside an object's circle, D > reward_d.", lo=0.0, hi=1.0,
-           lo_open=True),
+           lo_open=True, slot="W_REWARD_D"),
         _p("reward_mode", "str", "inside", "R = +1 (green) / -1 (blue) at every step inside a circle, or only "
-           "on the step that enters it.", choices=("inside", "entry")),
-        _p("reset_d", "float", 0.95, "The trial ends at an object when D > reset_d.", lo=0.0, hi=1.0, lo_open=True),
-        _p("speed", "float", 0.4, "Constant forward speed [m/s].", lo=0.0, hi=100.0, lo_open=True),
+           "on the step that enters it.", choices=("inside", "entry"), slot="W_REWARD_MODE"),
+        _p("reset_d", "float", 0.95, "The trial ends at an object when D > reset_d.", lo=0.0, hi=1.0, lo_open=True, slot="W_RESET_D"),
+        _p("speed", "float", 0.4, "Constant forward speed [m/s].", lo=0.0, hi=100.0, lo_open=True, slot="W_SPEED"),
         _p("wheel_base", "float", 0.4, "Distance between the wheels [m]; yaw rate = -4 speed u / wheel_base.",
-           lo=0.0, hi=100.0, lo_open=True),
+           lo=0.0, hi=100.0, lo_open=True, slot="W_BASE"),
         _p("command_clip", "float", 1.0, "The steering command u = O_COM is clipped to +-this.", lo=0.0, hi=100.0,
-           lo_open=True),
+           lo_open=True, slot="W_UCLIP"),
         _p("robot_radius", "float", 0.2, "Radius of the robot's body (the collision disc) [m].", lo=0.0, hi=100.0,
-           lo_open=True),
+           lo_open=True, slot="W_RADIUS"),
         _p("reflex_gain", "float", 1.0, "Reflex x0 = reflex_gain * phi [rad] inside the object's circle.",
-           lo=0.0, hi=1e3, lo_open=True),
+           lo=0.0, hi=1e3, lo_open=True, slot="W_REFLEX_GAIN"),
         _p("ir_range", "float", 1.0, "IR sensors see this far beyond the body [m]: reading -1 (nothing) to "
            "+1 (touching).", lo=0.0, hi=100.0, lo_open=True),
         _p("max_trial_time", "float", 15.0, "A trial ends after this long [s].", lo=0.0, hi=1e5, lo_open=True),
-        _p("max_trials", "int", 200, "Learning trials per run at most.", lo=1),
+        _p("max_trials", "int", 200, "Learning trials per run at most.", lo=1, slot="W_MAX_TRIALS"),
         _p("check_headings_deg", "float_array", [-45.0, -22.5, 0.0, 22.5, 45.0], "Success test: from the start, "
            "at these headings relative to the mean, with exploration and learning off, the robot must reach the "
            "goal every time.", lo=-180.0, hi=180.0),
         _p("check_after", "str", "goal", "When the success test runs: after a learning trial that reached the "
-           "goal, after every trial, or never.", choices=("goal", "every", "never")),
+           "goal, after every trial, or never.", choices=("goal", "every", "never"), slot="W_CHECK_AFTER"),
         _p("stop_on_success", "bool", True, "The run ends when the success test passes (false: it goes on to "
-           "max_trials and records the first pass)."),
+           "max_trials and records the first pass).", slot="W_STOP"),
     ],
     "ico_learner": [
         _p("n_inputs", "int", 4, "Number of predictive inputs x_k.", lo=1, hi=64),
-        _p("inputs", "str", "scaled", "Which observation the ICO learner reads.", choices=("scaled", "raw")),
+        _p("inputs", "str", "scaled", "Which observation the ICO learner reads.", choices=("scaled", "raw"), slot="ICO_RAW"),
         _p("rho0", "float_array", [1.0], "Fixed reflex weights, one per reflex.", lo=0.0),
-        _p("mu", "float", 0.1, "Learning rate mu of Eq. 2.", lo=0.0, hi=1.0),
+        _p("mu", "float", 0.1, "Learning rate mu of Eq. 2.", lo=0.0, hi=1.0, slot="MU"),
         _p("rule", "str", "authors", "Update rule: literal (dx0 > thr), onset (|x0| rising, signed), "
-           "authors (|x0| rising, mu |dx0| |x_k|).", choices=("literal", "onset", "authors")),
-        _p("threshold", "float", 0.0, "The reflex change must exceed this for an update.", lo=0.0, hi=1e3),
+           "authors (|x0| rising, mu |dx0| |x_k|).", choices=("literal", "onset", "authors"), slot="RULE"),
+        _p("threshold", "float", 0.0, "The reflex change must exceed this for an update.", lo=0.0, hi=1e3, slot="THRESH"),
         _p("train_mask", "int_array", [], "Row-major n_reflexes x n_inputs 0/1 mask of the inputs each "
            "reflex trains; empty: every reflex trains every input.", lo=0, hi=1),
-        _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
+        _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0, slot="ICO_START"),
         _p("weights_file", "str", "", "Weights saved here (atomically) at every trial end and on shutdown, "
            "and loaded at start if the file exists; empty: none."),
     ],
     "actor_critic": [
         _p("n_inputs", "int", 4, "Number of actor inputs x_k.", lo=1, hi=64),
-        _p("actor_inputs", "str", "raw", "Which observation the actor reads.", choices=("scaled", "raw")),
-        _p("critic_inputs", "str", "raw", "Which observation the critic reads.", choices=("scaled", "raw")),
-        _p("alpha", "float", 0.5, "Actor learning rate alpha of Eq. 5.", lo=0.0, hi=1.0),
-        _p("lam", "float", 0.5, "Critic learning rate lambda of Eq. 8.", lo=0.0, hi=1.0),
+        _p("actor_inputs", "str", "raw", "Which observation the actor reads.", choices=("scaled", "raw"), slot="ACTOR_RAW"),
+        _p("critic_inputs", "str", "raw", "Which observation the critic reads.", choices=("scaled", "raw"), slot="CRITIC_RAW"),
+        _p("alpha", "float", 0.5, "Actor learning rate alpha of Eq. 5.", lo=0.0, hi=1.0, slot="ALPHA"),
+        _p("lam", "float", 0.5, "Critic learning rate lambda of Eq. 8.", lo=0.0, hi=1.0, slot="LAM"),
         _p("tau", "float", 0.2, "Time constant tau of Eq. 9 [s]; gamma = 1 - dt / tau.", lo=0.0, hi=1e4, lo_open=True),
-        _p("xi", "float", 5.0, "Exploration scale xi of Eq. 4 (the learned sigma's maximum).", lo=0.0, hi=1e3),
-        _p("v_max", "float", 0.0, "V_max of Eq. 4.", lo=-1e6, hi=1e6),
-        _p("v_min", "float", -1.0, "V_min of Eq. 4.", lo=-1e6, hi=1e6),
+        _p("xi", "float", 5.0, "Exploration scale xi of Eq. 4 (the learned sigma's maximum).", lo=0.0, hi=1e3, slot="XI"),
+        _p("v_max", "float", 0.0, "V_max of Eq. 4.", lo=-1e6, hi=1e6, slot="VMAX"),
+        _p("v_min", "float", -1.0, "V_min of Eq. 4.", lo=-1e6, hi=1e6, slot="VMIN"),
         _p("exploration", "str", "doya", "doya: Eq. 4; learned_sigma: the authors' Gullapalli-style sigma.",
-           choices=("doya", "learned_sigma")),
-        _p("sigma_rate", "float", 0.5, "Learning rate of the learned sigma's parameter s.", lo=0.0, hi=10.0),
+           choices=("doya", "learned_sigma"), slot="EXPL"),
+        _p("sigma_rate", "float", 0.5, "Learning rate of the learned sigma's parameter s.", lo=0.0, hi=10.0, slot="SIG_RATE"),
         _p("noise_filter", "float", 1.0, "Low-pass factor beta of e <- (1-beta) e + beta n; 1: white noise.",
-           lo=0.0, hi=1.0, lo_open=True),
+           lo=0.0, hi=1.0, lo_open=True, slot="BETA"),
         _p("noise_decay", "float", 0.0, "Exploration scaled by exp(-arrivals / noise_decay); 0: no decay.",
-           lo=0.0, hi=1e9),
+           lo=0.0, hi=1e9, slot="DECAY"),
         _p("exploration_cap", "float", 1.0, "Eq. 4's factor min[1, max[0, .]] capped at this value (the group's "
-           "robot controller: 0.1, so that xi sigma <= 0.5); 1: Eq. 4 as printed.", lo=0.0, hi=1.0, lo_open=True),
+           "robot controller: 0.1, so that xi sigma <= 0.5); 1: Eq. 4 as printed.", lo=0.0, hi=1.0, lo_open=True, slot="EXPL_CAP"),
         _p("eligibility_noise", "str", "applied", "The epsilon of Eq. 5: applied (the exploration Eq. 3 adds, after "
            "the low-pass filter) or draw (Eq. 4's epsilon from the unfiltered unit draw; the filtered one "
-           "still drives the plant). The same with white noise.", choices=("applied", "draw")),
+           "still drives the plant). The same with white noise.", choices=("applied", "draw"), slot="ELIG_DRAW"),
         _p("critic_counts", "int_array", [3, 3, 6, 3], "Bases per critic input dimension.", lo=1, hi=1000),
         _p("critic_centres", "float_array", BOXES_CENTRES,
            "Centres, dimension after dimension (sum of critic_counts values), in critic input units."),
         _p("critic_widths", "float_array", [], "Widths sigma of exp(-((u-c)/sigma)^2), like the centres; "
            "empty: twice the distance to the nearest neighbouring centre.", lo=0.0, lo_open=True),
-        _p("prune", "float", 0.0, "Normalized activations below this are set to 0.", lo=0.0, hi=1.0),
+        _p("prune", "float", 0.0, "Normalized activations below this are set to 0.", lo=0.0, hi=1.0, slot="PRUNE"),
         _p("td_terminal", "str", "terminal", "TD error at a terminal step: terminal (R - V), bootstrap (Eq. 9), "
            "absorbing (the state keeps its reward forever: R / (1 - gamma) - V), or none (delta = 0: nothing "
            "learns at a trial's last step, the group's robot controller).",
-           choices=("terminal", "bootstrap", "absorbing", "none")),
-        _p("td_clip", "float", 0.0, "Clip delta to +-td_clip; 0: no clipping.", lo=0.0, hi=1e6),
+           choices=("terminal", "bootstrap", "absorbing", "none"), slot="TD_TERM"),
+        _p("td_clip", "float", 0.0, "Clip delta to +-td_clip; 0: no clipping.", lo=0.0, hi=1e6, slot="TD_CLIP"),
         _p("td_timing", "str", "paper", "paper: the critic learns at x, the actor with the inputs of x, and V(x') is "
            "re-read after the update; program (the authors' program): both learn at x' after the plant step, "
            "the next step's V(x) is V(x') from before the update, and V(x) = 0 at a trial's start.",
-           choices=("paper", "program")),
+           choices=("paper", "program"), slot="TD_TIMING"),
         _p("w_reset", "float", 0.0, "An actor weight is set to 0 once |w_k| >= w_reset (the authors' program: "
-           "(int)|k| > 50, i.e. 51); 0: never.", lo=0.0, hi=1e9),
-        _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0),
+           "(int)|k| > 50, i.e. 51); 0: never.", lo=0.0, hi=1e9, slot="ACTOR_RESET"),
+        _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0, slot="AC_START"),
         _p("learn_in_check", "bool", True, "The actor and critic keep learning in check trials (the cart-pole's "
-           "two-trial rule in the authors' code); false: nothing learns there (the robot's success test)."),
+           "two-trial rule in the authors' code); false: nothing learns there (the robot's success test).", slot="LEARN_CHECK"),
         _p("weights_file", "str", "", "Weights (w, v, s, goal arrivals) saved here atomically at every trial end and on "
            "shutdown, and loaded at start if the file exists; empty: none."),
     ],
     "mixer": [
-        _p("zeta", "float", 0.5, "Scale factor zeta of Eq. 10.", lo=0.0, hi=1e3, lo_open=True),
-        _p("zeta_alone", "bool", True, "zeta also scales the output when only one learner runs."),
+        _p("zeta", "float", 0.5, "Scale factor zeta of Eq. 10.", lo=0.0, hi=1e3, lo_open=True, slot="ZETA"),
+        _p("zeta_alone", "bool", True, "zeta also scales the output when only one learner runs.", slot="ZETA_ALONE"),
     ],
 }
 SECTIONS = tuple(SCHEMA)

@@ -139,3 +139,29 @@ def test_each_preset_resolves_to_its_recorded_values():
         for section, body in doc.items():
             for key, value in body["ros__parameters"].items():
                 assert base_cfg[section][key] != value, f"{name}: {section}.{key} is {base}'s value"
+
+
+def test_packed_vectors_are_derived_from_the_schema():
+    """Each schema parameter with a slot lands in it (choices as their index, degrees in radians,
+    arrays slot by slot); the code tables the kernels use list the schema's choices in order."""
+    import math
+
+    from dual_learner import params
+    from dual_learner.core.td import TERMINAL_ABSORBING
+    assert len(set(params.P_SLOTS)) == params.NP and len(set(params.W_SLOTS)) == params.NW
+    for (sec, name), table in params.CODE_TABLES.items():
+        assert table == {c: i for i, c in enumerate(config.params_of(sec)[name].choices)}, (sec, name)
+    cfg = config.load(os.path.join(CONFIG, "paper.yaml")).with_overrides({
+        "actor_critic.alpha": 0.25, "cartpole_sim.theta_limit_deg": 30.0, "cartpole_sim.friction": False,
+        "actor_critic.td_terminal": "absorbing", "cartpole_sim.input_range": [1.0, 2.0, 3.0, 4.0],
+        "actor_critic.tau": 0.5})
+    P = params.pack(cfg).P
+    assert P[params.ALPHA] == 0.25 and P[params.TH_LIM] == math.radians(30.0)
+    assert P[params.MU_C] == P[params.MU_P] == 0.0 and P[params.TD_TERM] == TERMINAL_ABSORBING
+    assert list(P[params.R_X:params.R_THD + 1]) == [1.0, 2.0, 3.0, 4.0] and P[params.GAMMA] == 1.0 - 0.01 / 0.5
+    P = params.pack(cfg, init=(1.5, -6.0)).P
+    assert P[params.INIT_X] == 1.5 and P[params.INIT_TH] == math.radians(-6.0)
+    W, _ = params.pack_world(config.load(os.path.join(CONFIG, "robot.yaml")).with_overrides(
+        {"robot_sim.goal": [-1.5, 1.25], "robot_sim.check_after": "never", "robot_sim.max_trial_time": 2.0}))
+    assert (W[params.W_GX], W[params.W_GY]) == (-1.5, 1.25) and W[params.W_CHECK_AFTER] == 2
+    assert W[params.W_MAX_STEPS] == 200

@@ -2,6 +2,9 @@
 summaries, lockstep (step only when the command stamped with the current observation's time
 arrives, re-send on a timeout) and free-running modes, the trace file, the pause, resume and
 reset_run services. A subclass makes the plant and publishes its own state messages."""
+import os
+import sys
+import threading
 import time
 
 import numpy as np
@@ -17,6 +20,15 @@ from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, json_msg, observ
 
 # The numbers of a trial summary on the typed topic trial_stats (std_msgs/Float64MultiArray,
 # the labels in layout.dim[0].label), for plotting tools.
+LEAVE_ACK_S = 5  # how long leave() waits for each publisher's acknowledgements
+
+
+def _force_exit(bound):
+    print(f"the node did not leave within {bound:.0f} s of the run's end (its results were already written); "
+          "exiting", file=sys.stderr, flush=True)
+    os._exit(0)
+
+
 TRIAL_STATS = ("trial", "steps", "success", "check_trial", "total_steps")
 
 
@@ -157,6 +169,11 @@ class SimNode(SchemaNode):
                 if c["shutdown_on_done"]:
                     # Linger so that late subscribers still get the kept trial and run summaries.
                     self.create_timer(c["shutdown_delay"], self.leave, clock=self._wall_clock())
+                    # Everything is written by now: should the middleware's teardown hang, leave anyway.
+                    bound = c["shutdown_delay"] + 3 * LEAVE_ACK_S + 15.0
+                    watchdog = threading.Timer(bound, _force_exit, args=(bound,))
+                    watchdog.daemon = True
+                    watchdog.start()
                 return
             self.sim.next_trial()
             self.tick += 1
@@ -164,7 +181,7 @@ class SimNode(SchemaNode):
     def leave(self):
         """Exit once every matched subscriber has acknowledged the kept summaries (bounded)."""
         for pub in (self.trial_pub, self.stats_pub, self.run_pub):
-            pub.wait_for_all_acked(Duration(seconds=5))
+            pub.wait_for_all_acked(Duration(seconds=LEAVE_ACK_S))
         raise SystemExit(0)
 
     def on_command(self, msg):
