@@ -8,7 +8,7 @@ from numba import njit
 from .config import SCHEMA, critic_grid, sim_section
 from .core.actor import EXPLORATIONS
 from .core.ico import RULES
-from .core.learners import AcParams
+from .core.learners import AcParams, ExplParams
 from .core.td import TERMINALS, TIMINGS, gamma_of
 from .tasks.robot.world import CHECK_AFTER, REWARD_MODES
 
@@ -125,3 +125,15 @@ def ac_params(P):
     """The actor-critic's constants from P, as core.learners.ac_learn takes them."""
     return AcParams(int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]), P[TD_CLIP], P[SIG_RATE], P[XI],
                     int(P[TD_TIMING]), P[ACTOR_RESET])
+
+
+@njit(cache=True, inline="always")
+def explore_params(P):
+    """The exploration's constants from P, as core.learners.ac_act takes them."""
+    return ExplParams(int(P[EXPL]), P[XI], P[VMAX], P[VMIN], P[BETA], P[EXPL_CAP], P[ELIG_DRAW] != 0.0)
+
+
+@njit(cache=True, inline="always")
+def mixer_params(P):
+    """(zeta, zeta_alone) of Eq. 10 from P."""
+    return P[ZETA], P[ZETA_ALONE] != 0.0

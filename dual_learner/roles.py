@@ -13,7 +13,7 @@ from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
 from .core.mixer import mix
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
-from .params import ac_params, pack
+from .params import ac_params, explore_params, pack
 
 
 @dataclass
@@ -149,8 +149,8 @@ def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_ol
             S[S_ARR] += 1.0
         return 0.0
     o_rl, S[S_EPS], S[S_N], S[S_FILT], S[S_SIGMA] = ac_act(
-        key, step, S[S_V], w, ua, S[S_FILT], S[S_SIG], P[L.XI], P[L.VMAX], P[L.VMIN], int(P[L.EXPL]),
-        P[L.BETA], 0.0 if check else decay_scale(S[S_ARR], P[L.DECAY]), P[L.EXPL_CAP], P[L.ELIG_DRAW] != 0.0)
+        key, step, S[S_V], w, ua, S[S_FILT], S[S_SIG], 0.0 if check else decay_scale(S[S_ARR], P[L.DECAY]),
+        explore_params(P))
     for k in range(ua.shape[0]):
         ua_prev[k] = ua[k]
     S[S_PREV] = 1.0

@@ -156,18 +156,21 @@ def test_exploration_cap_and_eligibility_noise():
     n = noise.normal(key, 5)
     w, x = np.array([0.5]), np.array([2.0])
     # V = 25 between V_min 0 and V_max 50: factor 0.5, capped at 0.1; xi 5, scale 0.8.
-    args = (key, 5, 25.0, w, x, 0.3, 0.0, 5.0, 50.0, 0.0, actor.EXPLORATION_DOYA)
-    o, eps, n_used, e_filt, sigma = learners.ac_act(*args, 1.0, 0.8, 1.0, False)  # white noise
+    args = (key, 5, 25.0, w, x, 0.3, 0.0, 0.8)
+
+    def xp(beta, cap, draw):
+        return learners.ExplParams(actor.EXPLORATION_DOYA, 5.0, 50.0, 0.0, beta, cap, draw)
+    o, eps, n_used, e_filt, sigma = learners.ac_act(*args, xp(1.0, 1.0, False))  # white noise
     assert sigma == pytest.approx(2.5) and n_used == n and e_filt == 0.3
     assert eps == pytest.approx(0.8 * 2.5 * n) and o == pytest.approx(eps + 1.0)
-    o, eps, _, _, sigma = learners.ac_act(*args, 1.0, 0.8, 0.1, False)
+    o, eps, _, _, sigma = learners.ac_act(*args, xp(1.0, 0.1, False))
     assert sigma == pytest.approx(0.5) and eps == pytest.approx(0.8 * 0.5 * n)
     # Low-pass filter 0.01: the plant gets the filtered noise; Eq. 5 gets it (applied) or the draw.
     filt = 0.99 * 0.3 + 0.01 * n
-    o, eps, n_used, e_filt, _ = learners.ac_act(*args, 0.01, 0.8, 1.0, False)
+    o, eps, n_used, e_filt, _ = learners.ac_act(*args, xp(0.01, 1.0, False))
     assert e_filt == pytest.approx(filt) and n_used == e_filt and eps == pytest.approx(0.8 * 2.5 * filt)
     assert o == pytest.approx(0.8 * 2.5 * filt + 1.0)
-    o2, eps, n_used, e_filt, _ = learners.ac_act(*args, 0.01, 0.8, 1.0, True)
+    o2, eps, n_used, e_filt, _ = learners.ac_act(*args, xp(0.01, 1.0, True))
     assert o2 == o and e_filt == pytest.approx(filt) and n_used == n and eps == pytest.approx(0.8 * 2.5 * n)
 
 

@@ -170,7 +170,7 @@ def _updates_on_lanes(a, b, rhoA, wA, mask, rule, expl, draw, out):
     z = (x, y, x * y, y - x)
     ico.ico_update(rhoA, z, (y,), (x,), mask, 0.1, rule, 0.05, on)
     actor.actor_update(wA, z, 0.5, y, x, on)
-    res = learners.exploration_noise(x, y, 0.5 * x, y, 2.0, 0.5, -1.0, expl, 0.3, x > 0.0, 0.7, draw)
+    res = learners.exploration_noise(x, y, 0.5 * x, y, x > 0.0, learners.ExplParams(expl, 2.0, 0.5, -1.0, 0.3, 0.7, draw))
     for i in range(5):
         lanes.store(out, 4 * i, res[i])
 
@@ -181,8 +181,8 @@ def _updates_on_floats(x, y, rho, w, mask, rule, expl, draw):
     z = np.array([x, y, x * y, y - x])
     ico.ico_update(rho, z, np.array([y]), np.array([x]), mask, 0.1, rule, 0.05, on)
     actor.actor_update(w, z, 0.5, y, x, on)
-    return learners.exploration_noise(x, y, 0.5 * x, y, 2.0, 0.5, -1.0, expl, 0.3, 1.0 if x > 0.0 else 0.0, 0.7,
-                                      draw)
+    return learners.exploration_noise(x, y, 0.5 * x, y, 1.0 if x > 0.0 else 0.0,
+                                      learners.ExplParams(expl, 2.0, 0.5, -1.0, 0.3, 0.7, draw))
 
 
 @pytest.mark.parametrize("rule", sorted(ico.RULES.values()))

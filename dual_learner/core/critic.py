@@ -194,6 +194,15 @@ def blocks(counts):
 
 
 @njit(cache=True, inline="always")
+def n_bases(counts):
+    """M, the number of bases: the product of the counts."""
+    M = 1
+    for d in range(counts.shape[0]):
+        M *= counts[d]
+    return M
+
+
+@njit(cache=True, inline="always")
 def keep_next(e_new, f_new, e_old, f_old, counts, prune):
     """x' becomes the next step's x: e_old := e_new, and f_old := what `value_of` of x' wrote
     into f_new (the factors, or with pruning all M activations), so they are not formed again."""

@@ -8,18 +8,26 @@ from numba import njit
 from ..simd.generic import any_of, both, select, zero_like
 from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma, learned_sigma_update, lowpass, reset_large
 from .critic import exponentials, keep_next, update_value_kept, value_of
-from .ico import ico_update
+from .ico import ico_output, ico_update
+from .mixer import mix
 from .noise import normal
 from .td import TIMING_PROGRAM, td_error
 
+# The exploration's constants as exploration_noise and ac_act take them (one record): the rule
+# (Eq. 4 or the learned sigma), xi, V_max, V_min, the low-pass factor beta, the cap of Eq. 4's
+# factor, and whether Eq. 5's eps uses the unfiltered draw.
+ExplParams = namedtuple("ExplParams", "exploration xi v_max v_min beta cap draw")
+
 
 @njit(cache=True, inline="always")
-def exploration_noise(n, V, e_filt, s, xi, v_max, v_min, exploration, beta, scale, cap, draw):
+def exploration_noise(n, V, e_filt, s, scale, xp):
     """Eq. 4 (or the learned sigma) for a standard-normal draw n; floats or Lanes.
 
     Returns (the applied noise, Eq. 5's eps, the draw eps uses, e_filt, sigma): the draw is low-pass
     filtered when beta < 1 and Eq. 5's eps uses the filtered one unless draw; scale multiplies the
-    exploration (0 switches it off, the robot's decay lowers it); cap caps Eq. 4's factor."""
+    exploration (0 switches it off, the robot's decay lowers it); cap caps Eq. 4's factor. xp: the
+    learner's ExplParams."""
+    exploration, xi, v_max, v_min, beta, cap, draw = xp
     n_applied = n
     if beta < 1.0:
         e_filt = lowpass(e_filt, n, beta)
@@ -35,11 +43,22 @@ def exploration_noise(n, V, e_filt, s, xi, v_max, v_min, exploration, beta, scal
 
 
 @njit(cache=True, inline="always")
-def ac_act(key, counter, V, w, ua, e_filt, s, xi, v_max, v_min, exploration, beta, scale, cap, draw):
+def ac_act(key, counter, V, w, ua, e_filt, s, scale, xp):
     """The draw, its exploration (`exploration_noise`) and O_RL (Eq. 3): (o_rl, eps, n, e_filt, sigma)."""
-    applied, eps, n, e_filt, sigma = exploration_noise(normal(key, counter), V, e_filt, s, xi, v_max, v_min,
-                                                       exploration, beta, scale, cap, draw)
+    applied, eps, n, e_filt, sigma = exploration_noise(normal(key, counter), V, e_filt, s, scale, xp)
     return actor_output(applied, w, ua), eps, n, e_filt, sigma
+
+
+@njit(cache=True, inline="always")
+def act(rho0, x0, rho, z, ico_act, key, counter, V, w, ua, e_filt, s, scale, ac_active, xp, mx):
+    """One step's outputs for the plant, as a kernel composes them: O_ICO (Eq. 1) if ico_act,
+    O_RL with its exploration (`ac_act`) if ac_active, O_COM (Eq. 10) with mx = (zeta,
+    zeta_alone). Returns (o_com, eps, n, e_filt, sigma)."""
+    o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
+    o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
+    if ac_active:
+        o_rl, eps, n, e_filt, sigma = ac_act(key, counter, V, w, ua, e_filt, s, scale, xp)
+    return mix(o_ico, o_rl, ico_act, ac_active, mx[0], mx[1]), eps, n, e_filt, sigma
 
 
 @njit(cache=True, inline="always")

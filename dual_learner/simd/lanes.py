@@ -50,7 +50,8 @@ def _operands(a, b):
     return (a == lanes_t or b == lanes_t) and (a == lanes_t or _is_num(a)) and (b == lanes_t or _is_num(b))
 
 
-def _binary(op):
+def _lanewise(ir_of):
+    """An intrinsic f(a, b) of Lanes and numbers (splatted): ir_of(builder, x, y) on the vectors."""
     @intrinsic
     def _op(typingctx, a, b):
         if not _operands(a, b):
@@ -59,24 +60,20 @@ def _binary(op):
         def codegen(context, builder, sig, args):
             x = _as_vec(context, builder, sig.args[0], args[0])
             y = _as_vec(context, builder, sig.args[1], args[1])
-            return getattr(builder, op)(x, y)
+            return ir_of(builder, x, y)
         return lanes_t(a, b), codegen
     return _op
+
+
+def _binary(op):
+    return _lanewise(lambda builder, x, y: getattr(builder, op)(x, y))
 
 
 def _compare(cmp, ordered=True):
-    @intrinsic
-    def _op(typingctx, a, b):
-        if not _operands(a, b):
-            return None
-
-        def codegen(context, builder, sig, args):
-            x = _as_vec(context, builder, sig.args[0], args[0])
-            y = _as_vec(context, builder, sig.args[1], args[1])
-            fcmp = builder.fcmp_ordered if ordered else builder.fcmp_unordered
-            return builder.uitofp(fcmp(cmp, x, y), _VEC)
-        return lanes_t(a, b), codegen
-    return _op
+    def ir_of(builder, x, y):
+        fcmp = builder.fcmp_ordered if ordered else builder.fcmp_unordered
+        return builder.uitofp(fcmp(cmp, x, y), _VEC)
+    return _lanewise(ir_of)
 
 
 _add, _sub, _mul, _div = (_binary(op) for op in ("fadd", "fsub", "fmul", "fdiv"))
@@ -97,14 +94,20 @@ for _pyop, _impl in ((operator.add, _add), (operator.sub, _sub), (operator.mul, 
     _register(_pyop, _impl)
 
 
-@intrinsic
-def _neg(typingctx, a):
-    if a != lanes_t:
-        return None
+def _unary(ir_of, result=lanes_t):
+    """An intrinsic f(v) of one Lanes value: ir_of(builder, vector) -> the result's IR."""
+    @intrinsic
+    def _f(typingctx, v):
+        if v != lanes_t:
+            return None
 
-    def codegen(context, builder, sig, args):
-        return builder.fneg(args[0])
-    return lanes_t(a), codegen
+        def codegen(context, builder, sig, args):
+            return ir_of(builder, args[0])
+        return result(v), codegen
+    return _f
+
+
+_neg = _unary(lambda builder, v: builder.fneg(v))
 
 
 @overload(operator.neg, inline="always")
@@ -205,35 +208,9 @@ def any_ir(builder, bits):
     return builder.icmp_unsigned("!=", packed, ir.Constant(ir.IntType(8 * n), 0))
 
 
-@intrinsic
-def fabs(typingctx, v):
-    """|v| lane by lane."""
-    if v != lanes_t:
-        return None
-
-    def codegen(context, builder, sig, args):
-        return _fabs_ir(builder, args[0])
-    return lanes_t(v), codegen
-
-
-@intrinsic
-def finite(typingctx, v):
-    """1.0 where the lane is finite, else 0.0."""
-    if v != lanes_t:
-        return None
-
-    def codegen(context, builder, sig, args):
-        inf = ir.Constant(_VEC, [float("inf")] * WIDTH)
-        return builder.uitofp(builder.fcmp_ordered("<", _fabs_ir(builder, args[0]), inf), _VEC)
-    return lanes_t(v), codegen
-
-
-@intrinsic
-def any_set(typingctx, m):
-    """Whether any lane of m is non-zero."""
-    if m != lanes_t:
-        return None
-
-    def codegen(context, builder, sig, args):
-        return any_ir(builder, builder.fcmp_unordered("!=", args[0], ir.Constant(_VEC, [0.0] * WIDTH)))
-    return types.boolean(m), codegen
+_INF = ir.Constant(_VEC, [float("inf")] * WIDTH)
+_ZERO = ir.Constant(_VEC, [0.0] * WIDTH)
+# |v| lane by lane; 1.0 where a lane is finite, else 0.0; whether any lane is non-zero.
+fabs = _unary(_fabs_ir)
+finite = _unary(lambda builder, v: builder.uitofp(builder.fcmp_ordered("<", _fabs_ir(builder, v), _INF), _VEC))
+any_set = _unary(lambda builder, m: any_ir(builder, builder.fcmp_unordered("!=", m, _ZERO)), types.boolean)

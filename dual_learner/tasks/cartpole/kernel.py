@@ -5,60 +5,15 @@ import math
 import numpy as np
 from numba import literally, njit
 
+from ... import params as L
 from ...core.actor import actor_output
+from ...core.critic import n_bases
 from ...core.ico import ico_output
-from ...core.learners import ac_act, ac_begin, ac_learn, ico_learn
+from ...core.learners import ac_begin, ac_learn, act, ico_learn
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
-from ...params import (
-    AC_ON,
-    AC_START,
-    ACTOR_RAW,
-    BETA,
-    CLIP,
-    CRITIC_RAW,
-    DT,
-    ELIG_DRAW,
-    EXPL,
-    EXPL_CAP,
-    GAIN,
-    ICO_ON,
-    ICO_RAW,
-    ICO_START,
-    INIT_PER_TRIAL,
-    INIT_SD_THD,
-    INIT_SD_XD,
-    INIT_UNIFORM,
-    L_HALF,
-    M_CART,
-    M_POLE,
-    MAX_STEPS,
-    MAX_TRIALS,
-    MU,
-    MU_C,
-    MU_P,
-    PRUNE,
-    R_TH,
-    R_THD,
-    R_X,
-    R_XD,
-    REF_TH,
-    REF_X,
-    RULE,
-    RULE_SECOND_SUCCESS,
-    TH_LIM,
-    THRESH,
-    TWO_TRIAL,
-    VMAX,
-    VMIN,
-    X_LIM,
-    XI,
-    ZETA,
-    ZETA_ALONE,
-    G,
-    ac_params,
-)
+from ...params import ac_params, explore_params, mixer_params
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ..common import RUNNING, TRIAL_LIMIT, pick
 from .dynamics import failed, reflex, rk4, scale, trial_result
@@ -74,22 +29,22 @@ def observe(x, xd, th, thd, P, raw, scaled):
     raw[1] = xd
     raw[2] = th
     raw[3] = thd
-    clip = P[CLIP] != 0.0
-    scaled[0] = scale(x, P[R_X], clip)
-    scaled[1] = scale(xd, P[R_XD], clip)
-    scaled[2] = scale(th, P[R_TH], clip)
-    scaled[3] = scale(thd, P[R_THD], clip)
+    clip = P[L.CLIP] != 0.0
+    scaled[0] = scale(x, P[L.R_X], clip)
+    scaled[1] = scale(xd, P[L.R_XD], clip)
+    scaled[2] = scale(th, P[L.R_TH], clip)
+    scaled[3] = scale(thd, P[L.R_THD], clip)
 
 
 @njit(cache=True)
 def initial_velocities(P, seed, run, trial):
     """Initial (x_dot, theta_dot): Gaussian or uniform noise, once per run or per trial."""
     key = stream_key(seed, run, STREAM_INITIAL)
-    c = trial if P[INIT_PER_TRIAL] != 0.0 else 0
-    if P[INIT_UNIFORM] != 0.0:
+    c = trial if P[L.INIT_PER_TRIAL] != 0.0 else 0
+    if P[L.INIT_UNIFORM] != 0.0:
         u1, u2 = uniform_pair(key, c)
-        return P[INIT_SD_XD] * (2.0 * u1 - 1.0), P[INIT_SD_THD] * (2.0 * u2 - 1.0)
-    return P[INIT_SD_XD] * normal(key, 2 * c), P[INIT_SD_THD] * normal(key, 2 * c + 1)
+        return P[L.INIT_SD_XD] * (2.0 * u1 - 1.0), P[L.INIT_SD_THD] * (2.0 * u2 - 1.0)
+    return P[L.INIT_SD_XD] * normal(key, 2 * c), P[L.INIT_SD_THD] * normal(key, 2 * c + 1)
 
 
 @njit(cache=True, nogil=True)
@@ -126,18 +81,16 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     x0, x0_n = borrowed(x0), borrowed(x0_n)
     inv_z = 0.0
     key = stream_key(seed, run, STREAM_EXPLORATION)
-    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M_CART], P[M_POLE], P[L_HALF], P[MU_C], P[MU_P]
-    gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
-    max_steps = int(P[MAX_STEPS])
-    max_trials = int(P[MAX_TRIALS])
-    ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
-    ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
-    mu, rule, thresh = P[MU], int(P[RULE]), P[THRESH]
-    xi, vmax, vmin = P[XI], P[VMAX], P[VMIN]
-    expl, beta, prune = int(P[EXPL]), P[BETA], P[PRUNE]
-    cap, draw = P[EXPL_CAP], P[ELIG_DRAW] != 0.0
-    zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
-    two_trial, for_good = P[TWO_TRIAL] != 0.0, int(P[TWO_TRIAL]) == RULE_SECOND_SUCCESS
+    dt, g, Mc, m, l, mu_c, mu_p = P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P]
+    gain, x_lim, th_lim, ref_x, ref_th = P[L.GAIN], P[L.X_LIM], P[L.TH_LIM], P[L.REF_X], P[L.REF_TH]
+    max_steps = int(P[L.MAX_STEPS])
+    max_trials = int(P[L.MAX_TRIALS])
+    ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
+    ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
+    mu, rule, thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
+    prune = P[L.PRUNE]
+    xp, mx = explore_params(P), mixer_params(P)
+    two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
     hp = ac_params(P)
     program = hp.timing == TIMING_PROGRAM
     s_sig = 0.0
@@ -146,8 +99,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     checking = False  # the two-trial rules' second trial: exploration and ICO learning off
     n_rec = rec.shape[0]
     while trial < max_trials:
-        ico_act = ico_on and trial >= P[ICO_START]
-        ac_active = ac_on and trial >= P[AC_START]
+        ico_act = ico_on and trial >= P[L.ICO_START]
+        ac_active = ac_on and trial >= P[L.AC_START]
         xd0, thd0 = initial_velocities(P, seed, run, trial)
         x, xd, th, thd = x_init, xd0, th_init, thd0
         observe(x, xd, th, thd, P, raw, sc)
@@ -166,12 +119,9 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
         while True:
             pick(raw, sc, ico_raw, z)
             pick(raw, sc, actor_raw, ua)
-            o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
-            o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
-            if ac_active:
-                o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, xi, vmax,
-                                                     vmin, expl, beta, explore, cap, draw)
-            F = gain * mix(o_ico, o_rl, ico_act, ac_active, zeta, zeta_alone)
+            o_com, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt, s_sig,
+                                               explore, ac_active, xp, mx)
+            F = gain * o_com
             if not math.isfinite(F):
                 diverged = True
                 break
@@ -221,18 +171,13 @@ def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, in
     """Runs i = 0..n-1 from inits[i] = (x, theta [rad]) with run index runs[i]; weights[i] receives
     (rho, w); recs is (n, n_trials, REC_COLS) or (n, 0, REC_COLS). code: shape_code(counts)."""
     literally(code)
-    Mb = 1
-    for d in range(counts.shape[0]):
-        Mb *= counts[d]
+    Mb = n_bases(counts)
     for i in range(runs.shape[0]):
         rho = np.zeros(4)
         w = np.zeros(4)
         v = np.zeros(Mb)
-        st, tr, to = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i],
-                             inits[i, 0], inits[i, 1], rho, w, v, recs[i], code)
-        status[i] = st
-        trials[i] = tr
-        steps[i] = to
+        status[i], trials[i], steps[i] = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i],
+                                                 inits[i, 0], inits[i, 1], rho, w, v, recs[i], code)
         weights[i, :4] = rho
         weights[i, 4:] = w
 
@@ -246,21 +191,21 @@ def rollout(P, rho, w, rho0, x_init, th_init, steps, use_ico, use_rl, trace):
     sc = np.empty(4)
     x0 = np.zeros(1)
     x, xd, th, thd = x_init, 0.0, th_init, 0.0
-    dt = P[DT]
+    dt = P[L.DT]
     for i in range(steps + 1):
         observe(x, xd, th, thd, P, raw, sc)
-        x0[0] = reflex(x, th, P[REF_X], P[REF_TH])
-        o_ico = ico_output(rho0, x0, rho, raw if P[ICO_RAW] != 0.0 else sc)
-        o_rl = actor_output(0.0, w, raw if P[ACTOR_RAW] != 0.0 else sc)
-        F = P[GAIN] * mix(o_ico, o_rl, use_ico, use_rl, P[ZETA], P[ZETA_ALONE] != 0.0)
+        x0[0] = reflex(x, th, P[L.REF_X], P[L.REF_TH])
+        o_ico = ico_output(rho0, x0, rho, raw if P[L.ICO_RAW] != 0.0 else sc)
+        o_rl = actor_output(0.0, w, raw if P[L.ACTOR_RAW] != 0.0 else sc)
+        F = P[L.GAIN] * mix(o_ico, o_rl, use_ico, use_rl, P[L.ZETA], P[L.ZETA_ALONE] != 0.0)
         trace[i, 0] = i * dt
         trace[i, 1] = x
         trace[i, 2] = xd
         trace[i, 3] = th
         trace[i, 4] = thd
         trace[i, 5] = F
-        if i == steps or (i > 0 and failed(x, th, P[X_LIM], P[TH_LIM])):
+        if i == steps or (i > 0 and failed(x, th, P[L.X_LIM], P[L.TH_LIM])):
             trace[i, 5] = 0.0
             return i
-        x, xd, th, thd = rk4(x, xd, th, thd, F, dt, P[G], P[M_CART], P[M_POLE], P[L_HALF], P[MU_C], P[MU_P])
+        x, xd, th, thd = rk4(x, xd, th, thd, F, dt, P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P])
     return steps

@@ -20,59 +20,15 @@ import math
 import numpy as np
 from numba import literally, njit
 
+from ... import params as L
 from ...core.actor import EXPLORATION_DOYA, actor_output
+from ...core.critic import n_bases
 from ...core.ico import ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, exploration_noise
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, normal, stream_key
 from ...core.td import TERMINAL_NONE
-from ...params import (
-    AC_ON,
-    AC_START,
-    ACTOR_RAW,
-    ACTOR_RESET,
-    BETA,
-    CLIP,
-    CRITIC_RAW,
-    DT,
-    ELIG_DRAW,
-    EXPL,
-    EXPL_CAP,
-    GAIN,
-    ICO_ON,
-    ICO_RAW,
-    ICO_START,
-    L_HALF,
-    M_CART,
-    M_POLE,
-    MAX_STEPS,
-    MAX_TRIALS,
-    MU,
-    MU_C,
-    MU_P,
-    PRUNE,
-    R_TH,
-    R_THD,
-    R_X,
-    R_XD,
-    REF_TH,
-    REF_X,
-    RULE,
-    RULE_SECOND_SUCCESS,
-    TD_TERM,
-    TD_TIMING,
-    TH_LIM,
-    THRESH,
-    TWO_TRIAL,
-    VMAX,
-    VMIN,
-    X_LIM,
-    XI,
-    ZETA,
-    ZETA_ALONE,
-    G,
-    ac_params,
-)
+from ...params import ac_params, explore_params
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ...simd.generic import put_weight, weight
@@ -85,10 +41,10 @@ W = lanes.WIDTH
 
 def eligible(P, counts, code, rho0):
     """Whether run_lanes covers this configuration (else use kernel.run_many)."""
-    return (code != 0 and len(counts) == 4 and P[ICO_START] == 0.0 and P[AC_START] == 0.0
-            and not P[PRUNE] > 0.0 and int(P[EXPL]) == EXPLORATION_DOYA and len(rho0) == 1
-            and P[TD_TIMING] == 0.0 and P[ACTOR_RESET] == 0.0 and int(P[TWO_TRIAL]) != RULE_SECOND_SUCCESS
-            and int(P[TD_TERM]) != TERMINAL_NONE and P[EXPL_CAP] == 1.0 and P[ELIG_DRAW] == 0.0)
+    return (code != 0 and len(counts) == 4 and P[L.ICO_START] == 0.0 and P[L.AC_START] == 0.0
+            and not P[L.PRUNE] > 0.0 and int(P[L.EXPL]) == EXPLORATION_DOYA and len(rho0) == 1
+            and P[L.TD_TIMING] == 0.0 and P[L.ACTOR_RESET] == 0.0 and int(P[L.TWO_TRIAL]) != L.RULE_SECOND_SUCCESS
+            and int(P[L.TD_TERM]) != TERMINAL_NONE and P[L.EXPL_CAP] == 1.0 and P[L.ELIG_DRAW] == 0.0)
 
 
 @njit(cache=True, nogil=True)
@@ -96,9 +52,7 @@ def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, i
               status, trials, steps, weights, recs, code):
     """`kernel.run_many` with the same arguments and results, four runs at a time."""
     literally(code)
-    Mb = 1
-    for d in range(counts.shape[0]):
-        Mb *= counts[d]
+    Mb = n_bases(counts)
     n_e = centres.shape[0]
     n_f = counts[0] * counts[1] + 2 * counts[2] * counts[3]  # critic.value_of's scratch
     # Per-entry arrays hold one row per entry, one lane per run. Scratch, allocated and kept alive
@@ -138,18 +92,17 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     n_e = centres.shape[0]
     Mb = vL.shape[0]
     AB = counts[0] * counts[1] + counts[2] * counts[3]
-    dt, g, Mc, m, l, mu_c, mu_p = P[DT], P[G], P[M_CART], P[M_POLE], P[L_HALF], P[MU_C], P[MU_P]
-    gain, x_lim, th_lim, ref_x, ref_th = P[GAIN], P[X_LIM], P[TH_LIM], P[REF_X], P[REF_TH]
-    r_x, r_xd, r_th, r_thd, clip = P[R_X], P[R_XD], P[R_TH], P[R_THD], P[CLIP] != 0.0
-    max_steps = int(P[MAX_STEPS])
-    max_trials = int(P[MAX_TRIALS])
-    ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
-    ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
-    mu, rule, thresh = P[MU], int(P[RULE]), P[THRESH]
-    xi, vmax, vmin, beta = P[XI], P[VMAX], P[VMIN], P[BETA]
-    hp = ac_params(P)
-    zeta, zeta_alone = P[ZETA], P[ZETA_ALONE] != 0.0
-    two_trial = P[TWO_TRIAL] != 0.0
+    dt, g, Mc, m, l, mu_c, mu_p = P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P]
+    gain, x_lim, th_lim, ref_x, ref_th = P[L.GAIN], P[L.X_LIM], P[L.TH_LIM], P[L.REF_X], P[L.REF_TH]
+    r_x, r_xd, r_th, r_thd, clip = P[L.R_X], P[L.R_XD], P[L.R_TH], P[L.R_THD], P[L.CLIP] != 0.0
+    max_steps = int(P[L.MAX_STEPS])
+    max_trials = int(P[L.MAX_TRIALS])
+    ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
+    ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
+    mu, rule, thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
+    hp, xp = ac_params(P), explore_params(P)
+    zeta, zeta_alone = P[L.ZETA], P[L.ZETA_ALONE] != 0.0
+    two_trial = P[L.TWO_TRIAL] != 0.0
     zero = lanes.splat(0.0)
     # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
     # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
@@ -228,8 +181,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             for k in range(W):
                 if ist[I_RUN, k] >= 0:
                     n = lanes.with_lane(n, k, normal(keys[k], ist[I_TOTAL, k]))
-            applied, eps, n, e_filt, _ = exploration_noise(n, V, e_filt, zero, xi, vmax, vmin, EXPLORATION_DOYA,
-                                                           beta, explore, 1.0, False)
+            applied, eps, n, e_filt, _ = exploration_noise(n, V, e_filt, zero, explore, xp)
             o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
         F = gain * mix(o_ico, o_rl, ico_on, ac_on, zeta, zeta_alone)
         # A lane whose F is not finite ends its run before the step (as kernel._run).

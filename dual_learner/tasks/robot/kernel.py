@@ -6,59 +6,12 @@ import math
 import numpy as np
 from numba import njit
 
-from ...core.ico import ico_output
-from ...core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
-from ...core.mixer import mix
+from ... import params as L
+from ...core.critic import n_bases
+from ...core.learners import ac_begin, ac_learn, act, decay_scale, ico_learn
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
-from ...params import (
-    AC_ON,
-    AC_START,
-    ACTOR_RAW,
-    BETA,
-    CRITIC_RAW,
-    DECAY,
-    DT,
-    ELIG_DRAW,
-    EXPL,
-    EXPL_CAP,
-    ICO_ON,
-    ICO_RAW,
-    ICO_START,
-    LEARN_CHECK,
-    MU,
-    PRUNE,
-    RULE,
-    THRESH,
-    VMAX,
-    VMIN,
-    W_BASE,
-    W_BX,
-    W_BY,
-    W_CHECK_AFTER,
-    W_GX,
-    W_GY,
-    W_HALF,
-    W_HEAD,
-    W_HRANGE,
-    W_MAX_STEPS,
-    W_MAX_TRIALS,
-    W_RADIUS,
-    W_REFLEX_GAIN,
-    W_RESET_D,
-    W_REWARD_D,
-    W_REWARD_MODE,
-    W_SENSE,
-    W_SPEED,
-    W_STOP,
-    W_SX,
-    W_SY,
-    W_UCLIP,
-    XI,
-    ZETA,
-    ZETA_ALONE,
-    ac_params,
-)
+from ...params import ac_params, explore_params, mixer_params
 from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, copy, pick
 from .world import (
     END_BLUE,
@@ -89,16 +42,16 @@ T_COLS = 7
 @njit(cache=True, inline="always")
 def sense(x, y, a, W, raw, sc, x0):
     """phi_G, phi_B [rad] into raw, phi / pi into sc, the two reflexes into x0; returns (D_G, D_B)."""
-    pg = bearing(x, y, a, W[W_GX], W[W_GY])
-    pb = bearing(x, y, a, W[W_BX], W[W_BY])
-    dg = proximity(x, y, W[W_GX], W[W_GY], W[W_SENSE])
-    db = proximity(x, y, W[W_BX], W[W_BY], W[W_SENSE])
+    pg = bearing(x, y, a, W[L.W_GX], W[L.W_GY])
+    pb = bearing(x, y, a, W[L.W_BX], W[L.W_BY])
+    dg = proximity(x, y, W[L.W_GX], W[L.W_GY], W[L.W_SENSE])
+    db = proximity(x, y, W[L.W_BX], W[L.W_BY], W[L.W_SENSE])
     raw[0] = pg
     raw[1] = pb
     sc[0] = pg / math.pi
     sc[1] = pb / math.pi
-    x0[0] = reflex_of(pg, dg, W[W_REWARD_D], W[W_REFLEX_GAIN])
-    x0[1] = reflex_of(pb, db, W[W_REWARD_D], W[W_REFLEX_GAIN])
+    x0[0] = reflex_of(pg, dg, W[L.W_REWARD_D], W[L.W_REFLEX_GAIN])
+    x0[1] = reflex_of(pb, db, W[L.W_REWARD_D], W[L.W_REFLEX_GAIN])
     return dg, db
 
 
@@ -119,7 +72,7 @@ def trace_row(trace, steps, dt, x, y, a, raw, u):
 def start_heading(W, seed, run, trial):
     """A learning trial's start heading, uniform within +-heading_range of the mean."""
     u1, _ = uniform_pair(stream_key(seed, run, STREAM_INITIAL), trial)
-    return W[W_HEAD] + W[W_HRANGE] * (2.0 * u1 - 1.0)
+    return W[L.W_HEAD] + W[L.W_HRANGE] * (2.0 * u1 - 1.0)
 
 
 @njit(cache=True, nogil=True)
@@ -130,18 +83,18 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     Returns (end, steps, total, s_sig, arrived): arrived if the trial ended at a terminal step with
     positive reward (a goal arrival, which lowers the exploration)."""
     y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n = scratch
-    dt = P[DT]
-    ico_raw, actor_raw, critic_raw = P[ICO_RAW] != 0.0, P[ACTOR_RAW] != 0.0, P[CRITIC_RAW] != 0.0
-    prune = P[PRUNE]
-    hp = ac_params(P)
+    dt = P[L.DT]
+    ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
+    prune = P[L.PRUNE]
+    hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
     program = hp.timing == TIMING_PROGRAM
-    learn_ac = (not check) or P[LEARN_CHECK] != 0.0
-    scale = 0.0 if check else decay_scale(arrivals, P[DECAY])
-    speed, base, uclip, half, radius = W[W_SPEED], W[W_BASE], W[W_UCLIP], W[W_HALF], W[W_RADIUS]
-    max_steps = int(W[W_MAX_STEPS])
-    x, y, a = W[W_SX], W[W_SY], heading
+    learn_ac = (not check) or P[L.LEARN_CHECK] != 0.0
+    scale = 0.0 if check else decay_scale(arrivals, P[L.DECAY])
+    speed, base, uclip, half, radius = W[L.W_SPEED], W[L.W_BASE], W[L.W_UCLIP], W[L.W_HALF], W[L.W_RADIUS]
+    max_steps = int(W[L.W_MAX_STEPS])
+    x, y, a = W[L.W_SX], W[L.W_SY], heading
     dg_prev, db_prev = sense(x, y, a, W, raw, sc, x0)
-    reward_mode = int(W[W_REWARD_MODE])
+    reward_mode = int(W[L.W_REWARD_MODE])
     V = 0.0
     inv_z = 0.0
     if ac_active:
@@ -154,12 +107,8 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     while True:
         pick(raw, sc, ico_raw, z)
         pick(raw, sc, actor_raw, ua)
-        o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
-        o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
-        if ac_active:
-            o_rl, eps, n, e_filt, sigma = ac_act(key, total, V, w, ua, e_filt, s_sig, P[XI], P[VMAX], P[VMIN],
-                                                 int(P[EXPL]), P[BETA], scale, P[EXPL_CAP], P[ELIG_DRAW] != 0.0)
-        u = mix(o_ico, o_rl, ico_act, ac_active, P[ZETA], P[ZETA_ALONE] != 0.0)
+        u, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt, s_sig, scale,
+                                       ac_active, xp, mx)
         trace_row(trace, steps, dt, x, y, a, raw, u)
         if not math.isfinite(u):
             end = END_INVALID
@@ -169,8 +118,8 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
         total += 1
         steps += 1
         dg, db = sense(x, y, a, W, raw, sc, x0_n)
-        end = trial_end(dg, db, touches_wall(x, y, half, radius), steps, max_steps, W[W_RESET_D])
-        R = reward_step(dg, db, dg_prev, db_prev, W[W_REWARD_D], reward_mode)
+        end = trial_end(dg, db, touches_wall(x, y, half, radius), steps, max_steps, W[L.W_RESET_D])
+        R = reward_step(dg, db, dg_prev, db_prev, W[L.W_REWARD_D], reward_mode)
         dg_prev, db_prev = dg, db
         terminal = end == END_GOAL or end == END_BLUE or end == END_WALL
         arrived = terminal and R > 0.0
@@ -182,7 +131,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
                 v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
                 R, terminal, V, eps, sigma, s_sig, learn_ac, True, hp)
         if ico_act and not check:
-            ico_learn(rho, z, x0, x0_n, mask, P[MU], int(P[RULE]), P[THRESH])
+            ico_learn(rho, z, x0, x0_n, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH])
         copy(x0_n, x0)
         if end != END_NONE:
             break
@@ -205,9 +154,9 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
     scratch = make_scratch(centres.shape[0], Mb)
     no_trace = np.empty((0, 7))
     key = stream_key(seed, run, STREAM_EXPLORATION)
-    ico_on, ac_on = P[ICO_ON] != 0.0, P[AC_ON] != 0.0
-    check_after = int(W[W_CHECK_AFTER])
-    max_trials = int(W[W_MAX_TRIALS])
+    ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
+    check_after = int(W[L.W_CHECK_AFTER])
+    max_trials = int(W[L.W_MAX_TRIALS])
     n_rec = rec.shape[0]
     total = 0
     arrivals = 0
@@ -216,8 +165,8 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
     first_pass = 0
     trial = 0
     while trial < max_trials:
-        ico_act = ico_on and n_all >= P[ICO_START]
-        ac_active = ac_on and n_all >= P[AC_START]
+        ico_act = ico_on and n_all >= P[L.ICO_START]
+        ac_active = ac_on and n_all >= P[L.AC_START]
         end, steps, total, s_sig, arrived = robot_trial(
             P, W, centres, inv_widths, offsets, counts, rho0, mask, key, start_heading(W, seed, run, trial), rho, w,
             v, total, arrivals, s_sig, ico_act, ac_active, False, scratch, no_trace)
@@ -232,10 +181,10 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
         if not bad and starts_success_test(end, first_pass, check_after):
             passed = 0
             for j in range(checks.shape[0]):
-                ico_act = ico_on and n_all >= P[ICO_START]
-                ac_active = ac_on and n_all >= P[AC_START]
+                ico_act = ico_on and n_all >= P[L.ICO_START]
+                ac_active = ac_on and n_all >= P[L.AC_START]
                 c_end, _, total, s_sig, _ = robot_trial(
-                    P, W, centres, inv_widths, offsets, counts, rho0, mask, key, W[W_HEAD] + checks[j], rho, w, v,
+                    P, W, centres, inv_widths, offsets, counts, rho0, mask, key, W[L.W_HEAD] + checks[j], rho, w, v,
                     total, arrivals, s_sig, ico_act, ac_active, True, scratch, no_trace)
                 n_all += 1
                 if c_end != END_GOAL:
@@ -254,7 +203,7 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
                 r[R_W + k] = w[k]
         if bad:
             return DIVERGED, first_pass, total, trial, arrivals
-        status = run_status(first_pass, W[W_STOP] != 0.0, trial, max_trials)
+        status = run_status(first_pass, W[L.W_STOP] != 0.0, trial, max_trials)
         if status != RUNNING:
             return status, first_pass, total, trial, arrivals
     return TRIAL_LIMIT, first_pass, total, trial, arrivals
@@ -264,20 +213,13 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
 def run_many_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, status,
                    first, steps, trials, arrivals, weights, recs):
     """Runs runs[i] into row i; weights[i] receives (rho, w); recs is (n, max_trials or 0, R_COLS)."""
-    Mb = 1
-    for d in range(counts.shape[0]):
-        Mb *= counts[d]
+    Mb = n_bases(counts)
     for i in range(runs.shape[0]):
         rho = np.zeros(2)
         w = np.zeros(2)
         v = np.zeros(Mb)
-        st, fp, to, tr, ar = run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed,
-                                       runs[i], rho, w, v, recs[i])
-        status[i] = st
-        first[i] = fp
-        steps[i] = to
-        trials[i] = tr
-        arrivals[i] = ar
+        status[i], first[i], steps[i], trials[i], arrivals[i] = run_robot(
+            P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i], rho, w, v, recs[i])
         weights[i, :2] = rho
         weights[i, 2:] = w
 
@@ -287,11 +229,9 @@ def rollout_robot(P, W, centres, inv_widths, offsets, counts, rho0, mask, rho, w
                   trace):
     """Fixed weights, no exploration, no learning (Figs. 17-20): one trial from the start at
     `heading` [rad]; trace receives the path. Returns (end, steps)."""
-    Mb = 1
-    for d in range(counts.shape[0]):
-        Mb *= counts[d]
+    Mb = n_bases(counts)
     Q = P.copy()
-    Q[LEARN_CHECK] = 0.0
+    Q[L.LEARN_CHECK] = 0.0
     end, steps, _, _, _ = robot_trial(Q, W, centres, inv_widths, offsets, counts, rho0, mask, np.uint64(0), heading,
                                    rho.copy(), w.copy(), np.zeros(Mb), 0, 0, 0.0, use_ico, use_rl, True,
                                    make_scratch(centres.shape[0], Mb), trace)
