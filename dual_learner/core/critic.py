@@ -15,6 +15,7 @@ from numba.extending import overload
 
 from ..simd.arrays import axpy
 from ..simd.generic import put_weight, select, weight, zero_like
+from ..simd.lanes import WIDTH
 from ..simd.libm import exp, exp4
 
 # Unsigned indices in the hot loops: numba adds a negative-index check to every signed index it
@@ -117,7 +118,7 @@ def _ov_exp_first(e, n):
     if isinstance(e, types.Array) and e.ndim == 2:
         def rows(e, n):
             for j in range(n):
-                exp4(e[j], uint64(0))
+                exp4(e, uint64(WIDTH) * j)
         return rows
 
     def flat(e, n):

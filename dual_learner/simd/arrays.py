@@ -36,7 +36,8 @@ def _ov_axpy(y, y_off, a, x, x_off, n):
     if isinstance(y, types.Array) and y.ndim == 2:
         def rows(y, y_off, a, x, x_off, n):
             for k in range(n):
-                lanes.store(y[y_off + k], 0, lanes.load(y[y_off + k], 0) + a * lanes.load(x[x_off + k], 0))
+                yk, xk = uint64(WIDTH) * (y_off + k), uint64(WIDTH) * (x_off + k)
+                lanes.store(y, yk, lanes.load(y, yk) + a * lanes.load(x, xk))
         return rows
 
     def flat(y, y_off, a, x, x_off, n):

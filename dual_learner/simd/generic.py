@@ -3,10 +3,10 @@ take the lane-by-lane select, with the same operations in each lane. A function 
 helpers compiles for either type, so one function serves the one-run kernel, the graph's roles and
 the four-lane kernel. (Not inlined at numba's IR level, whose inliner warns on their branches; LLVM
 inlines them.)"""
-from numba import types
-from numba.extending import overload
+from numba import types, uint64
+from numba.extending import overload, register_jitable
 
-from .lanes import LanesType, any_set, fabs, load, splat, store, where
+from .lanes import WIDTH, LanesType, any_set, fabs, load, splat, store, where
 
 
 def select(c, a, b):
@@ -39,15 +39,32 @@ def zero_like(x):
 
 
 def weight(w, k):
-    """Weight k: w[k] of an (n,) array, or the Lanes of row k of an (n, WIDTH) array (one value
-    per lane)."""
+    """Weight k: w[k] of an (n,) array, or the Lanes of row k of a C-contiguous (n, WIDTH) array
+    (one value per lane)."""
     return w[k]
+
+
+@register_jitable(inline="always")
+def _row_signed(k):
+    return WIDTH * k
+
+
+@register_jitable(inline="always")
+def _row_unsigned(k):
+    return uint64(WIDTH) * k
+
+
+def _row(k):
+    """The offset of row k in a C-contiguous (n, WIDTH) array: a constant stride, in k's
+    signedness (int64 times uint64 would be a float)."""
+    return _row_unsigned if isinstance(k, types.Integer) and not k.signed else _row_signed
 
 
 @overload(weight)
 def _ov_weight(w, k):
     if isinstance(w, types.Array) and w.ndim == 2:
-        return lambda w, k: load(w[k], 0)
+        row = _row(k)
+        return lambda w, k: load(w, row(k))
     return lambda w, k: w[k]
 
 
@@ -59,9 +76,10 @@ def put_weight(w, k, value):
 @overload(put_weight)
 def _ov_put_weight(w, k, value):
     if isinstance(w, types.Array) and w.ndim == 2:
+        row = _row(k)
         if isinstance(value, LanesType):
-            return lambda w, k, value: store(w[k], 0, value)
-        return lambda w, k, value: store(w[k], 0, splat(value))
+            return lambda w, k, value: store(w, row(k), value)
+        return lambda w, k, value: store(w, row(k), splat(value))
 
     def put(w, k, value):
         w[k] = value
