@@ -118,7 +118,8 @@ def main():
     cfg = config.load(args.config)
     warm_up()
     for _ in range(args.engine_only):
-        print(f"engine, combined learner, 1 thread : {engine_rate(cfg, args.runs) / 1e6:8.3f} M steps/s per core")
+        print(f"engine, combined learner, 1 thread : {engine_rate(cfg, args.runs) / 1e6:8.3f} M steps/s per core; "
+              f"one run at a time {engine_rate(cfg, args.runs, kernel='scalar') / 1e6:.3f}", flush=True)
     if args.engine_only:
         return
     eng = engine_rate(cfg, args.runs)
