@@ -94,6 +94,50 @@ def gym_rate(steps=100000):
     return steps / (time.perf_counter() - t)
 
 
+def sweep_rate(cfg, threads, chunk=25, n_theta=13, n_x=25, runs=2):
+    """A real sweep, as fig6 runs one: the combined learner over the Fig. 6 grid (13 x 25 points x 2
+    runs by default), whole learning runs, chunks of `chunk` runs. Returns (steps/s summed over the
+    threads, lanes busy, threads' utilisation)."""
+    from dual_learner.engine import sweep
+    from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
+    thetas, xs = grid_axes(n_theta, n_x)
+    T, X = np.meshgrid(thetas, xs, indexing="ij")
+    inits = np.repeat(np.column_stack([X.ravel(), T.ravel()]), runs, axis=0)
+    before = sweep.LANES_BUSY.copy()
+    t = time.perf_counter()
+    r = run_batch(learner_cfg(cfg, "combined"), inits, np.arange(len(inits)), threads=threads, chunk=chunk,
+                  progress=False)
+    el = time.perf_counter() - t
+    busy = sweep.LANES_BUSY - before
+    last = sweep.LAST_SWEEP
+    return r["steps"].sum() / el, busy[0] / busy[1], last["busy_s"] / (last["threads"] * last["elapsed_s"])
+
+
+# Floating-point operations of one combined step, counted from the code (sin, cos, exp and log as
+# the operations of their polynomials): RK4 4 x (accelerations 25 + sin and cos 40) + 20; the
+# scaled inputs 16; the critic's 15 exponentials 15 x (3 + 15) and Z 18; its factors 36; V
+# 162 x 2 + 36; its update 162 x 2 + the overlap 30; TD error, actor, ICO, mixer and the
+# noise's log and cos 80.
+FLOPS_PER_STEP = 4 * (25 + 40) + 20 + 16 + 15 * 18 + 18 + 36 + 162 * 2 + 36 + 162 * 2 + 30 + 80
+
+
+def core_peak():
+    """(GHz, double-precision flops per cycle) of one core: 2 FMA units x 8 doubles x 2 with
+    AVX-512 (avx512f), x 4 doubles with AVX2, else 2 x 2 x 2."""
+    ghz, flags = None, ""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("cpu MHz") and ghz is None:
+                    ghz = float(line.split(":")[1]) / 1000.0
+                elif line.startswith("flags") and not flags:
+                    flags = line
+    except OSError:
+        pass
+    width = 8 if " avx512f" in flags else (4 if " avx2" in flags else 2)
+    return ghz, 2 * width * 2
+
+
 def sweep_peak_memory(cfg, threads):
     """Peak RSS of a sweep of the full Fig. 6 size (3 x 30,625 runs), trials shortened."""
     from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
@@ -138,6 +182,18 @@ def main():
     else:
         print(f"gymnasium CartPole-v1 env.step only: {gym / 1e6:8.4f} M steps/s   engine / gym   = {eng / gym:,.1f}x")
     print(f"floor 1.5 M steps/s per core       : engine / floor = {eng / 1.5e6:.2f}")
+    cores = os.cpu_count() or 1
+    for chunk in (25, 200):
+        for threads in sorted({1, cores}):
+            rate, lanes, util = sweep_rate(cfg, threads, chunk=chunk)
+            print(f"sweep, {threads} thread{'s' if threads > 1 else ' '}, {chunk:3d}-run chunks: {rate / 1e6:8.3f} M steps/s"
+                  f"   lanes busy {100 * lanes:5.1f} %   threads busy {100 * util:5.1f} %")
+    ghz, per_cycle = core_peak()
+    if ghz:
+        peak = ghz * 1e9 * per_cycle
+        print(f"limit estimate                     : {FLOPS_PER_STEP} flops a combined step x {eng / 1e6:.2f} M steps/s"
+              f" = {FLOPS_PER_STEP * eng / 1e9:.1f} GFLOP/s of a core's {peak / 1e9:.0f} ({ghz:.2f} GHz x {per_cycle}"
+              f" flops/cycle): {100 * FLOPS_PER_STEP * eng / peak:.1f} % of peak")
     before, peak = sweep_peak_memory(cfg, os.cpu_count())
     print(f"full-size Fig. 6 sweep peak RSS    : {peak:8.0f} MiB (before the sweep {before:.0f} MiB; limit 2048 MiB)")
 

@@ -114,6 +114,9 @@ def test_resume_from_chunks(paper_cfg, tmp_path):
     b = run_batch(cfg, INITS, np.arange(6), chunk=2, chunk_dir=str(tmp_path), label="t", progress=False)
     assert np.array_equal(b["steps"][:2], a["steps"][:2] + 1000)
     assert np.array_equal(b["steps"][2:], a["steps"][2:])
+    # Another chunk size does not read chunks kept with this one (their runs differ).
+    c = run_batch(cfg, INITS, np.arange(6), chunk=3, chunk_dir=str(tmp_path), label="t", progress=False)
+    assert np.array_equal(c["steps"], a["steps"]) and len(sorted(tmp_path.rglob("*.npz"))) == 5
 
 
 def test_progress_rate_ignores_resumed_runs():

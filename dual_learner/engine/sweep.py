@@ -4,6 +4,7 @@ resumes where it stopped and never leaves a half-written file."""
 import hashlib
 import os
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 
@@ -72,8 +73,21 @@ def _kernel_call(pk, fn, code, runs, inits, n_rec):
     args = (pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
             np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
             status, trials, steps, weights, recs, code)
-    _entry(fn, args)(*args)
+    if fn is run_lanes:
+        busy = np.zeros(2, np.int64)
+        args = args[:-1] + (busy, code)
+        _entry(fn, args)(*args)
+        with _BUSY_LOCK:
+            LANES_BUSY[:] += busy
+    else:
+        _entry(fn, args)(*args)
     return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs)
+
+
+# The four-lane kernel's lane steps that stepped a run and those there were, summed over every
+# call of this process (make bench reads their ratio: the lanes' occupancy).
+LANES_BUSY = np.zeros(2, np.int64)
+_BUSY_LOCK = threading.Lock()
 
 
 _ENTRIES = {}
@@ -157,7 +171,9 @@ def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
     pieces = [(i, min(i + chunk, n)) for i in range(0, n, chunk)]
     tag = None
     if chunk_dir:
-        tag = os.path.join(chunk_dir, f"{label.replace(' ', '_')}-{hashlib.sha256(key).hexdigest()[:16]}")
+        # The chunk size is part of the key: a kept chunk holds exactly the runs of its index.
+        digest = hashlib.sha256(key + f"/chunk={chunk}".encode()).hexdigest()[:16]
+        tag = os.path.join(chunk_dir, f"{label.replace(' ', '_')}-{digest}")
         os.makedirs(tag, exist_ok=True)
     results = [None] * len(pieces)
     prog = Progress(n, label) if progress else None
@@ -172,13 +188,18 @@ def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
         else:
             todo.append((ci, a, b, path))
 
+    busy = []
+
     def work(item):
         ci, a, b, path = item
+        t = time.perf_counter()
         res = call(a, b)
+        busy.append(time.perf_counter() - t)
         if path:
             atomic_save(path, **res)
         return ci, res
 
+    t0 = time.perf_counter()
     with ThreadPoolExecutor(max_workers=threads) as ex:
         futs = [ex.submit(work, it) for it in todo]
         try:
@@ -191,7 +212,13 @@ def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
             for f in futs:
                 f.cancel()
             raise
+    LAST_SWEEP.update(threads=threads, elapsed_s=time.perf_counter() - t0, busy_s=sum(busy), chunks=len(todo))
     return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
+
+
+# The last sweep of this process: its threads, wall time, and the time its threads spent in
+# kernel calls (busy_s / (threads * elapsed_s) is the threads' utilisation; make bench prints it).
+LAST_SWEEP = {}
 
 
 def warm_up():

@@ -49,8 +49,9 @@ def eligible(P, counts, code, rho0):
 
 @njit(cache=True, nogil=True)
 def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
-              status, trials, steps, weights, recs, code):
-    """`kernel.run_many` with the same arguments and results, four runs at a time."""
+              status, trials, steps, weights, recs, busy, code):
+    """`kernel.run_many` with the same arguments and results, four runs at a time; busy[0] gains
+    the lane steps that stepped a run, busy[1] the lane steps there were (WIDTH a step)."""
     literally(code)
     Mb = n_bases(counts)
     n_e = centres.shape[0]
@@ -60,7 +61,7 @@ def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, i
     _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
            steps, weights, recs, np.zeros((Mb, W)), np.zeros((n_e, W)), np.zeros((n_e, W)),
            np.zeros((n_e, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)),
-           np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64), code)
+           np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64), busy, code)
 
 
 # Rows of the per-lane integers.
@@ -77,7 +78,7 @@ def _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip):
 
 @njit(cache=True, nogil=True)
 def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
-           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, rhoA, wA, ist, keys, code):
+           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, rhoA, wA, ist, keys, busy, code):
     literally(code)
     offsets, counts = static_offsets(code, offsets), static_counts(code, counts)
     P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
@@ -113,6 +114,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     x0, V, inv_z, e_filt, explore, notcheck, active = zero, zero, zero, zero, zero, zero, zero
     nxt = 0
     n_active = 0
+    lane_steps = loops = 0
     for k in range(W):
         ist[I_RUN, k] = -1
     while True:
@@ -152,6 +154,8 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                 starting = lanes.with_lane(starting, k, 1.0)
         if n_active == 0:
             break
+        lane_steps += n_active
+        loops += 1
         if lanes.any_set(starting):
             s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
             if ac_on:
@@ -252,3 +256,5 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                 active = lanes.with_lane(active, k, 0.0)
                 x, xd = lanes.with_lane(x, k, PARK[0]), lanes.with_lane(xd, k, PARK[1])
                 th, thd = lanes.with_lane(th, k, PARK[2]), lanes.with_lane(thd, k, PARK[3])
+    busy[0] += lane_steps
+    busy[1] += W * loops
