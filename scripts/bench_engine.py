@@ -182,6 +182,7 @@ def main():
     else:
         print(f"gymnasium CartPole-v1 env.step only: {gym / 1e6:8.4f} M steps/s   engine / gym   = {eng / gym:,.1f}x")
     print(f"floor 1.5 M steps/s per core       : engine / floor = {eng / 1.5e6:.2f}")
+    before, peak = sweep_peak_memory(cfg, os.cpu_count())
     cores = os.cpu_count() or 1
     for chunk in (25, 200):
         for threads in sorted({1, cores}):
@@ -194,7 +195,6 @@ def main():
         print(f"limit estimate                     : {FLOPS_PER_STEP} flops a combined step x {eng / 1e6:.2f} M steps/s"
               f" = {FLOPS_PER_STEP * eng / 1e9:.1f} GFLOP/s of a core's {peak / 1e9:.0f} ({ghz:.2f} GHz x {per_cycle}"
               f" flops/cycle): {100 * FLOPS_PER_STEP * eng / peak:.1f} % of peak")
-    before, peak = sweep_peak_memory(cfg, os.cpu_count())
     print(f"full-size Fig. 6 sweep peak RSS    : {peak:8.0f} MiB (before the sweep {before:.0f} MiB; limit 2048 MiB)")
 
 

@@ -38,6 +38,12 @@ def areas(rate):
             "majority": float(100 * (rate >= 0.5).mean())}
 
 
+# Runs per chunk of a Fig. 6 sweep: the four-lane kernel's lanes stand idle only at a chunk's
+# end, while its longest run finishes; 200 runs keep them about 96 % busy against 61 % with one
+# grid point's 25 (make bench), and a paper-scale map still has 153 chunks for the threads.
+FIG6_CHUNK = 200
+
+
 def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEARNERS)):
     thetas, xs = grid_axes(n_theta, n_x)
     if runs < 1:
@@ -52,7 +58,7 @@ def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEA
     for name in learners:
         t0 = time.monotonic()
         res = run_batch(learner_cfg(cfg, name), inits, run_ids, threads=threads, label=f"fig6 {name}",
-                        chunk=runs, chunk_dir=os.path.join(out, "chunks"))
+                        chunk=FIG6_CHUNK, chunk_dir=os.path.join(out, "chunks"))
         ok = (res["status"] == SUCCESS).reshape(n_theta, n_x, runs)
         rate = ok.mean(axis=2)
         maps[name] = rate
