@@ -11,6 +11,7 @@ from dual_learner.engine.sweep import run_batch
 from dual_learner.params import pack
 from dual_learner.simd import generic, lanes
 from dual_learner.simd.borrow import shape_code
+from dual_learner.simd.lanes import WIDTH as W
 from dual_learner.tasks.cartpole import dynamics
 from dual_learner.tasks.cartpole.experiments import learner_cfg
 from dual_learner.tasks.cartpole.lane_kernel import eligible
@@ -94,7 +95,7 @@ def _lane_ops(a, b, out):
     res = (x + y, x - y, x * y, x / y, -x, 2.5 * x, x - 1.5, 3.0 / y, x > y, x < 0.0, x >= y, x <= 0.5,
            lanes.where(x > y, x, y), lanes.fabs(x), lanes.finite(x), x != y)
     for i in range(len(res)):
-        lanes.store(out, 4 * i, res[i])
+        lanes.store(out, W * i, res[i])
     return lanes.any_set(x > 1e300)
 
 
@@ -109,13 +110,13 @@ def test_lane_arithmetic_is_scalar_arithmetic():
     rng = np.random.default_rng(5)
     special = [0.0, -0.0, math.inf, -math.inf, math.nan, 5e-324, 1e308]
     for _ in range(50):
-        a = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), 4)
-        b = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), 4)
-        out = np.empty(4 * 16)
+        a = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), W)
+        b = rng.choice(np.concatenate([rng.normal(0, 10, 8), special]), W)
+        out = np.empty(W * 16)
         big = _lane_ops(a, b, out)
         assert big == bool((a > 1e300).any())
-        got = out.reshape(16, 4)
-        for k in range(4):
+        got = out.reshape(16, W)
+        for k in range(W):
             with np.errstate(all="ignore"):
                 want = np.array(_scalar_ops(float(a[k]), float(b[k])))
             for i in range(16):
@@ -132,7 +133,7 @@ def _generic_on_lanes(a, b, out):
            mixer.mix(x, y, True, True, 0.5, True), mixer.mix(x, y, False, True, 0.5, False),
            dynamics.reflex(x, y, 2.35, 0.2), dynamics.scale(x, 2.4, True), dynamics.failed(x, y, 2.4, 0.2))
     for i in range(len(res)):
-        lanes.store(out, 4 * i, res[i])
+        lanes.store(out, W * i, res[i])
 
 
 @njit(cache=True)
@@ -151,12 +152,12 @@ def test_generic_equations_on_lanes_equal_them_on_floats():
     rng = np.random.default_rng(11)
     special = [0.0, -0.0, 3.0, -3.0, 0.3, -0.3, math.inf, -math.inf, math.nan]
     for _ in range(40):
-        a = rng.choice(np.concatenate([rng.normal(0, 3, 8), special]), 4)
-        b = rng.choice(np.concatenate([rng.normal(0, 1, 8), special]), 4)
-        out = np.empty(4 * 12)
+        a = rng.choice(np.concatenate([rng.normal(0, 3, 8), special]), W)
+        b = rng.choice(np.concatenate([rng.normal(0, 1, 8), special]), W)
+        out = np.empty(W * 12)
         _generic_on_lanes(a, b, out)
-        got = out.reshape(12, 4)
-        for k in range(4):
+        got = out.reshape(12, W)
+        for k in range(W):
             want = _generic_on_floats(float(a[k]), float(b[k]))
             for i in range(12):
                 g, w = got[i, k], want[i]
@@ -172,7 +173,7 @@ def _updates_on_lanes(a, b, rhoA, wA, mask, rule, expl, draw, out):
     actor.actor_update(wA, z, 0.5, y, x, on)
     res = learners.exploration_noise(x, y, 0.5 * x, y, x > 0.0, learners.ExplParams(expl, 2.0, 0.5, -1.0, 0.3, 0.7, draw))
     for i in range(5):
-        lanes.store(out, 4 * i, res[i])
+        lanes.store(out, W * i, res[i])
 
 
 @njit(cache=True)
@@ -194,14 +195,14 @@ def test_updates_and_exploration_on_lanes_equal_them_on_floats(rule, expl):
     bits = lambda v: np.asarray(v, np.float64).view(np.uint64)  # noqa: E731
     learnt = held = 0
     for trial in range(30):
-        a, b = rng.normal(0, 1.5, 4), rng.normal(0, 0.8, 4)
-        rho0, w0 = rng.normal(0, 1, (4, 4)), rng.normal(0, 1, (4, 4))
+        a, b = rng.normal(0, 1.5, W), rng.normal(0, 0.8, W)
+        rho0, w0 = rng.normal(0, 1, (4, W)), rng.normal(0, 1, (4, W))
         mask = np.array([[1, 0, 1, 1]], np.int64)
-        rhoA, wA, out = rho0.copy(), w0.copy(), np.empty(20)
+        rhoA, wA, out = rho0.copy(), w0.copy(), np.empty(5 * W)
         draw = trial % 2 == 1
         _updates_on_lanes(a, b, rhoA, wA, mask, rule, expl, draw, out)
-        got = out.reshape(5, 4)
-        for k in range(4):
+        got = out.reshape(5, W)
+        for k in range(W):
             rho, w = rho0[:, k].copy(), w0[:, k].copy()
             want = _updates_on_floats(float(a[k]), float(b[k]), rho, w, mask, rule, expl, draw)
             assert (bits(rhoA[:, k]) == bits(rho)).all() and (bits(wA[:, k]) == bits(w)).all()

@@ -9,6 +9,7 @@ from numba import njit
 
 from dual_learner.simd import lanes
 from dual_learner.simd.arrays import axpy4
+from dual_learner.simd.lanes import WIDTH as W
 from dual_learner.simd.libm import SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, exp, exp4, sin
 
 
@@ -29,7 +30,7 @@ def _inline_exp(xs, out):
 
 @njit(cache=True)
 def _four_wide_exp(xs):
-    for i in range(0, xs.shape[0] - 3, 4):
+    for i in range(0, xs.shape[0] - W + 1, W):
         exp4(xs, i)
 
 
@@ -67,7 +68,7 @@ def test_exp_equals_libm_bitwise():
         rng.normal(0.0, 5.0, 200_000),
         np.array(special)])
     rng.shuffle(xs)  # the rare arguments land in every lane of exp4
-    xs = np.concatenate([xs, -np.ones(-len(xs) % 4)])
+    xs = np.concatenate([xs, -np.ones(-len(xs) % W)])
     a, b = np.empty_like(xs), np.empty_like(xs)
     _inline_exp(xs, a)
     _libm_exp(xs, b)
@@ -80,22 +81,23 @@ def test_exp_equals_libm_bitwise():
 
 @njit(cache=True)
 def _axpy_blocks(y, yo, a, x, xo, n):
-    for k in range(0, n, 4):
+    for k in range(0, n, W):
         axpy4(y, yo + k, a, x, xo + k)
 
 
 def test_axpy4_equals_the_scalar_loop_bitwise():
     rng = np.random.default_rng(3)
-    x = rng.normal(size=40)
-    y = rng.normal(size=30)
+    n = 5 * W
+    x = rng.normal(size=n + 20)
+    y = rng.normal(size=n + 10)
     a = rng.normal()
     want = y.copy()
-    want[5:25] = want[5:25] + a * x[11:31]
+    want[5:5 + n] = want[5:5 + n] + a * x[11:11 + n]
     got = y.copy()
-    _axpy_blocks(got, 5, a, x, 11, 20)
+    _axpy_blocks(got, 5, a, x, 11, n)
     assert got.view(np.uint64).tolist() == want.view(np.uint64).tolist()
-    # Entries outside the 20 written are untouched.
-    assert (got[:5] == y[:5]).all() and (got[25:] == y[25:]).all()
+    # Entries outside the n written are untouched.
+    assert (got[:5] == y[:5]).all() and (got[5 + n:] == y[5 + n:]).all()
 
 
 def test_sincos_table_is_sin_and_cos_of_i_over_128():
@@ -136,7 +138,7 @@ def _inline_sincos(xs, s, c):
 
 @njit(cache=True)
 def _lanes_sincos(xs, s, c):
-    for i in range(0, xs.shape[0] - 3, 4):
+    for i in range(0, xs.shape[0] - W + 1, W):
         v = lanes.load(xs, i)
         lanes.store(s, i, sin(v))
         lanes.store(c, i, cos(v))
@@ -161,7 +163,7 @@ def test_sin_cos_equal_libm_bitwise():
         rng.uniform(-4.0, 4.0, 50_000),           # outside the range: libm's own result
         np.array(edges)])
     rng.shuffle(xs)
-    xs = np.concatenate([xs, np.zeros(-len(xs) % 4)])
+    xs = np.concatenate([xs, np.zeros(-len(xs) % W)])
     want_s, want_c = np.empty_like(xs), np.empty_like(xs)
     _libm_sincos(xs, want_s, want_c)
     for fn in (_inline_sincos, _lanes_sincos):

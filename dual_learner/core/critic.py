@@ -123,9 +123,9 @@ def _ov_exp_first(e, n):
 
     def flat(e, n):
         j = uint64(0)
-        while j + uint64(4) <= n:
+        while j + uint64(WIDTH) <= n:
             exp4(e, j)
-            j += uint64(4)
+            j += uint64(WIDTH)
         while j < n:
             e[j] = exp(e[j])
             j += uint64(1)

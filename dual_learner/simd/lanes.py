@@ -14,6 +14,8 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic, models, overload, register_model
 
+# Four doubles (one ymm register). Eight (one zmm register, AVX-512) compile and give the same
+# results, but measured slower on a whole sweep (docs/PERFORMANCE.md).
 WIDTH = 4
 _VEC = ir.VectorType(ir.DoubleType(), WIDTH)
 
@@ -197,7 +199,7 @@ def where(typingctx, cond, a, b):
 
 
 def _fabs_ir(builder, v):
-    fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), "llvm.fabs.v4f64")
+    fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), f"llvm.fabs.v{WIDTH}f64")
     return builder.call(fn, [v])
 
 
