@@ -128,10 +128,10 @@ def test_learned_sigma_step_is_unbiased():
 
 def test_actor_reset_large_weights():
     w = np.array([50.9, -51.0, 3.0, 60.0])
-    actor.reset_large(w, 51.0)
+    actor.reset_large(w, 51.0, True)
     assert list(w) == [50.9, 0.0, 3.0, 0.0]
     w = np.array([1e6])
-    actor.reset_large(w, 0.0)
+    actor.reset_large(w, 0.0, True)
     assert w[0] == 1e6
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from numba import njit
 
+from dual_learner import params as L
 from dual_learner.core import actor, ico, learners, mixer, td
 from dual_learner.engine.sweep import run_batch
 from dual_learner.params import pack
@@ -32,6 +33,10 @@ CASES = {
     # A reflex weight of 1e300 makes the force infinite at the first reflex (huge exploration no
     # longer does: a state far outside the critic's grid is silent, not NaN).
     "diverging": {"ico_learner.rho0": [1e300], "actor_critic.xi": 1e3},
+    "cap_draw_filter_no_terminal_delta": {"actor_critic.exploration_cap": 0.3, "actor_critic.eligibility_noise": "draw",
+                                          "actor_critic.noise_filter": 0.2, "actor_critic.td_terminal": "none"},
+    "weight_reset_second_success": {"actor_critic.w_reset": 2.0, "cartpole_sim.success_rule": "second_success",
+                                    "cartpole_sim.max_trial_steps": 800},
 }
 
 
@@ -70,15 +75,31 @@ def test_lanes_equal_for_each_learner_alone(paper_cfg, learner):
     _same(a, b)
 
 
-def test_single_run_and_uncovered_configurations(paper_cfg, authors_cfg):
+@pytest.mark.parametrize("learner", ["combined", "actor_critic", "ico"])
+def test_lanes_equal_for_the_authors_program(authors_cfg, learner):
+    """The authors' program's conventions (learned sigma, pruned critic, its update timing, the
+    weight reset, the second_success rule, velocities drawn per trial) in four lanes."""
+    cfg = _cfg(authors_cfg, {"cartpole_sim.max_trial_steps": 1500}, learner)
+    pk = pack(cfg)
+    assert pk.P[L.PRUNE] > 0.0 and int(pk.P[L.EXPL]) == actor.EXPLORATION_LEARNED
+    assert eligible(pk.P, pk.counts, shape_code(pk.counts), pk.rho0)
+    inits = INITS + INITS[:3]
+    kw = dict(record_trials=True, threads=1, progress=False)
+    a = run_batch(cfg, inits, np.arange(len(inits)), kernel="lanes", **kw)
+    b = run_batch(cfg, inits, np.arange(len(inits)), kernel="scalar", **kw)
+    _same(a, b)
+    assert len(set(a["steps"].tolist())) > 3
+
+
+def test_single_run_and_uncovered_configurations(paper_cfg):
     cfg = _cfg(paper_cfg, {})
     a = run_batch(cfg, INITS[:1], [3], kernel="lanes", progress=False)
     b = run_batch(cfg, INITS[:1], [3], kernel="scalar", progress=False)
     _same(a, b)
-    # The authors' pruned critic and learned sigma, and a learner switched on late, are not
-    # covered: "auto" runs them one at a time, "lanes" refuses before any work.
+    # A learner switched on late (Fig. 12) is not covered: "auto" runs it one at a time,
+    # "lanes" refuses before any work.
     late = _cfg(paper_cfg, {"actor_critic.start_trial": 5})
-    for c in (_cfg(authors_cfg, {}), late):
+    for c in (late,):
         pk = pack(c)
         assert not eligible(pk.P, pk.counts, shape_code(pk.counts), pk.rho0)
         with pytest.raises(ValueError, match="four-lane"):

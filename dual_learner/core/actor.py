@@ -75,10 +75,10 @@ def learned_sigma_update(w, x, s, eps, sigma, alpha, sigma_rate, sigma_max, delt
 
 
 @njit(cache=True, inline="always")
-def reset_large(w, limit):
-    """The authors' program sets an actor weight to 0 once |w_k| >= limit (its (int)|k| > 50);
-    limit <= 0: never."""
+def reset_large(w, limit, on):
+    """The authors' program sets an actor weight to 0 once |w_k| >= limit (its (int)|k| > 50),
+    where `on` holds; limit <= 0: never."""
     if limit > 0.0:
         for k in range(w.shape[0]):
             wk = weight(w, k)
-            put_weight(w, k, select(absolute(wk) >= limit, 0.0, wk))
+            put_weight(w, k, select(both(on, absolute(wk) >= limit), 0.0, wk))

@@ -102,7 +102,7 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
             actor_update(w, ua, alpha, delta, eps, on)
         elif any_of(both(sigma > 0.0, eps != 0.0)):
             s = learned_sigma_update(w, ua, s, eps, sigma, alpha, sigma_rate, xi, delta, on)
-        reset_large(w, w_reset)
+        reset_large(w, w_reset, on)
         if timing == TIMING_PROGRAM:
             update_value_kept(v, e_new, inv_z_new, lam * delta, e_new, inv_z_new, V_next, offsets,
                               counts, prune, y_new, y_new)

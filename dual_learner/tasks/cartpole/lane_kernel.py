@@ -11,9 +11,10 @@ The exploration noise is drawn lane by lane (`core.noise`), and the ends of tria
 handled lane by lane. A lane whose run ends takes the next run of the batch; at the end of a
 batch lanes stand idle.
 
-Covered: learners switched on from the first trial, Doya's exploration (Eq. 4), no critic
-pruning, one reflex, a four-dimensional critic grid with a static shape. `eligible` says whether a
-configuration is; the sweep runs the others with `kernel.run_many`.
+Covered: learners switched on from the first trial, one reflex, a four-dimensional critic grid
+with a static shape (every option of the learners, the authors' program's included). `eligible`
+says whether a configuration is; the sweep runs the others (Fig. 12's late starts) with
+`kernel.run_many`.
 """
 import math
 
@@ -21,13 +22,13 @@ import numpy as np
 from numba import literally, njit
 
 from ... import params as L
-from ...core.actor import EXPLORATION_DOYA, actor_output
+from ...core.actor import actor_output
 from ...core.critic import n_bases
 from ...core.ico import ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, exploration_noise
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, normal, stream_key
-from ...core.td import TERMINAL_NONE
+from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, explore_params
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
@@ -42,9 +43,7 @@ W = lanes.WIDTH
 def eligible(P, counts, code, rho0):
     """Whether run_lanes covers this configuration (else use kernel.run_many)."""
     return (code != 0 and len(counts) == 4 and P[L.ICO_START] == 0.0 and P[L.AC_START] == 0.0
-            and not P[L.PRUNE] > 0.0 and int(P[L.EXPL]) == EXPLORATION_DOYA and len(rho0) == 1
-            and P[L.TD_TIMING] == 0.0 and P[L.ACTOR_RESET] == 0.0 and int(P[L.TWO_TRIAL]) != L.RULE_SECOND_SUCCESS
-            and int(P[L.TD_TERM]) != TERMINAL_NONE and P[L.EXPL_CAP] == 1.0 and P[L.ELIG_DRAW] == 0.0)
+            and len(rho0) == 1)
 
 
 @njit(cache=True, nogil=True)
@@ -55,7 +54,7 @@ def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, i
     literally(code)
     Mb = n_bases(counts)
     n_e = centres.shape[0]
-    n_f = counts[0] * counts[1] + 2 * counts[2] * counts[3]  # critic.value_of's scratch
+    n_f = max(counts[0] * counts[1] + 2 * counts[2] * counts[3], Mb)  # critic.value_of's scratch
     # Per-entry arrays hold one row per entry, one lane per run. Scratch, allocated and kept alive
     # here so that _lanes may use views without an owner.
     _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
@@ -92,7 +91,10 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     n_rec = recs.shape[1]
     n_e = centres.shape[0]
     Mb = vL.shape[0]
-    AB = counts[0] * counts[1] + counts[2] * counts[3]
+    prune = P[L.PRUNE]
+    # What value_of of a state leaves in f for the next step: the factors, or with pruning all M
+    # activations.
+    n_kept = Mb if prune > 0.0 else counts[0] * counts[1] + counts[2] * counts[3]
     dt, g, Mc, m, l, mu_c, mu_p = P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P]
     gain, x_lim, th_lim, ref_x, ref_th = P[L.GAIN], P[L.X_LIM], P[L.TH_LIM], P[L.REF_X], P[L.REF_TH]
     r_x, r_xd, r_th, r_thd, clip = P[L.R_X], P[L.R_XD], P[L.R_TH], P[L.R_THD], P[L.CLIP] != 0.0
@@ -103,7 +105,8 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     mu, rule, thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
     hp, xp = ac_params(P), explore_params(P)
     zeta, zeta_alone = P[L.ZETA], P[L.ZETA_ALONE] != 0.0
-    two_trial = P[L.TWO_TRIAL] != 0.0
+    two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
+    program = hp.timing == TIMING_PROGRAM
     zero = lanes.splat(0.0)
     # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
     # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
@@ -112,6 +115,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     x, xd, th, thd = lanes.splat(PARK[0]), lanes.splat(PARK[1]), lanes.splat(PARK[2]), lanes.splat(PARK[3])
     s0, s1, s2, s3 = zero, zero, zero, zero
     x0, V, inv_z, e_filt, explore, notcheck, active = zero, zero, zero, zero, zero, zero, zero
+    s_sig = zero  # the learned sigma's parameter s, per run
     nxt = 0
     n_active = 0
     lane_steps = loops = 0
@@ -136,6 +140,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                     wA[q, k] = 0.0
                 for j in range(Mb):
                     vL[j, k] = 0.0
+                s_sig = lanes.with_lane(s_sig, k, 0.0)
                 active = lanes.with_lane(active, k, 1.0)
             if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
                 i = ist[I_RUN, k]
@@ -161,10 +166,10 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             if ac_on:
                 # ac_begin of the new trials' first states, kept only in their lanes.
                 uc = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
-                iz, Vs = ac_begin(vL, uc, centres, inv_widths, offsets, counts, 0.0, e_tmp, f_tmp, hp.timing)
+                iz, Vs = ac_begin(vL, uc, centres, inv_widths, offsets, counts, prune, e_tmp, f_tmp, hp.timing)
                 for j in range(n_e):
                     put_weight(e_old, j, lanes.where(starting, weight(e_tmp, j), weight(e_old, j)))
-                for j in range(AB):
+                for j in range(n_kept):
                     put_weight(f_old, j, lanes.where(starting, weight(f_tmp, j), weight(f_old, j)))
                 inv_z = lanes.where(starting, iz, inv_z)
                 V = lanes.where(starting, Vs, V)
@@ -179,13 +184,13 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         if ico_on:
             o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
         o_rl = zero
-        eps = zero
+        eps = sigma = zero
         if ac_on:
             n = zero
             for k in range(W):
                 if ist[I_RUN, k] >= 0:
                     n = lanes.with_lane(n, k, normal(keys[k], ist[I_TOTAL, k]))
-            applied, eps, n, e_filt, _ = exploration_noise(n, V, e_filt, zero, explore, xp)
+            applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
             o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
         F = gain * mix(o_ico, o_rl, ico_on, ac_on, zeta, zeta_alone)
         # A lane whose F is not finite ends its run before the step (as kernel._run).
@@ -199,9 +204,12 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         if ac_on:
             # Factors of x', TD error (Eq. 9), actor (Eq. 5, in the lanes that stepped), critic (Eq. 8).
             uc = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
-            _, V, _, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths, offsets,
-                                      counts, 0.0, (a0, a1, a2, a3), lanes.where(fail, -1.0, 0.0), fail, V, eps,
-                                      zero, zero, True, stepping, hp)
+            ua = (a0, a1, a2, a3)
+            if program:  # the actor learns with the inputs of x'
+                ua = (x, xd, th, thd) if actor_raw else (s0, s1, s2, s3)
+            _, V, s_sig, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths, offsets,
+                                          counts, prune, ua, lanes.where(fail, -1.0, 0.0), fail, V, eps, sigma, s_sig,
+                                          True, stepping, hp)
         x0n = reflex(x, th, ref_x, ref_th)
         if ico_on:
             # Eq. 2 where the rule lets it learn, outside two-trial checks.
@@ -241,7 +249,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             for q in range(4):
                 if not (math.isfinite(rhoA[q, k]) and math.isfinite(wA[q, k])):
                     diverged = True
-            result, chk = trial_result(diverged, ends == ENDS_LIMIT, ist[I_CHECK, k] != 0, two_trial, False,
+            result, chk = trial_result(diverged, ends == ENDS_LIMIT, ist[I_CHECK, k] != 0, two_trial, for_good,
                                        trial, max_trials)
             ist[I_CHECK, k] = 1 if chk else 0
             if result != RUNNING:
