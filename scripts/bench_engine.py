@@ -16,6 +16,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 from dual_learner import config  # noqa: E402
 from dual_learner.engine.sweep import run_batch, warm_up  # noqa: E402
+from dual_learner.tasks.cartpole.experiments import FIG6_CHUNK  # noqa: E402
 
 
 def engine_rate(cfg, runs=16, static_shape=True, kernel="auto"):
@@ -113,6 +114,15 @@ def sweep_rate(cfg, threads, chunk=25, n_theta=13, n_x=25, runs=2):
     return r["steps"].sum() / el, busy[0] / busy[1], last["busy_s"] / (last["threads"] * last["elapsed_s"])
 
 
+def fig6_steps():
+    """Steps of the paper-scale Fig. 6 with the paper preset, from its committed summary."""
+    import json
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results", "fig6_paper_25x49",
+                        "summary.json")
+    with open(path) as f:
+        return sum(v["total_steps"] for v in json.load(f)["learners"].values())
+
+
 # Floating-point operations of one combined step, counted from the code (sin, cos, exp and log as
 # the operations of their polynomials): RK4 4 x (accelerations 25 + sin and cos 40) + 20; the
 # scaled inputs 16; the critic's 15 exponentials 15 x (3 + 15) and Z 18; its factors 36; V
@@ -184,11 +194,18 @@ def main():
     print(f"floor 1.5 M steps/s per core       : engine / floor = {eng / 1.5e6:.2f}")
     before, peak = sweep_peak_memory(cfg, os.cpu_count())
     cores = os.cpu_count() or 1
-    for chunk in (25, 200):
+    rates = {}
+    for chunk in (25, FIG6_CHUNK):
         for threads in sorted({1, cores}):
             rate, lanes, util = sweep_rate(cfg, threads, chunk=chunk)
+            rates[chunk, threads] = rate
             print(f"sweep, {threads} thread{'s' if threads > 1 else ' '}, {chunk:3d}-run chunks: {rate / 1e6:8.3f} M steps/s"
                   f"   lanes busy {100 * lanes:5.1f} %   threads busy {100 * util:5.1f} %")
+    best = rates[FIG6_CHUNK, cores]
+    print(f"goal, >= 16 M steps/s on a sweep   : {best / 1e6:8.3f} M steps/s on {cores} cores ({best / 16e6:.2f} of the goal)")
+    steps = fig6_steps()
+    print(f"goal, paper-scale Fig. 6 <= 600 s  : about {steps / best:.0f} s at this rate ({steps:.3g} steps;"
+          " the actor-critic's and ICO's runs step faster than the combined learner's)")
     ghz, per_cycle = core_peak()
     if ghz:
         peak = ghz * 1e9 * per_cycle
