@@ -208,10 +208,10 @@ def main():
           " the actor-critic's and ICO's runs step faster than the combined learner's)")
     ghz, per_cycle = core_peak()
     if ghz:
-        peak = ghz * 1e9 * per_cycle
+        flops = ghz * 1e9 * per_cycle
         print(f"limit estimate                     : {FLOPS_PER_STEP} flops a combined step x {eng / 1e6:.2f} M steps/s"
-              f" = {FLOPS_PER_STEP * eng / 1e9:.1f} GFLOP/s of a core's {peak / 1e9:.0f} ({ghz:.2f} GHz x {per_cycle}"
-              f" flops/cycle): {100 * FLOPS_PER_STEP * eng / peak:.1f} % of peak")
+              f" = {FLOPS_PER_STEP * eng / 1e9:.1f} GFLOP/s of a core's {flops / 1e9:.0f} ({ghz:.2f} GHz x {per_cycle}"
+              f" flops/cycle): {100 * FLOPS_PER_STEP * eng / flops:.1f} % of peak")
     print(f"full-size Fig. 6 sweep peak RSS    : {peak:8.0f} MiB (before the sweep {before:.0f} MiB; limit 2048 MiB)")
 
 
