@@ -29,7 +29,7 @@ from ...core.learners import ac_begin, ac_learn, exploration_noise
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, normal, stream_key
 from ...core.td import TIMING_PROGRAM
-from ...params import ac_params, explore_params
+from ...params import ac_params, explore_params, mixer_params
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ...simd.generic import put_weight, weight
@@ -103,8 +103,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
     ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
     mu, rule, thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
-    hp, xp = ac_params(P), explore_params(P)
-    zeta, zeta_alone = P[L.ZETA], P[L.ZETA_ALONE] != 0.0
+    hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
     two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
     program = hp.timing == TIMING_PROGRAM
     zero = lanes.splat(0.0)
@@ -192,7 +191,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                     n = lanes.with_lane(n, k, normal(keys[k], ist[I_TOTAL, k]))
             applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
             o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
-        F = gain * mix(o_ico, o_rl, ico_on, ac_on, zeta, zeta_alone)
+        F = gain * mix(o_ico, o_rl, ico_on, ac_on, mx[0], mx[1])
         # A lane whose F is not finite ends its run before the step (as kernel._run).
         stepping = lanes.where(active, lanes.finite(F), 0.0)
         F = lanes.where(stepping, F, 0.0)
