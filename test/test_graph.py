@@ -43,8 +43,11 @@ def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
 
-@pytest.mark.parametrize("preset", ["paper", "paper_range15", "authors_code"])
-def test_lockstep_graph_equals_engine(ros_graph, preset):
+@pytest.mark.parametrize("preset,executor", [("paper", "events"), ("paper_range15", "events"),
+                                             ("authors_code", "events"), ("paper", "single")])
+def test_lockstep_graph_equals_engine(ros_graph, monkeypatch, preset, executor):
+    # The nodes spin rclpy's EventsExecutor by default; the SingleThreadedExecutor gives the same run.
+    monkeypatch.setenv("DUAL_LEARNER_EXECUTOR", executor)
     g = ros_graph(preset_paths(preset), overrides=SHORT)
     trials = g.record("trial_summary", String)
     rho = g.record("ico_weights", JointState)

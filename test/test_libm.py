@@ -10,7 +10,7 @@ from numba import njit
 from dual_learner.simd import lanes
 from dual_learner.simd.arrays import axpy4
 from dual_learner.simd.lanes import WIDTH as W
-from dual_learner.simd.libm import SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, exp, exp4, sin
+from dual_learner.simd.libm import LOG_INLINE, SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, cos_wide, exp, exp4, log, sin
 
 
 def _has_fma():
@@ -172,3 +172,58 @@ def test_sin_cos_equal_libm_bitwise():
         for got, want in ((got_s, want_s), (got_c, want_c)):
             same = (got.view(np.uint64) == want.view(np.uint64)) | (np.isnan(got) & np.isnan(want))
             assert same.all(), (fn.__name__, xs[~same][:5])
+
+
+@njit(cache=True)
+def _inline_log_cos(xs, ys, out_log, out_cos):
+    for i in range(xs.shape[0]):
+        out_log[i] = log(xs[i])
+        out_cos[i] = cos_wide(ys[i])
+
+
+@njit(cache=True)
+def _lanes_log_cos(xs, ys, out_log, out_cos):
+    for i in range(0, xs.shape[0] - W + 1, W):
+        lanes.store(out_log, i, log(lanes.load(xs, i)))
+        lanes.store(out_cos, i, cos_wide(lanes.load(ys, i)))
+
+
+@njit(cache=True)
+def _libm_log_cos(xs, ys, out_log, out_cos):
+    for i in range(xs.shape[0]):
+        out_log[i] = math.log(xs[i])
+        out_cos[i] = math.cos(ys[i])
+
+
+def _same(a, b):
+    return (a.view(np.uint64) == b.view(np.uint64)) | (np.isnan(a) & np.isnan(b))
+
+
+@pytest.mark.skipif(not (_has_fma() and LOG_INLINE), reason="glibc's FMA build of log and cos is the one reproduced")
+def test_log_and_wide_cos_equal_libm_bitwise():
+    # The noise's arguments (u in (0, 1], 2 pi u) and beyond: near 1, tiny, huge, negative,
+    # each branch's edges; scripts/check_noise_libm.py compares all 2^32 of the noise's uniforms.
+    rng = np.random.default_rng(11)
+    k = rng.integers(0, 2 ** 32, 400_000).astype(np.float64)
+    edges_x = [1.0, 0.9375, 1.0 + float.fromhex("0x1.09p-4"), np.nextafter(0.9375, 0), 2.0 ** -32, 5e-324, 1e-310, 0.0, -0.0,
+               -1.0, np.inf, -np.inf, np.nan, 1e300, 0.5, 2.0]
+    edges_y = [0.0, -0.0, 1e-9, 2.0 ** -27, 0.855469, 0.8554, 0.8555, 2.426265, 2.4262, 2.4263, -2.0, -6.0,
+               105414350.0, 105414349.0, 2e8, np.inf, np.nan, np.pi / 2, np.pi, 3 * np.pi / 2, 2 * np.pi]
+    xs = np.concatenate([(k + 1.0) * 2.0 ** -32, rng.uniform(0.93, 1.07, 100_000),
+                         np.exp(rng.uniform(-700, 700, 100_000)), edges_x])
+    ys = np.concatenate([6.283185307179586 * ((k + 0.5) * 2.0 ** -32), rng.uniform(-40, 40, 100_000),
+                         rng.uniform(-1e8, 1e8, 100_000), edges_y])
+    n = max(len(xs), len(ys))
+    n += -n % W
+    xs = np.resize(xs, n)
+    ys = np.resize(ys, n)
+    rng.shuffle(xs)
+    rng.shuffle(ys)  # the rare arguments land in every lane
+    outs = [np.empty((2, n)) for _ in range(3)]
+    _inline_log_cos(xs, ys, *outs[0])
+    _lanes_log_cos(xs, ys, *outs[1])
+    _libm_log_cos(xs, ys, *outs[2])
+    for got in outs[:2]:
+        for j, arg in ((0, xs), (1, ys)):
+            same = _same(got[j], outs[2][j])
+            assert same.all(), arg[~same][:5]

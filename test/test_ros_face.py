@@ -96,10 +96,11 @@ def test_every_parameter_has_a_value(ros_graph, node):
         assert mask.type == ParameterType.PARAMETER_INTEGER_ARRAY and list(mask.integer_array_value) == []
 
 
-def _node(name, *extra):
+def _node(name, *extra, env=None):
     return subprocess.run([sys.executable, "-m", f"dual_learner.nodes.{name}", "--ros-args", "--params-file", PAPER,
                            *extra], capture_output=True, text=True, timeout=120, cwd=ROOT,
-                          env=dict(os.environ, ROS_DOMAIN_ID="97", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
+                          env=dict(os.environ, ROS_DOMAIN_ID="97", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                                   **(env or {})))
 
 
 @pytest.mark.parametrize("node,extra,words", [
@@ -115,6 +116,13 @@ def test_command_line_override_errors_are_one_line(node, extra, words):
     assert r.returncode == 2, r.stderr
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and all(w in lines[0] for w in words), r.stderr
+
+
+def test_an_unknown_executor_is_one_line():
+    r = _node("mixer", env={"DUAL_LEARNER_EXECUTOR": "multi"})
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "DUAL_LEARNER_EXECUTOR='multi'" in lines[0] and "events, single" in lines[0], r.stderr
 
 
 def test_command_line_override_wins_over_the_file():

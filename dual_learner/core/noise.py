@@ -3,10 +3,11 @@
 The graph and the batch engine draw the same numbers without sharing generator state,
 and a grid can be split across processes without changing any result.
 """
-import math
-
 import numpy as np
 from numba import njit
+
+from ..simd.generic import square_root
+from ..simd.libm import cos_wide, log
 
 _GAMMA = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -49,10 +50,16 @@ def uniform_pair(key, counter):
 
 
 @njit(cache=True, inline="always")
+def box_muller(u1, u2):
+    """A standard normal of two uniforms in (0, 1]; floats or Lanes (log and cos equal libm's)."""
+    return square_root(-2.0 * log(u1)) * cos_wide(6.283185307179586 * u2)
+
+
+@njit(cache=True, inline="always")
 def normal(key, counter):
     """Standard normal draw number `counter` of the stream `key` (Box-Muller)."""
     u1, u2 = uniform_pair(key, counter)
-    return math.sqrt(-2.0 * math.log(u1)) * math.cos(6.283185307179586 * u2)
+    return box_muller(u1, u2)
 
 
 @njit(cache=True)

@@ -169,7 +169,7 @@ class SchemaNode(Node):
         def leave(_msg):
             from rclpy.clock import Clock as RClock
             from rclpy.clock import ClockType
-            self.create_timer(delay, _exit, clock=RClock(clock_type=ClockType.STEADY_TIME))
+            self.create_timer(delay, self.request_exit, clock=RClock(clock_type=ClockType.STEADY_TIME))
         self.create_subscription(String, "run_summary", leave, LATCHED_QOS)
 
     def _coerce(self, params):
@@ -214,9 +214,10 @@ class SchemaNode(Node):
     def retune(self):
         """A live parameter changed (self.cfg holds it): take it from the next step on."""
 
-
-def _exit():
-    raise SystemExit(0)
+    def request_exit(self, code=0):
+        """Leave after this callback: run_node's loop ends (an exception out of a callback would
+        be logged as a fault by the EventsExecutor)."""
+        self.exit_code = code
 
 
 def labelled(stamp, names, values):
@@ -279,6 +280,27 @@ def load_npz(path):
         return {k: z[k] for k in z.files}
 
 
+EXECUTORS = ("events", "single")
+
+
+def make_executor(ctx, kind=None):
+    """The executor a node spins: rclpy's EventsExecutor by default (its wait and dispatch run in
+    C++; the lockstep graph's rate is set by per-message overhead, and this one carries the graph
+    past a bare chain on the default executor), or the SingleThreadedExecutor with
+    DUAL_LEARNER_EXECUTOR=single (or where rclpy has no EventsExecutor)."""
+    kind = kind or os.environ.get("DUAL_LEARNER_EXECUTOR", "events")
+    if kind not in EXECUTORS:
+        raise ParamError(f"DUAL_LEARNER_EXECUTOR={kind!r}: expected one of {', '.join(EXECUTORS)}")
+    if kind == "events":
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:
+            kind = "single"
+        else:
+            return EventsExecutor(context=ctx)
+    return rclpy.executors.SingleThreadedExecutor(context=ctx)
+
+
 def run_node(factory, args=None):
     """main() of every executable: a one-line reason and exit status 2 on bad parameters; SIGINT
     and SIGTERM only ask the spin loop to stop (the context is never shut down under a running
@@ -295,14 +317,14 @@ def run_node(factory, args=None):
     with rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO):
         ctx = rclpy.get_default_context()
         try:
+            executor = make_executor(ctx)
             node = factory(args)
         except ParamError as exc:
             print(f"{os.path.basename(args[0])}: error: {exc}", file=sys.stderr, flush=True)
             return 2
-        executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
         executor.add_node(node)
         try:
-            while not stop and ctx.ok():
+            while not stop and ctx.ok() and getattr(node, "exit_code", None) is None:
                 executor.spin_once(timeout_sec=0.1)
         except SystemExit as exc:
             node.exit_code = exc.code or 0
@@ -313,4 +335,4 @@ def run_node(factory, args=None):
                 node.on_shutdown()
             executor.remove_node(node)
             node.destroy_node()
-    return getattr(node, "exit_code", 0)
+    return getattr(node, "exit_code", None) or 0

@@ -182,7 +182,7 @@ class SimNode(SchemaNode):
         """Exit once every matched subscriber has acknowledged the kept summaries (bounded)."""
         for pub in (self.trial_pub, self.stats_pub, self.run_pub):
             pub.wait_for_all_acked(Duration(seconds=LEAVE_ACK_S))
-        raise SystemExit(0)
+        self.request_exit()
 
     def on_command(self, msg):
         if len(msg.position) != 1:

@@ -3,10 +3,12 @@ take the lane-by-lane select, with the same operations in each lane. A function 
 helpers compiles for either type, so one function serves the one-run kernel, the graph's roles and
 the four-lane kernel. (Not inlined at numba's IR level, whose inliner warns on their branches; LLVM
 inlines them.)"""
+import math
+
 from numba import types, uint64
 from numba.extending import overload, register_jitable
 
-from .lanes import WIDTH, LanesType, any_set, fabs, load, splat, store, where
+from .lanes import WIDTH, LanesType, any_set, fabs, load, splat, sqrt, store, where
 
 
 def select(c, a, b):
@@ -31,6 +33,10 @@ def any_of(c):
 
 def absolute(x):
     return abs(x)
+
+
+def square_root(x):
+    return math.sqrt(x)
 
 
 def zero_like(x):
@@ -119,6 +125,13 @@ def _ov_absolute(x):
     if isinstance(x, LanesType):
         return lambda x: fabs(x)
     return lambda x: abs(x)
+
+
+@overload(square_root)
+def _ov_square_root(x):
+    if isinstance(x, LanesType):
+        return lambda x: sqrt(x)
+    return lambda x: math.sqrt(x)
 
 
 @overload(zero_like)

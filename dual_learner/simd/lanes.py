@@ -210,9 +210,15 @@ def any_ir(builder, bits):
     return builder.icmp_unsigned("!=", packed, ir.Constant(ir.IntType(8 * n), 0))
 
 
+def _sqrt_ir(builder, v):
+    fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), f"llvm.sqrt.v{WIDTH}f64")
+    return builder.call(fn, [v])
+
+
 _INF = ir.Constant(_VEC, [float("inf")] * WIDTH)
 _ZERO = ir.Constant(_VEC, [0.0] * WIDTH)
-# |v| lane by lane; 1.0 where a lane is finite, else 0.0; whether any lane is non-zero.
+# |v| and its square root lane by lane; 1.0 where a lane is finite, else 0.0; whether any lane is non-zero.
 fabs = _unary(_fabs_ir)
+sqrt = _unary(_sqrt_ir)  # IEEE's correctly rounded square root, as math.sqrt
 finite = _unary(lambda builder, v: builder.uitofp(builder.fcmp_ordered("<", _fabs_ir(builder, v), _INF), _VEC))
 any_set = _unary(lambda builder, m: any_ir(builder, builder.fcmp_unordered("!=", m, _ZERO)), types.boolean)

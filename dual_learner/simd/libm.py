@@ -1,4 +1,4 @@
-"""glibc's exp, sin and cos, inlined into the compiled kernels, bit for bit, on floats and on
+"""glibc's exp, log, sin and cos, inlined into the compiled kernels, bit for bit, on floats and on
 `lanes` Lanes.
 
 Numba calls libm's exp through a wrapper and a PLT jump, and the call keeps LLVM from scheduling
@@ -81,7 +81,7 @@ class _Ops:
         return _const(self.fd, v)
 
     def ci(self, v):
-        return _const(self.fi, v)
+        return _const(self.fi, v - (1 << 64) if v >= 1 << 63 else v)
 
     def gather(self, tab, idx):
         """tab[idx] in each lane (idx: i64 of x's shape)."""
@@ -276,3 +276,199 @@ def sin(x):
 def cos(x):
     """cos(x), equal to glibc's (FMA build) for every x; x a float or `lanes` Lanes."""
     return _cos(x, SC_TABLE)
+
+
+# cos beyond 0.855469 (s_sin.c's __cos: pi/2 - |x| below 2.426265, reduce_sincos below 105414350),
+# as the exploration noise's cos(2 pi u) needs it: the reduced argument goes to do_sin or do_cos
+# (with its remainder da), lane by lane the one glibc calls. The constants are usncs.h's (each
+# found in the installed libm): pi/2 as hp0 + hp1 and as mp1 + mp2 + pp3 + pp4, 2/pi, 1.5 2^52.
+HP0, HP1 = float.fromhex("0x1.921fb54442d18p+0"), float.fromhex("0x1.1a62633145c07p-54")
+HPINV, TOINT = float.fromhex("0x1.45f306dc9c883p-1"), float.fromhex("0x1.8p52")
+MP1, MP2 = float.fromhex("0x1.921fb58p+0"), float.fromhex("-0x1.dde973cp-27")
+PP3, PP4 = float.fromhex("-0x1.cb3b398p-55"), float.fromhex("-0x1.d747f23e32ed7p-83")
+
+
+def _do_sin_cos_ir(o, a, da, tab, index_ok):
+    """(do_sin(a, da), do_cos(a, da)) of s_sin.c, sharing the table lookup (|a| < 0.855469 where
+    index_ok; other lanes read entry 0)."""
+    b, fma, c, ci = o.b, o.fma, o.c, o.ci
+    aa = o.call("fabs", a)
+    u = b.fadd(aa, c(SC_BIG))
+    xr = b.fsub(aa, b.fsub(u, c(SC_BIG)))
+    k = b.and_(b.bitcast(u, o.fi), ci(0xFFFFFFFF))
+    base = b.mul(b.select(index_ok, k, ci(0)), ci(SC_STRIDE))
+    sn, ssn, cs, ccs = (o.gather(tab, b.add(base, ci(j))) for j in range(4))
+    neg_da = b.fneg(da)
+    # do_sin: dx negated where a <= 0; below 0.126 TAYLOR_SIN(a * a, a, da).
+    dx = b.select(b.fcmp_ordered("<=", a, c(0.0)), neg_da, da)
+    xx = b.fmul(xr, xr)
+    s = b.fadd(xr, fma(b.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), dx))
+    cc = fma(xr, dx, b.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2))))
+    cor = fma(s, cs, fma(b.fneg(cc), sn, fma(s, ccs, ssn)))
+    table = o.call("copysign", b.fadd(sn, cor), a)
+    a2 = b.fmul(a, a)
+    p = fma(a2, fma(a2, fma(a2, fma(a2, c(S5), c(S4)), c(S3)), c(S2)), c(S1))
+    taylor = b.fadd(a, fma(fma(a, p, b.fneg(b.fmul(c(0.5), da))), a2, da))
+    sin_r = b.select(b.fcmp_ordered("<", aa, c(TAYLOR_LIMIT)), taylor, table)
+    # do_cos: dx negated where a < 0.
+    dx = b.select(b.fcmp_ordered("<", a, c(0.0)), neg_da, da)
+    xc = b.fadd(xr, dx)
+    xx = b.fmul(xc, xc)
+    s = fma(b.fmul(xc, xx), fma(xx, c(SN5), c(SN3)), xc)
+    cc = b.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2)))
+    ns = b.fneg(s)
+    cor = fma(ns, sn, fma(b.fneg(cc), cs, fma(ns, ssn, ccs)))
+    return sin_r, b.fadd(cs, cor)
+
+
+def _cos_wide_ir(builder, x, tab):
+    """glibc's cos for |x| < 105414350: (result, special), special marking inf, NaN and larger |x|."""
+    o = _Ops(builder, x)
+    b, fma, c, ci = builder, o.fma, o.c, o.ci
+    hi = b.and_(b.lshr(b.bitcast(x, o.fi), ci(32)), ci(0x7FFFFFFF))
+    tiny = b.icmp_unsigned("<", hi, ci(0x3E400000))
+    small = b.icmp_unsigned("<", hi, ci(0x3FEB6000))
+    mid = b.icmp_unsigned("<", hi, ci(0x400368FD))
+    special = b.icmp_unsigned(">=", hi, ci(0x419921FB))
+    # 0.855469 <= |x| < 2.426265: do_sin of pi/2 - |x| in two parts.
+    y = b.fsub(c(HP0), o.call("fabs", x))
+    a_mid = b.fadd(y, c(HP1))
+    da_mid = b.fadd(b.fsub(y, a_mid), c(HP1))
+    # reduce_sincos: x = n pi/2 + (a + da); cos x is do_sincos(a, da, n + 1).
+    t = fma(x, c(HPINV), c(TOINT))
+    xn = b.fsub(t, c(TOINT))
+    m = b.add(b.and_(b.bitcast(t, o.fi), ci(3)), ci(1))
+    nxn = b.fneg(xn)
+    yr = fma(nxn, c(MP2), fma(nxn, c(MP1), x))
+    t2 = fma(nxn, c(PP3), yr)
+    db = fma(nxn, c(PP3), b.fsub(yr, t2))
+    a_big = fma(nxn, c(PP4), t2)
+    db = b.fadd(db, fma(nxn, c(PP4), b.fsub(t2, a_big)))
+    zero = c(0.0)
+    a = b.select(small, x, b.select(mid, a_mid, a_big))
+    da = b.select(small, zero, b.select(mid, da_mid, db))
+    sin_r, cos_r = _do_sin_cos_ir(o, a, da, tab, b.not_(special))
+    odd = b.icmp_unsigned("!=", b.and_(m, ci(1)), ci(0))
+    flip = b.icmp_unsigned("!=", b.and_(m, ci(2)), ci(0))
+    big = b.not_(mid)
+    use_cos = b.or_(small, b.and_(big, odd))
+    r = b.select(use_cos, cos_r, sin_r)
+    r = b.select(b.and_(big, flip), b.fneg(r), r)
+    return b.select(tiny, c(1.0), r), special
+
+
+_cos_wide = _libm_function(_cos_wide_ir, "cos")
+
+
+@njit(cache=True, inline="always")
+def cos_wide(x):
+    """cos(x), equal to glibc's (FMA build) for every x, computed inline up to |x| < 105414350
+    (`cos` covers |x| < 0.855469 with less work); x a float or `lanes` Lanes."""
+    return _cos_wide(x, SC_TABLE)
+
+
+# glibc's log (e_log.c of glibc >= 2.28, its FMA build): x = 2^k z, log x = k ln2 + log c +
+# log1p(z/c - 1) with c from a 128-entry table, and a polynomial of its own within 2^-4 of 1. Its
+# coefficients and table (__log_data) are read from the installed libm: they come from a search
+# (each c chosen so that k ln2 + log c rounds exactly), not a formula. Where they are not found,
+# every lane goes to libm.
+LOG_OFF = 0x3FE6000000000000
+LOG_LO = _bits(1.0 - 2.0 ** -4)
+LOG_HI = _bits(1.0 + float.fromhex("0x1.09p-4"))
+LN2HI, LN2LO = float.fromhex("0x1.62e42fefa3800p-1"), float.fromhex("0x1.ef35793c76730p-45")
+
+
+def _libm_path():
+    try:
+        with open("/proc/self/maps") as f:
+            for line in f:
+                if "/libm.so" in line or "/libm-" in line:
+                    return line.split()[-1]
+    except OSError:
+        pass
+    return None
+
+
+def _log_data():
+    """(A, B, table) of the installed glibc's __log_data: A the 5 coefficients of the main
+    polynomial, B the 11 of the one near 1, table (invc, logc) x 128 flattened; or None."""
+    path = _libm_path()
+    if path is None:
+        return None
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError:
+        return None
+    key = struct.pack("<2d", LN2HI, LN2LO)
+    at = data.find(key)
+    while at >= 0:
+        vals = np.frombuffer(data, np.float64, 18 + 2 * N, at) if at + 8 * (18 + 2 * N) <= len(data) else None
+        if vals is not None and vals[7] == -0.5 and vals[2] != -0.5:
+            A, B, tab = vals[2:7].copy(), vals[7:18].copy(), vals[18:].copy()
+            invc, logc = tab[0::2], tab[1::2]
+            # The table's own identity, log c = -log(1/c), and its ordering, as a check that
+            # this is __log_data.
+            if (np.all(np.diff(invc) < 0) and np.all((invc > 0.7) & (invc < 1.5))
+                    and np.all(np.abs(logc + np.log(invc)) < 1e-15)):
+                return A, B, tab
+        at = data.find(key, at + 1)
+    return None
+
+
+_LOG = _log_data()
+LOG_INLINE = _LOG is not None
+LOG_A, LOG_B, LOG_TABLE = _LOG if LOG_INLINE else (np.zeros(5), np.zeros(11), np.zeros(2 * N))
+
+
+def _log_ir(builder, x, tab):
+    """glibc's log of x: (result, special), special marking x <= 0, subnormal, inf and NaN (and
+    every lane where the table was not found)."""
+    o = _Ops(builder, x)
+    b, fma, c, ci = builder, o.fma, o.c, o.ci
+    A, B = [float(v) for v in LOG_A], [float(v) for v in LOG_B]
+    ix = b.bitcast(x, o.fi)
+    top = b.lshr(ix, ci(48))
+    special = b.icmp_unsigned(">=", b.sub(top, ci(0x0010)), ci(0x7FF0 - 0x0010))
+    if not LOG_INLINE:
+        special = b.icmp_unsigned(">=", top, ci(0))
+    near = b.icmp_unsigned("<", b.sub(ix, ci(LOG_LO)), ci(LOG_HI - LOG_LO))
+    # Near 1.
+    r = b.fsub(x, c(1.0))
+    r2 = b.fmul(r, r)
+    r3 = b.fmul(r, r2)
+    p = fma(r3, fma(r3, fma(r3, c(B[10]), fma(r2, c(B[9]), fma(r, c(B[8]), c(B[7])))),
+                    fma(r2, c(B[6]), fma(r, c(B[5]), c(B[4])))),
+            fma(r2, c(B[3]), fma(r, c(B[2]), c(B[1]))))
+    w = b.fmul(r, c(2.0 ** 27))
+    rhi = b.fsub(b.fadd(r, w), w)
+    rlo = b.fsub(r, rhi)
+    w = b.fmul(b.fmul(rhi, rhi), c(B[0]))
+    hi = b.fadd(r, w)
+    lo = b.fadd(b.fsub(r, hi), w)
+    lo = fma(b.fmul(c(B[0]), rlo), b.fadd(rhi, r), lo)
+    y_near = b.fadd(fma(r3, p, lo), hi)
+    # x = 2^k z, z in [OFF, 2 OFF), r = z/c - 1 by one fma.
+    tmp = b.sub(ix, ci(LOG_OFF))
+    i = b.and_(b.lshr(tmp, ci(52 - TABLE_BITS)), ci(N - 1))
+    kd = b.sitofp(b.ashr(tmp, ci(52)), o.fd)
+    z = b.bitcast(b.sub(ix, b.and_(tmp, ci(0xFFF << 52))), o.fd)
+    invc = o.gather(tab, b.shl(i, ci(1)))
+    logc = o.gather(tab, b.add(b.shl(i, ci(1)), ci(1)))
+    r = fma(z, invc, c(-1.0))
+    w = fma(kd, c(LN2HI), logc)
+    hi = b.fadd(w, r)
+    lo = fma(kd, c(LN2LO), b.fadd(b.fsub(w, hi), r))
+    r2 = b.fmul(r, r)
+    q = fma(r2, fma(r, c(A[4]), c(A[3])), fma(r, c(A[2]), c(A[1])))
+    y = b.fadd(fma(b.fmul(r, r2), q, fma(r2, c(A[0]), lo)), hi)
+    return b.select(near, y_near, y), special
+
+
+_log = _libm_function(_log_ir, "log")
+
+
+@njit(cache=True, inline="always")
+def log(x):
+    """log(x), equal to glibc's (FMA build) for every x; x a float or `lanes` Lanes."""
+    return _log(x, LOG_TABLE)

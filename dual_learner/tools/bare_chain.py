@@ -8,7 +8,7 @@ import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from ..nodes.common import STEP_QOS, stamp_key
+from ..nodes.common import STEP_QOS, make_executor, stamp_key
 
 
 class Source(Node):
@@ -17,6 +17,8 @@ class Source(Node):
         self.pub = self.create_publisher(JointState, "observation", STEP_QOS)
         self.create_subscription(JointState, "command", self.on_back, STEP_QOS)
         self.n = 0
+        self.done = False
+        self.spun = True
         self.seconds = seconds
         self.t0 = None
         self.create_timer(0.02, self.kick)
@@ -42,7 +44,9 @@ class Source(Node):
         self.n += 1
         if time.monotonic() - self.t0 >= self.seconds:
             print(f"bare chain: {self.n} round trips in {time.monotonic() - self.t0:.2f} s", flush=True)
-            raise SystemExit(0)
+            self.done = True  # the EventsExecutor's loop below reads it
+            if self.spun:
+                raise SystemExit(0)  # ends rclpy.spin
         self.send()
 
 
@@ -72,13 +76,28 @@ class Join(Node):
 
 
 def main(argv=None):
-    argv = sys.argv if argv is None else argv
+    """bare_chain ROLE [SECONDS] [--executor default|events]: default is rclpy.spin's own
+    executor, the chain a user would write; events is the graph nodes' EventsExecutor."""
+    argv = list(sys.argv if argv is None else argv)
+    kind = "default"
+    if "--executor" in argv:
+        i = argv.index("--executor")
+        kind = argv[i + 1]
+        del argv[i:i + 2]
     role = argv[1]
     with rclpy.init(args=argv):
         node = {"source": lambda: Source(float(argv[2])), "echo_a": lambda: Echo("bare_echo_a", "o_ico"),
                 "echo_b": lambda: Echo("bare_echo_b", "o_rl"), "join": Join}[role]()
         try:
-            rclpy.spin(node)
+            if kind == "default":
+                rclpy.spin(node)
+            else:
+                executor = make_executor(rclpy.get_default_context(), kind)
+                executor.add_node(node)
+                node.spun = False
+                # (rclpy.spin with an EventsExecutor did not deliver messages here; a loop does.)
+                while rclpy.ok() and not getattr(node, "done", False):
+                    executor.spin_once(timeout_sec=0.1)
         except (KeyboardInterrupt, SystemExit, rclpy.executors.ExternalShutdownException):
             pass
     return 0

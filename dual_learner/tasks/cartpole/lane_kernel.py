@@ -27,7 +27,7 @@ from ...core.critic import n_bases
 from ...core.ico import ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, exploration_noise
 from ...core.mixer import mix
-from ...core.noise import STREAM_EXPLORATION, normal, stream_key
+from ...core.noise import STREAM_EXPLORATION, box_muller, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, explore_params, mixer_params
 from ...simd import lanes
@@ -106,7 +106,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
     two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
     program = hp.timing == TIMING_PROGRAM
-    zero = lanes.splat(0.0)
+    zero, one, quarter = lanes.splat(0.0), lanes.splat(1.0), lanes.splat(0.25)
     # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
     # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
     # a lane with a run. Idle lanes keep a parked state (not stepped; its values avoid the
@@ -185,10 +185,14 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         o_rl = zero
         eps = sigma = zero
         if ac_on:
-            n = zero
+            # The draws' uniforms lane by lane (idle lanes: arguments inside log's and cos's
+            # inline ranges), Box-Muller on the four at once.
+            u1, u2 = one, quarter
             for k in range(W):
                 if ist[I_RUN, k] >= 0:
-                    n = lanes.with_lane(n, k, normal(keys[k], ist[I_TOTAL, k]))
+                    a, b = uniform_pair(keys[k], ist[I_TOTAL, k])
+                    u1, u2 = lanes.with_lane(u1, k, a), lanes.with_lane(u2, k, b)
+            n = box_muller(u1, u2)
             applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
             o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
         F = gain * mix(o_ico, o_rl, ico_on, ac_on, mx[0], mx[1])
