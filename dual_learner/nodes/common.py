@@ -169,7 +169,8 @@ class SchemaNode(Node):
         def leave(_msg):
             from rclpy.clock import Clock as RClock
             from rclpy.clock import ClockType
-            self.create_timer(delay, self.request_exit, clock=RClock(clock_type=ClockType.STEADY_TIME))
+            # (a callback with a parameter would be handed rclpy's TimerInfo)
+            self.create_timer(delay, lambda: self.request_exit(), clock=RClock(clock_type=ClockType.STEADY_TIME))
         self.create_subscription(String, "run_summary", leave, LATCHED_QOS)
 
     def _coerce(self, params):
@@ -217,7 +218,7 @@ class SchemaNode(Node):
     def request_exit(self, code=0):
         """Leave after this callback: run_node's loop ends (an exception out of a callback would
         be logged as a fault by the EventsExecutor)."""
-        self.exit_code = code
+        self.leave_with = code
 
 
 def labelled(stamp, names, values):
@@ -324,10 +325,10 @@ def run_node(factory, args=None):
             return 2
         executor.add_node(node)
         try:
-            while not stop and ctx.ok() and getattr(node, "exit_code", None) is None:
+            while not stop and ctx.ok() and getattr(node, "leave_with", None) is None:
                 executor.spin_once(timeout_sec=0.1)
         except SystemExit as exc:
-            node.exit_code = exc.code or 0
+            node.leave_with = exc.code or 0
         except rclpy.executors.ExternalShutdownException:
             pass
         finally:
@@ -335,4 +336,4 @@ def run_node(factory, args=None):
                 node.on_shutdown()
             executor.remove_node(node)
             node.destroy_node()
-    return getattr(node, "exit_code", None) or 0
+    return getattr(node, "leave_with", None) or 0

@@ -78,7 +78,7 @@ class Recorder(Node):
         self.create_timer(2.0, self.leave, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def leave(self):
-        self.exit_code = 0  # run_node's loop ends after this callback
+        self.leave_with = 0  # run_node's loop ends after this callback
 
     def on_shutdown(self):
         self.writer.close()  # writes metadata.yaml

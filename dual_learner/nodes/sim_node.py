@@ -64,7 +64,6 @@ class SimNode(SchemaNode):
         self.started = False
         self.paused = False
         self.held = None     # a command that arrived while paused
-        self.exit_code = 0
         self.command = 0.0
         self.free = c["mode"] == "free"
         self.wait_subscribers = c["wait_subscribers"]
