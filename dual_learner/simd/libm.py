@@ -227,39 +227,13 @@ SC_TABLE = _sincos_table()
 def _sincos_ir(builder, x, tab, want_sin):
     """glibc's sin (want_sin) or cos of x (a double or a vector of doubles): (result, special)."""
     o = _Ops(builder, x)
-    fma, c, ci = o.fma, o.c, o.ci
-    hi = builder.and_(builder.lshr(builder.bitcast(x, o.fi), ci(32)), ci(0x7FFFFFFF))
+    hi = builder.and_(builder.lshr(builder.bitcast(x, o.fi), o.ci(32)), o.ci(0x7FFFFFFF))
     low_edge = 0x3E500000 if want_sin else 0x3E400000
-    special = builder.or_(builder.icmp_unsigned("<", hi, ci(low_edge)),
-                          builder.icmp_unsigned(">=", hi, ci(0x3FEB6000)))
-    a = o.call("fabs", x)
-    u = builder.fadd(a, c(SC_BIG))
-    xr = builder.fsub(a, builder.fsub(u, c(SC_BIG)))
-    k = builder.and_(builder.bitcast(u, o.fi), ci(0xFFFFFFFF))
-    base = builder.mul(builder.select(special, ci(0), k), ci(SC_STRIDE))
-    sn, ssn, cs, ccs = (o.gather(tab, builder.add(base, ci(j))) for j in range(4))
-    if want_sin:
-        # do_sin(x, 0): dx = -0.0 where x <= 0.
-        dx = builder.select(builder.fcmp_ordered("<=", x, c(0.0)), c(-0.0), c(0.0))
-        xx = builder.fmul(xr, xr)
-        s = builder.fadd(xr, fma(builder.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), dx))
-        cc = fma(xr, dx, builder.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2))))
-        cor = fma(s, cs, fma(builder.fneg(cc), sn, fma(s, ccs, ssn)))
-        table = o.call("copysign", builder.fadd(sn, cor), x)
-        # TAYLOR_SIN(x * x, x, 0) below 0.126.
-        x2 = builder.fmul(x, x)
-        p = fma(x2, fma(x2, fma(x2, fma(x2, c(S5), c(S4)), c(S3)), c(S2)), c(S1))
-        taylor = builder.fadd(x, fma(x2, fma(x, p, c(-0.0)), c(0.0)))
-        return builder.select(builder.fcmp_ordered("<", a, c(TAYLOR_LIMIT)), taylor, table), special
-    # do_cos(x, 0): dx = -0.0 where x < 0.
-    dx = builder.select(builder.fcmp_ordered("<", x, c(0.0)), c(-0.0), c(0.0))
-    xr = builder.fadd(xr, dx)
-    xx = builder.fmul(xr, xr)
-    s = fma(builder.fmul(xr, xx), fma(xx, c(SN5), c(SN3)), xr)
-    cc = builder.fmul(xx, fma(xx, fma(xx, c(CS6), c(CS4)), c(CS2)))
-    ns = builder.fneg(s)
-    cor = fma(ns, sn, fma(builder.fneg(cc), cs, fma(ns, ssn, ccs)))
-    return builder.fadd(cs, cor), special
+    special = builder.or_(builder.icmp_unsigned("<", hi, o.ci(low_edge)),
+                          builder.icmp_unsigned(">=", hi, o.ci(0x3FEB6000)))
+    # do_sin(x, 0) and do_cos(x, 0).
+    sin_r, cos_r = _do_sin_cos_ir(o, x, o.c(0.0), tab, builder.not_(special))
+    return (sin_r if want_sin else cos_r), special
 
 
 _sin = _libm_function(lambda builder, x, tab: _sincos_ir(builder, x, tab, True), "sin")
