@@ -21,7 +21,9 @@ setup(
         "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
-        "test": ["pytest", "scipy", "colcon-common-extensions", "ruff"],
+        "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow"],
+        # dual-learner sweep writes its table as Parquet.
+        "sweep": ["pyarrow"],
         # make bench compares the engine with Gymnasium's CartPole-v1 env.step.
         "bench": ["gymnasium"],
     },

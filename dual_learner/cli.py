@@ -92,6 +92,12 @@ def build_parser():
     s.add_argument("--run", type=int, default=None, help="run index (noise stream); default: the first of "
                    "runs 0-49 in which the combined learner passes the success test")
     s.add_argument("--headings", type=_positive, default=11, help="start headings of the trajectory plots")
+    s = sub.add_parser("sweep", help="learning runs over the product of parameters' values, one Parquet row a run "
+                                     "(dual_learner/sweeps.py describes the file)")
+    s.add_argument("sweep_file", help="the sweep YAML file")
+    s.add_argument("--out", default="results/sweep", help="output folder (default: results/sweep)")
+    s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
+
     s = sub.add_parser("demo", help="a reduced Fig. 6 map and the Fig. 7 comparison (a few minutes)")
     common(s, "results/demo")
     s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(9, 13))
@@ -136,8 +142,29 @@ def _print_summary(name, summary):
         print(json.dumps(summary, indent=1)[:3000])
 
 
+def _sweep(args):
+    from . import sweeps
+    try:
+        sw = sweeps.load(args.sweep_file, preset_paths)
+    except (ConfigError, ValueError) as exc:
+        print(f"dual-learner: error: {exc}", file=sys.stderr)
+        return 2
+    t0 = time.monotonic()
+    summary = sweeps.run(sw, args.out, threads=args.threads)
+    print(f"== sweep: {len(sw.variants)} variants x {len(sw.learners)} learners x {len(sw.inits)} points x "
+          f"{sw.runs} runs")
+    for r in summary["results"]:
+        a = r["areas_percent"]
+        print(f"  {json.dumps(r['variant'])} {r['learner']:13s} mean rate {a['mean_rate']:5.1f} %  "
+              f"any {a['any_success']:5.1f} %  >=50 % {a['majority']:5.1f} %  {r['wall_time_s']} s")
+    print(f"wrote {args.out}/runs.parquet and summary.json in {time.monotonic() - t0:.0f} s")
+    return 0
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    if args.cmd == "sweep":
+        return _sweep(args)
     try:
         cfg = config_mod.load([p for c in (args.config or [args.default_config]) for p in preset_paths(c)])
         task = cfg["mixer"]["task"]
