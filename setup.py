@@ -21,9 +21,11 @@ setup(
         "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
-        "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow"],
+        "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow", "dask[distributed]", "dask-jobqueue"],
         # dual-learner sweep writes its table as Parquet.
         "sweep": ["pyarrow"],
+        # --dask: sweeps on a LocalCluster or a running scheduler.
+        "dask": ["dask[distributed]", "dask-jobqueue"],
         # make bench compares the engine with Gymnasium's CartPole-v1 env.step.
         "bench": ["gymnasium"],
     },

@@ -47,6 +47,12 @@ def _positive(v):
     return i
 
 
+def _dask_option(sp):
+    sp.add_argument("--dask", metavar="local[:N] | tcp://HOST:PORT", default=None,
+                    help="run the learning runs on Dask: a LocalCluster of N worker processes, or a running "
+                         "scheduler (default: this machine's threads)")
+
+
 def build_parser():
     p = argparse.ArgumentParser(prog="dual-learner", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -62,12 +68,14 @@ def build_parser():
                         help=f"override {'robot_sim' if preset.startswith('robot') else 'cartpole_sim'}.max_trials")
 
     s = sub.add_parser("fig6", help="success-rate maps over the (theta, x) grid and their areas")
+    _dask_option(s)
     common(s, "results/fig6")
     s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(25, 49))
     s.add_argument("--runs", type=_positive, default=25)
     s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
                    default=("combined", "actor_critic", "ico"))
     s = sub.add_parser("fig7", help="success rate against trials at (1.0 m, -1 deg) and (-1.8 m, -5 deg)")
+    _dask_option(s)
     common(s, "results/fig7")
     s.add_argument("--runs", type=_positive, default=25)
     s = sub.add_parser("fig8", help="weights against time at (2.1 m, 11 deg)")
@@ -97,6 +105,7 @@ def build_parser():
     s.add_argument("sweep_file", help="the sweep YAML file")
     s.add_argument("--out", default="results/sweep", help="output folder (default: results/sweep)")
     s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
+    _dask_option(s)
 
     s = sub.add_parser("demo", help="a reduced Fig. 6 map and the Fig. 7 comparison (a few minutes)")
     common(s, "results/demo")
@@ -142,10 +151,24 @@ def _print_summary(name, summary):
         print(json.dumps(summary, indent=1)[:3000])
 
 
+def _connect(args):
+    """--dask: connect the engine's sweeps to Dask (a ConfigError when it cannot)."""
+    if getattr(args, "dask", None) is None:
+        return
+    from .engine.sweep import use_dask
+    try:
+        use_dask(args.dask)
+    except ImportError:
+        raise ConfigError("--dask needs dask and distributed (pip install 'dual_learner[dask]')") from None
+    except (OSError, ValueError, TimeoutError) as exc:
+        raise ConfigError(f"--dask {args.dask}: {exc}") from None
+
+
 def _sweep(args):
     from . import sweeps
     try:
         sw = sweeps.load(args.sweep_file, preset_paths)
+        _connect(args)
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
@@ -163,8 +186,14 @@ def _sweep(args):
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
-    if args.cmd == "sweep":
-        return _sweep(args)
+    try:
+        return _sweep(args) if args.cmd == "sweep" else _figure(args)
+    finally:
+        from .engine.sweep import close_dask
+        close_dask()
+
+
+def _figure(args):
     try:
         cfg = config_mod.load([p for c in (args.config or [args.default_config]) for p in preset_paths(c)])
         task = cfg["mixer"]["task"]
@@ -178,6 +207,7 @@ def main(argv=None):
             grid_axes(*args.grid)
         from .params import pack
         pack(cfg, cartpole=task == "cartpole")
+        _connect(args)
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2

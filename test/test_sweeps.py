@@ -73,5 +73,93 @@ def test_the_table_holds_the_engines_runs_and_a_rerun_resumes(tmp_path, capsys):
     assert cli.main(["sweep", path, "--out", str(out)]) == 0
     assert sorted(os.listdir(out / "chunks")) == chunks
     assert {c: os.stat(out / "chunks" / c).st_mtime_ns for c in chunks} == kept  # read, not recomputed
-    assert pq.read_table(out / "runs.parquet").to_pydict() == t
+    assert _same(pq.read_table(out / "runs.parquet").to_pydict(), t)
     assert (out / "runs.parquet").read_bytes() == before
+
+
+def _table(out):
+    return pq.read_table(os.path.join(out, "runs.parquet")).to_pydict()
+
+
+def _same(a, b):
+    """Tables equal bit for bit (a diverged run's NaN weights included)."""
+    def bits(col):
+        v = np.asarray(col)
+        return v.view(np.uint64).tolist() if v.dtype == np.float64 else v.tolist()
+    return list(a) == list(b) and all(bits(a[c]) == bits(b[c]) for c in a)
+
+
+MANY = """base: paper
+vary:
+  actor_critic.alpha: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+learners: [combined, actor_critic]
+inits: {points: [[1.0, -1.0], [-1.8, -5.0], [2.1, 11.0]]}
+runs: 4
+"""
+
+
+def test_threads_a_local_cluster_and_a_killed_worker_give_one_table(tmp_path, capsys):
+    pytest.importorskip("distributed")
+    import signal
+    import threading
+    import time
+
+    from dual_learner import sweeps
+    from dual_learner.engine.sweep import DASK, close_dask, use_dask
+    path = _write(tmp_path, MANY)
+    assert cli.main(["sweep", path, "--out", str(tmp_path / "threads")]) == 0
+    assert cli.main(["sweep", path, "--out", str(tmp_path / "cluster"), "--dask", "local:2"]) == 0
+    assert "dashboard" in capsys.readouterr().err
+    assert DASK["client"] is None  # closed with the command
+    want = _table(tmp_path / "threads")
+    assert any(s == "diverged" for s in want["status"])  # NaN weights, compared by their bits
+    assert _same(_table(tmp_path / "cluster"), want)
+    # A worker killed while it runs a task: Dask reruns the task elsewhere, the table is the same.
+    client = use_dask("local:2")
+    killed = []
+
+    def kill_a_busy_worker():
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and not killed:
+            busy = [w for w, tasks in client.processing().items() if tasks]
+            if busy:
+                pid = client.run(os.getpid, workers=busy[:1])[busy[0]]
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+            time.sleep(0.005)
+    t = threading.Thread(target=kill_a_busy_worker)
+    try:
+        t.start()
+        sweeps.run(sweeps.load(path, cli.preset_paths), str(tmp_path / "killed"))
+        t.join()
+    finally:
+        close_dask()
+    assert killed
+    assert _same(_table(tmp_path / "killed"), want)
+
+
+def test_a_slurm_cluster_writes_its_job_script_and_takes_the_sweeps():
+    # As far as SLURM can be tested here: the README's cluster object builds, its job script starts
+    # Dask workers for its scheduler, and --dask's client connects to that scheduler.
+    jq = pytest.importorskip("dask_jobqueue")
+    from dual_learner.engine.sweep import DASK, close_dask, use_dask
+    cluster = jq.SLURMCluster(cores=8, processes=8, memory="16GB", walltime="02:00:00",
+                              job_extra_directives=["--partition=short"])
+    try:
+        script = cluster.job_script()
+        assert "#SBATCH --cpus-per-task=8" in script and "#SBATCH --partition=short" in script
+        assert "dask_worker" in script and cluster.scheduler_address in script and "--nworkers 8" in script
+        client = use_dask(cluster.scheduler_address)
+        assert DASK["client"] is client and client.status == "running"
+    finally:
+        close_dask()
+        cluster.close()
+    assert DASK["client"] is None
+
+
+def test_a_bad_dask_option_is_one_line_and_exit_2(tmp_path, capsys):
+    pytest.importorskip("distributed")
+    assert cli.main(["sweep", _write(tmp_path, SMALL), "--out", str(tmp_path / "o"), "--dask", "local:0"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--dask local:0" in err[0] and "at least one worker" in err[0], err
+    assert not (tmp_path / "o").exists()

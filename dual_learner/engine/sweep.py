@@ -1,7 +1,9 @@
 """Many independent learning runs on all cores: compiled kernels (which release the GIL) on a
 thread pool, chunk by chunk; each finished chunk is written atomically, so an interrupted sweep
 resumes where it stopped and never leaves a half-written file."""
+import dataclasses
 import hashlib
+import logging
 import os
 import sys
 import threading
@@ -126,8 +128,52 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
     key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
            + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
-    return _chunked(key, len(runs), lambda a, b: _kernel_call(pk, fn, code, runs[a:b], inits[a:b], n_rec), threads, chunk,
+    return _chunked(key, len(runs), _Chunk(pk, kernel, static_shape, runs, inits, n_rec), threads, chunk,
                     label, chunk_dir, progress)
+
+
+class _Chunk:
+    """call(a, b): the kernel on runs a..b-1. Plain data and a module-level class, so that a Dask
+    worker process can receive it; the kernel is looked up (compiled or loaded once) where it runs."""
+
+    def __init__(self, pk, kernel, static_shape, runs, inits, n_rec):
+        self.pk, self.kernel, self.static_shape = pk, kernel, static_shape
+        self.runs, self.inits, self.n_rec = runs, inits, n_rec
+
+    def __setstate__(self, state):
+        # Arrays arrive read-only from Dask; numba would compile the kernels again for read-only
+        # array types, so the worker keeps writable copies (the same types as on threads).
+        def own(v):
+            return np.array(v) if isinstance(v, np.ndarray) and not v.flags.writeable else v
+        state["pk"] = dataclasses.replace(state["pk"], **{k: own(v) for k, v in vars(state["pk"]).items()})
+        self.__dict__.update({k: own(v) for k, v in state.items()})
+
+    def __call__(self, a, b):
+        fn, code = _kernel_for(self.pk, self.kernel, self.static_shape)
+        return _kernel_call(self.pk, fn, code, self.runs[a:b], self.inits[a:b], self.n_rec)
+
+
+# A Dask client the cart-pole sweeps hand their chunks to (`use_dask`); None: this machine's threads.
+DASK = {"client": None}
+
+
+def use_dask(spec, stream=None):
+    """Connect the sweeps to Dask: spec "local" or "local:N" starts a LocalCluster of N worker
+    processes (default: one per core), anything else is a scheduler address (tcp://host:8786).
+    Returns the client; prints the dashboard's address."""
+    from distributed import Client, LocalCluster
+    if spec == "local" or spec.startswith("local:"):
+        n = int(spec.partition(":")[2] or (os.cpu_count() or 1))
+        if n < 1:
+            raise ValueError(f"--dask {spec}: at least one worker")
+        client = Client(LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                     dashboard_address=":0", silence_logs=logging.WARNING))
+    else:
+        client = Client(spec)
+    DASK["client"] = client
+    print(f"dask: {len(client.scheduler_info()['workers'])} workers, dashboard {client.dashboard_link}",
+          file=stream or sys.stderr, flush=True)
+    return client
 
 
 def _robot_kernel_call(pk, W, checks, runs, n_rec):
@@ -200,6 +246,11 @@ def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
         return ci, res
 
     t0 = time.perf_counter()
+    client = DASK["client"]
+    if client is not None and isinstance(call, _Chunk) and todo:
+        _on_dask(client, call, todo, results, prog)
+        LAST_SWEEP.update(threads=None, elapsed_s=time.perf_counter() - t0, busy_s=None, chunks=len(todo))
+        return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
     with ThreadPoolExecutor(max_workers=threads) as ex:
         futs = [ex.submit(work, it) for it in todo]
         try:
@@ -214,6 +265,41 @@ def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
             raise
     LAST_SWEEP.update(threads=threads, elapsed_s=time.perf_counter() - t0, busy_s=sum(busy), chunks=len(todo))
     return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
+
+
+def close_dask():
+    """Close the client (and a LocalCluster it started); the sweeps use threads again."""
+    client, DASK["client"] = DASK["client"], None
+    if client is not None:
+        cluster = client.cluster
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _on_dask(client, call, todo, results, prog):
+    """The chunks as Dask tasks; this process keeps each result as it arrives (atomically), so
+    workers need no shared disk. A task of a worker that dies is rerun by Dask elsewhere; a result
+    depends only on its runs, so where it ran changes nothing."""
+    from distributed import as_completed as dask_completed
+    remote = client.scatter(call, broadcast=True)
+    futs = {client.submit(_run_remote, remote, a, b, pure=False): (ci, path) for ci, a, b, path in todo}
+    try:
+        for fut in dask_completed(list(futs)):
+            ci, path = futs[fut]
+            res = fut.result()
+            if path:
+                atomic_save(path, **res)
+            results[ci] = res
+            if prog:
+                prog.add(len(res["status"]))
+    except BaseException:
+        client.cancel(list(futs))
+        raise
+
+
+def _run_remote(call, a, b):
+    return call(a, b)
 
 
 # The last sweep of this process: its threads, wall time, and the time its threads spent in
