@@ -15,7 +15,8 @@ points) and the runs per point:
     runs: 5
 
 Each (variant, learner) runs on the batch engine with its chunks kept under DIR/chunks, so
-rerunning the same command resumes. The cart-pole task only, so far.
+rerunning the same command resumes; a grid also gets its success-rate maps (DIR/maps.npz). The
+cart-pole task only, so far.
 """
 import itertools
 import os
@@ -26,7 +27,7 @@ import yaml
 
 from . import config as config_mod
 from .config import ConfigError
-from .engine.sweep import atomic_json, run_batch
+from .engine.sweep import atomic_json, atomic_save, run_batch
 from .tasks.common import STATUS_NAMES, SUCCESS
 
 KEYS = ("base", "vary", "learners", "inits", "runs")
@@ -134,6 +135,7 @@ def run(sw, out, threads=None):
     cols.update({k: [] for k in WEIGHTS})
     summary = {"source": sw.source, "varied": sw.names, "runs_per_point": sw.runs, "points": len(sw.inits),
                "results": []}
+    maps = {}
     for i, variant in enumerate(sw.variants):
         cfg = sw.base.with_overrides(variant)
         for learner in sw.learners:
@@ -155,6 +157,8 @@ def run(sw, out, threads=None):
             for j, k in enumerate(WEIGHTS):
                 cols[k] += res["weights"][:, j].tolist()
             ok = (res["status"] == SUCCESS).reshape(len(sw.inits), sw.runs)
+            if sw.grid is not None:
+                maps[f"rate_{len(summary['results'])}"] = ok.mean(axis=1).reshape(len(sw.grid[0]), len(sw.grid[1]))
             entry = {"variant": variant, "learner": learner, "areas_percent": areas(ok.mean(axis=1)),
                      "mean_trials_to_success": float(res["trials"][ok.ravel()].mean()) if ok.any() else None,
                      "total_steps": int(res["steps"].sum()), "wall_time_s": round(time.monotonic() - t0, 1)}
@@ -163,5 +167,8 @@ def run(sw, out, threads=None):
     tmp = os.path.join(out, "runs.parquet.tmp")
     pq.write_table(table, tmp)
     os.replace(tmp, os.path.join(out, "runs.parquet"))
+    if sw.grid is not None:
+        # Fig. 6-style success-rate maps (theta rows, x columns), rate_K for summary["results"][K].
+        atomic_save(os.path.join(out, "maps.npz"), theta_deg=sw.grid[0], x_m=sw.grid[1], **maps)
     atomic_json(os.path.join(out, "summary.json"), summary)
     return summary

@@ -283,3 +283,23 @@ def test_run_recorded_as_rosbag2(ros_graph, tmp_path):
     # A subscriber matched late could miss the first steps (volatile QoS); here none was missed.
     assert max(bag_cmd) == max(expected) and len(bag_cmd) > 0.5 * len(expected)
     assert json.loads(got["/cartpole/run_summary"][-1].data) == g.run_summary()
+
+
+def test_a_node_stuck_after_sigint_still_saves_and_leaves():
+    # The main thread blocked where no Python signal handler can run (a lock's wait stands in for a
+    # hung middleware call): the watchdog saves, says where the main thread was, and exits 0.
+    code = ("import signal, threading\n"
+            "from dual_learner.nodes import common\n"
+            "common.LEAVE_BOUND_S = 0.5\n"
+            "signal.signal(signal.SIGINT, lambda *a: None)\n"
+            "common._arm_watchdog(common._once(lambda: print('saved', flush=True)))\n"
+            "print('ready', flush=True)\n"
+            "threading.Lock().acquire(); threading.Lock().acquire()\n"
+            "lk = threading.Lock(); lk.acquire(); lk.acquire()\n")
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         cwd=ROOT)
+    assert p.stdout.readline().strip() == "ready"
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=30)
+    assert p.returncode == 0 and out.strip() == "saved", (out, err)
+    assert "did not leave within" in err and 'File "<string>", line 8' in err, err  # where it was stuck

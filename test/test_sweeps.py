@@ -114,6 +114,7 @@ def test_threads_a_local_cluster_and_a_killed_worker_give_one_table(tmp_path, ca
     want = _table(tmp_path / "threads")
     assert any(s == "diverged" for s in want["status"])  # NaN weights, compared by their bits
     assert _same(_table(tmp_path / "cluster"), want)
+    assert not (tmp_path / "threads" / "maps.npz").exists()  # points, not a grid
     # A worker killed while it runs a task: Dask reruns the task elsewhere, the table is the same.
     client = use_dask("local:2")
     killed = []
@@ -163,3 +164,15 @@ def test_a_bad_dask_option_is_one_line_and_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--dask local:0" in err[0] and "at least one worker" in err[0], err
     assert not (tmp_path / "o").exists()
+
+
+def test_a_grid_sweep_writes_its_maps(tmp_path):
+    text = SMALL.replace("{points: [[1.0, -1.0], [-1.8, -5.0]]}", "{grid: [3, 5]}").replace("runs: 3", "runs: 2")
+    out = tmp_path / "out"
+    assert cli.main(["sweep", _write(tmp_path, text), "--out", str(out)]) == 0
+    t = _table(out)
+    with np.load(out / "maps.npz") as z:
+        assert z["theta_deg"].tolist() == [-12.0, 0.0, 12.0] and len(z["x_m"]) == 5
+        for k, alpha in enumerate((0.1, 0.5)):  # the map is the runs' success rate per grid point
+            ok = np.array([s == "success" for s, a in zip(t["status"], t["actor_critic.alpha"]) if a == alpha])
+            assert np.array_equal(z[f"rate_{k}"], ok.reshape(3 * 5, 2).mean(axis=1).reshape(3, 5))

@@ -1,8 +1,11 @@
 """What every node shares: parameters from the schema, message packing, QoS, the main()."""
+import faulthandler
 import json
 import os
 import signal
 import sys
+import threading
+import time
 from array import array
 
 import numpy as np
@@ -324,6 +327,8 @@ def run_node(factory, args=None):
             print(f"{os.path.basename(args[0])}: error: {exc}", file=sys.stderr, flush=True)
             return 2
         executor.add_node(node)
+        save = _once(getattr(node, "on_shutdown", lambda: None))
+        _arm_watchdog(save)
         try:
             while not stop and ctx.ok() and getattr(node, "leave_with", None) is None:
                 executor.spin_once(timeout_sec=0.1)
@@ -332,8 +337,42 @@ def run_node(factory, args=None):
         except rclpy.executors.ExternalShutdownException:
             pass
         finally:
-            if hasattr(node, "on_shutdown"):
-                node.on_shutdown()
+            save()
             executor.remove_node(node)
             node.destroy_node()
     return getattr(node, "leave_with", None) or 0
+
+
+def _once(fn):
+    """fn, run at most once whichever thread calls first."""
+    lock, done = threading.Lock(), []
+
+    def run():
+        with lock:
+            if not done:
+                done.append(True)
+                fn()
+    return run
+
+
+LEAVE_BOUND_S = 10.0  # after SIGINT/SIGTERM, the longest a node may take to leave
+
+
+def _arm_watchdog(save):
+    """A node leaves within LEAVE_BOUND_S of SIGINT or SIGTERM even if the middleware's wait or
+    teardown hangs: a thread, woken by the signal itself (Python's wakeup fd is written by the C
+    handler, while the main thread may be blocked in C++), waits out the bound, runs the save
+    hook if the main thread has not, prints where the main thread is, and exits 0."""
+    r, w = os.pipe()
+    os.set_blocking(w, False)
+    signal.set_wakeup_fd(w)
+
+    def watch():
+        os.read(r, 1)
+        time.sleep(LEAVE_BOUND_S)
+        save()
+        print(f"{os.path.basename(sys.argv[0])}: did not leave within {LEAVE_BOUND_S:.0f} s of the signal; "
+              "leaving now. Where it was:", file=sys.stderr, flush=True)
+        faulthandler.dump_traceback(file=sys.stderr, all_threads=True)
+        os._exit(0)
+    threading.Thread(target=watch, daemon=True, name="leave-watchdog").start()
