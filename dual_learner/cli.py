@@ -90,6 +90,7 @@ def build_parser():
     s = sub.add_parser("fig13", help="robot: the arena, drawn like Fig. 13c")
     common(s, "results/fig13", ROBOT_DEFAULT)
     s = sub.add_parser("fig14", help="robot: success rate and trials to success of the three learners")
+    _dask_option(s)
     common(s, "results/fig14", ROBOT_DEFAULT)
     s.add_argument("--runs", type=_positive, default=50)
     s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
@@ -127,7 +128,8 @@ def _print_summary(name, summary):
                      f"{r['mean']:.2f} +- {r['sd']:.2f} (median {r['median']:.2f}, {r['n']} runs; "
                      f"w_G, w_B > 0 in {r['w_positive']['n']})")
             print(f"  {ln:13s} success {100 * s['success_rate']:5.1f} %  mean trials {trials}  ratio {ratio}  "
-                  f"ends {s['trial_ends']}  {s['wall_time_s']} s")
+                  f"ends {s['trial_ends']}  {s['core_s']} core-s")
+        print(f"  wall time {summary['wall_time_s']} s")
         return
     if name == "fig17_20":
         for key, st in summary["states"].items():
@@ -139,7 +141,8 @@ def _print_summary(name, summary):
             a = s["areas_percent"]
             print(f"  {ln:13s} mean rate {a['mean_rate']:5.1f} %  any success {a['any_success']:5.1f} %  "
                   f">=50 % {a['majority']:5.1f} %  (paper {summary['paper_areas_percent'][ln]:.0f} %)  "
-                  f"mean trials {s['mean_trials_to_success']}  {s['wall_time_s']} s")
+                  f"mean trials {s['mean_trials_to_success']}  {s['core_s']} core-s")
+        print(f"  wall time {summary['wall_time_s']} s")
     elif name in ("fig7", "demo-fig7"):
         for key, p in summary["points"].items():
             print(f"  {key} (x = {p['x_m']} m, theta = {p['theta_deg']} deg)")
@@ -174,13 +177,10 @@ def _sweep(args):
         return 2
     t0 = time.monotonic()
     summary = sweeps.run(sw, args.out, threads=args.threads)
-    print(f"== sweep: {len(sw.variants)} variants x {len(sw.learners)} learners x {len(sw.inits)} points x "
-          f"{sw.runs} runs")
-    for r in summary["results"]:
-        a = r["areas_percent"]
-        print(f"  {json.dumps(r['variant'])} {r['learner']:13s} mean rate {a['mean_rate']:5.1f} %  "
-              f"any {a['any_success']:5.1f} %  >=50 % {a['majority']:5.1f} %  {r['wall_time_s']} s")
-    print(f"wrote {args.out}/runs.parquet and summary.json in {time.monotonic() - t0:.0f} s")
+    where = f" x {len(sw.inits)} points" if sw.inits is not None else ""
+    print(f"== sweep: {len(sw.variants)} variants x {len(sw.learners)} learners{where} x {sw.runs} runs")
+    print(sweeps.table(sw, summary), end="")
+    print(f"wrote {args.out}/runs.parquet, summary.json, table.md and sweep.png in {time.monotonic() - t0:.0f} s")
     return 0
 
 

@@ -6,6 +6,10 @@ import tempfile
 
 import numpy as np
 
+# mkstemp creates 0600 files; a results file gets the mode any new file of this user would.
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 
 def _atomic(path, mode, write, suffix):
     """Write through a temporary file in the same folder, then rename: all or nothing."""
@@ -15,6 +19,7 @@ def _atomic(path, mode, write, suffix):
     try:
         with os.fdopen(fd, mode) as f:
             write(f)
+            os.fchmod(f.fileno(), 0o666 & ~_UMASK)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -3,6 +3,7 @@
 import os
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -16,3 +17,45 @@ def save(fig, path, dpi=110):
     fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)
+
+
+def plot_sweep(sw, summary, maps, path):
+    """A sweep at a glance: for a cart-pole grid, each (variant, learner)'s success-rate map; else
+    each variant's success (the area under the mean rate, or the robot's success rate) per learner."""
+    res = summary["results"]
+    L, V = len(sw.learners), len(sw.variants)
+    if maps and V * L <= 60:
+        # A row per variant and a column per learner; one learner: the variants in rows of four.
+        cols = L if L > 1 else min(4, V)
+        rows = -(-V * L // cols)
+        fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols + 0.8, 2.5 * rows), squeeze=False,
+                                 layout="constrained")
+        thetas, xs = sw.grid
+        for k, r in enumerate(res):
+            ax = axes.flat[k]
+            im = ax.imshow(maps[f"rate_{k}"], origin="lower", cmap="gray", vmin=0, vmax=1, aspect="auto",
+                           extent=[xs[0], xs[-1], thetas[0], thetas[-1]], interpolation="nearest")
+            a = r["areas_percent"]
+            ax.set_title(f"{r['variant'][:44]}\n{TITLES[r['learner']]}: mean {a['mean_rate']:.0f} %, "
+                         f"any {a['any_success']:.0f} %", fontsize=7)
+            ax.tick_params(labelsize=6)
+            ax.set_xlabel("x [m]", fontsize=7)
+            ax.set_ylabel("theta [deg]", fontsize=7)
+        for ax in axes.flat[len(res):]:
+            ax.set_visible(False)
+        fig.colorbar(im, ax=axes, label="success rate", shrink=0.5)
+        save(fig, path)
+        return
+    fig, ax = plt.subplots(figsize=(8, 0.5 + 0.32 * V * L + 0.2 * V))
+    height = 0.8 / L
+    for j, ln in enumerate(sw.learners):
+        vals = [100 * (r["success_rate"] if "success_rate" in r else r["areas_percent"]["mean_rate"] / 100)
+                for r in res[j::L]]
+        ax.barh(np.arange(V) + (j - (L - 1) / 2) * height, vals, height=height, label=TITLES[ln])
+    ax.set_yticks(np.arange(V), [r["variant"][:70] for r in res[::L]], fontsize=7)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 100)
+    ax.set_xlabel("success rate [%]" if sw.task == "robot" else "area under the mean success rate [%]")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(axis="x", alpha=0.3)
+    save(fig, path)

@@ -1,24 +1,28 @@
-"""`dual-learner sweep SWEEP.yaml --out DIR`: learning runs over the Cartesian product of any
-parameters' values, one row per run in a Parquet table.
+"""`dual-learner sweep SWEEP.yaml --out DIR`: learning runs over named variants and the Cartesian
+product of any parameters' values, one row per run in a Parquet table.
 
 A sweep file names its base experiment (a preset or a file, or a list of them, overlaid in
-order), the parameters it varies (`section.name: [values]`, every one checked against the schema
-before anything runs), the learners, the initial conditions (a grid like Fig. 6's, or a list of
-points) and the runs per point:
+order), the variants it runs (named sets of overrides, one at a time, and/or `vary`: every
+combination of the values listed; every name and value checked against the schema before
+anything runs), the learners, for the cart-pole the initial conditions (a grid like Fig. 6's, or
+a list of points), and the runs per point:
 
     base: paper
+    variants:                        # optional; each is combined with every `vary` combination
+      - {label: the preset}
+      - {label: mu = 0.5, set: {ico_learner.mu: 0.5}}
     vary:
       actor_critic.alpha: [0.1, 0.5]
-      cartpole_sim.input_range: [[2.4, 0.5, 0.21, 0.5], [2.4, 1.5, 0.21, 1.5]]
     learners: [combined, actor_critic]
     inits: {grid: [13, 25]}          # or {points: [[1.0, -1.0], [-1.8, -5.0]]}  (x in m, theta in deg)
     runs: 5
 
-Each (variant, learner) runs on the batch engine with its chunks kept under DIR/chunks, so
-rerunning the same command resumes; a grid also gets its success-rate maps (DIR/maps.npz). The
-cart-pole task only, so far.
+A robot base (/**.task robot) takes no `inits`: its runs start as its file says, `runs` per
+learner, as in Fig. 14. Every (variant, learner) runs on the batch engine at once, one pool for
+all, with its chunks kept under DIR/chunks, so that rerunning the same command resumes.
 """
 import itertools
+import json
 import os
 import time
 
@@ -27,18 +31,21 @@ import yaml
 
 from . import config as config_mod
 from .config import ConfigError
-from .engine.sweep import atomic_json, atomic_save, run_batch
+from .engine.sweep import LAST_SWEEP, atomic_json, atomic_save, atomic_write_text, batch_job, robot_job, run_jobs
 from .tasks.common import STATUS_NAMES, SUCCESS
 
-KEYS = ("base", "vary", "learners", "inits", "runs")
-WEIGHTS = ("rho_x", "rho_xd", "rho_th", "rho_thd", "w_x", "w_xd", "w_th", "w_thd")
+KEYS = ("base", "variants", "vary", "learners", "inits", "runs")
+WEIGHTS = {"cartpole": ("rho_x", "rho_xd", "rho_th", "rho_thd", "w_x", "w_xd", "w_th", "w_thd"),
+           "robot": ("rho_G", "rho_B", "w_G", "w_B")}
+CHUNK = {"cartpole": 200, "robot": 5}  # runs per task: a few seconds of one core each
 
 
 class Sweep:
-    """A checked sweep: the base config, the variants (override dicts), learners, inits, runs."""
+    """A checked sweep: the base config, its task, the variants ((label, overrides, varied values)),
+    the varied names, learners, inits (cart-pole), grid axes (or None) and runs per point."""
 
-    def __init__(self, base, names, variants, learners, inits, grid, runs, source):
-        self.base, self.names, self.variants = base, names, variants
+    def __init__(self, base, task, names, variants, learners, inits, grid, runs, source):
+        self.base, self.task, self.names, self.variants = base, task, names, variants
         self.learners, self.inits, self.grid, self.runs, self.source = learners, inits, grid, runs, source
 
 
@@ -58,6 +65,10 @@ def load(path, preset_paths):
     return from_dict(doc, path, preset_paths)
 
 
+def _fmt(v):
+    return json.dumps(v) if isinstance(v, (list, dict)) else str(v)
+
+
 def from_dict(doc, source, preset_paths):
     from .tasks.cartpole.experiments import LEARNERS, grid_axes
     if not isinstance(doc, dict):
@@ -75,8 +86,19 @@ def from_dict(doc, source, preset_paths):
         rel = os.path.join(here, b)
         files += preset_paths(rel if os.path.exists(rel) else b)
     cfg = config_mod.load(files)
-    if cfg["mixer"]["task"] != "cartpole":
-        _fail(source, f"base: /**.task is {cfg['mixer']['task']!r}; sweeps run the cart-pole task only, so far")
+    task = cfg["mixer"]["task"]
+
+    named = doc.get("variants", [{"label": "base"}])
+    if not isinstance(named, list) or not named:
+        _fail(source, "variants: a non-empty list of {label: ..., set: {section.name: value}}")
+    labels = []
+    for v in named:
+        if not (isinstance(v, dict) and isinstance(v.get("label"), str) and set(v) <= {"label", "set"}
+                and isinstance(v.get("set", {}), dict)):
+            _fail(source, "variants: each is {label: TEXT, set: {section.name: value, ...}}")
+        labels.append(v["label"])
+    if len(set(labels)) != len(labels):
+        _fail(source, f"variants: the label {next(lb for lb in labels if labels.count(lb) > 1)!r} is used twice")
     vary = doc.get("vary") or {}
     if not isinstance(vary, dict):
         _fail(source, "vary: a mapping of section.name: [values]")
@@ -84,15 +106,31 @@ def from_dict(doc, source, preset_paths):
         if not isinstance(values, list) or not values:
             _fail(source, f"vary: {name}: a non-empty list of values")
     names = list(vary)
-    variants = [dict(zip(names, combo)) for combo in itertools.product(*(vary[n] for n in names))]
-    for v in variants:
-        try:
-            cfg.with_overrides(v)  # the schema's check of each name and value, and the cross-checks
-        except ConfigError as exc:
-            _fail(source, f"vary: {str(exc).removeprefix('override ')}")
+    variants = []
+    for v in named:
+        for combo in itertools.product(*(vary[n] for n in names)):
+            varied = dict(zip(names, combo))
+            over = {**v.get("set", {}), **varied}
+            label = ", ".join([v["label"]] * (len(named) > 1 or not names) +
+                              [f"{n} = {_fmt(x)}" for n, x in varied.items()])
+            try:
+                cfg.with_overrides(over)  # the schema's check of each name and value, and the cross-checks
+            except ConfigError as exc:
+                _fail(source, f"{'variants' if v.get('set') else 'vary'}: {v['label']}: "
+                              f"{str(exc).removeprefix('override ')}")
+            variants.append((label, over, varied))
     learners = doc.get("learners", list(LEARNERS))
     if not isinstance(learners, list) or not learners or any(ln not in LEARNERS for ln in learners):
         _fail(source, f"learners: a list of {', '.join(LEARNERS)}")
+    runs = doc.get("runs", 5 if task == "cartpole" else 50)
+    if not isinstance(runs, int) or isinstance(runs, bool) or runs < 1:
+        _fail(source, "runs: a count of at least 1")
+    if task == "robot":
+        if "inits" in doc:
+            _fail(source, "inits: the robot's runs start where its file says (robot_sim.start, heading_range_deg)")
+        return Sweep(cfg, task, names, variants, list(learners), None, None, runs, source)
+    if task != "cartpole":
+        _fail(source, f"base: /**.task is {task!r}; sweeps run the cart-pole and robot tasks")
     inits = doc.get("inits", {"grid": [13, 25]})
     grid = None
     if not isinstance(inits, dict) or len(inits) != 1 or next(iter(inits)) not in ("grid", "points"):
@@ -113,62 +151,138 @@ def from_dict(doc, source, preset_paths):
         if not ok:
             _fail(source, "inits: points: a list of [x_m, theta_deg] pairs")
         pts = np.array(p, dtype=float)
-    runs = doc.get("runs", 5)
-    if not isinstance(runs, int) or isinstance(runs, bool) or runs < 1:
-        _fail(source, "runs: a count of at least 1")
-    return Sweep(cfg, names, variants, list(learners), pts, grid, runs, source)
+    return Sweep(cfg, task, names, variants, list(learners), pts, grid, runs, source)
+
+
+def _jobs(sw, out):
+    from .tasks.cartpole.experiments import learner_cfg
+    chunk_dir = os.path.join(out, "chunks")
+    jobs = []
+    for i, (_, over, _) in enumerate(sw.variants):
+        cfg = sw.base.with_overrides(over)
+        for learner in sw.learners:
+            label = f"sweep {i + 1} {learner}"
+            if sw.task == "robot":
+                jobs.append(robot_job(learner_cfg(cfg, learner), np.arange(sw.runs), chunk=CHUNK["robot"],
+                                      label=label, chunk_dir=chunk_dir))
+            else:
+                inits = np.repeat(sw.inits, sw.runs, axis=0)
+                jobs.append(batch_job(learner_cfg(cfg, learner), inits, np.arange(len(inits)),
+                                      chunk=CHUNK["cartpole"], label=label, chunk_dir=chunk_dir))
+    return jobs
 
 
 def run(sw, out, threads=None):
-    """Run every (variant, learner); write DIR/runs.parquet (one row per learning run) and
-    DIR/summary.json. Returns the summary."""
+    """Run every (variant, learner) on one pool; write DIR/runs.parquet (one row per learning
+    run), DIR/summary.json, DIR/table.md, DIR/sweep.png and, for a grid, DIR/maps.npz.
+    Returns the summary."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from .tasks.cartpole.experiments import areas, learner_cfg
+    from .tasks.cartpole.experiments import areas
+    from .tasks.robot.experiments import ratio_stats
     os.makedirs(out, exist_ok=True)
-    inits = np.repeat(sw.inits, sw.runs, axis=0)
-    run_ids = np.arange(len(inits))
-    point = np.repeat(np.arange(len(sw.inits)), sw.runs)
-    cols = {n: [] for n in sw.names}
-    cols.update({k: [] for k in ("learner", "x_m", "theta_deg", "point", "run", "status", "trials", "steps")})
-    cols.update({k: [] for k in WEIGHTS})
-    summary = {"source": sw.source, "varied": sw.names, "runs_per_point": sw.runs, "points": len(sw.inits),
-               "results": []}
+    t0 = time.monotonic()
+    done = run_jobs(_jobs(sw, out), threads, label="sweep")
+    core_s = LAST_SWEEP["job_busy_s"]
+    weights = WEIGHTS[sw.task]
+    cols = {k: [] for k in ["variant", "overrides", *sw.names, "learner"]}
+    if sw.task == "cartpole":
+        cols.update({k: [] for k in ("x_m", "theta_deg", "point")})
+    cols.update({k: [] for k in ("run", "status", "trials", "steps")})
+    if sw.task == "robot":
+        cols.update({k: [] for k in ("success_trial", "arrivals")})
+    cols.update({k: [] for k in weights})
+    summary = {"source": sw.source, "task": sw.task, "varied": sw.names, "runs_per_point": sw.runs,
+               "points": None if sw.inits is None else len(sw.inits), "results": []}
     maps = {}
-    for i, variant in enumerate(sw.variants):
-        cfg = sw.base.with_overrides(variant)
-        for learner in sw.learners:
-            t0 = time.monotonic()
-            label = f"sweep {i + 1}/{len(sw.variants)} {learner}"
-            res = run_batch(learner_cfg(cfg, learner), inits, run_ids, threads=threads, label=label,
-                            chunk=200, chunk_dir=os.path.join(out, "chunks"))
-            n = len(run_ids)
-            for name in sw.names:
-                cols[name] += [variant[name]] * n
-            cols["learner"] += [learner] * n
+    for k, res in enumerate(done):
+        (label, over, varied), learner = sw.variants[k // len(sw.learners)], sw.learners[k % len(sw.learners)]
+        n = len(res["status"])
+        cols["variant"] += [label] * n
+        cols["overrides"] += [json.dumps(over, sort_keys=True)] * n
+        for name in sw.names:
+            cols[name] += [varied[name]] * n
+        cols["learner"] += [learner] * n
+        ok = res["status"] == SUCCESS
+        entry = {"variant": label, "overrides": over, "learner": learner}
+        if sw.task == "cartpole":
+            inits = np.repeat(sw.inits, sw.runs, axis=0)
             cols["x_m"] += inits[:, 0].tolist()
             cols["theta_deg"] += inits[:, 1].tolist()
-            cols["point"] += point.tolist()
-            cols["run"] += run_ids.tolist()
-            cols["status"] += [STATUS_NAMES[int(s)] for s in res["status"]]
-            cols["trials"] += res["trials"].tolist()
-            cols["steps"] += res["steps"].tolist()
-            for j, k in enumerate(WEIGHTS):
-                cols[k] += res["weights"][:, j].tolist()
-            ok = (res["status"] == SUCCESS).reshape(len(sw.inits), sw.runs)
+            cols["point"] += np.repeat(np.arange(len(sw.inits)), sw.runs).tolist()
+            cols["run"] += np.arange(n).tolist()
+            rate = ok.reshape(len(sw.inits), sw.runs).mean(axis=1)
             if sw.grid is not None:
-                maps[f"rate_{len(summary['results'])}"] = ok.mean(axis=1).reshape(len(sw.grid[0]), len(sw.grid[1]))
-            entry = {"variant": variant, "learner": learner, "areas_percent": areas(ok.mean(axis=1)),
-                     "mean_trials_to_success": float(res["trials"][ok.ravel()].mean()) if ok.any() else None,
-                     "total_steps": int(res["steps"].sum()), "wall_time_s": round(time.monotonic() - t0, 1)}
-            summary["results"].append(entry)
-    table = pa.table(cols)
+                rate = rate.reshape(len(sw.grid[0]), len(sw.grid[1]))
+                maps[f"rate_{k}"] = rate
+            entry["areas_percent"] = areas(rate)
+            entry["mean_trials_to_success"] = float(res["trials"][ok].mean()) if ok.any() else None
+        else:
+            cols["run"] += np.arange(n).tolist()
+            cols["success_trial"] += res["success_trial"].tolist()
+            cols["arrivals"] += res["arrivals"].tolist()
+            entry["success_rate"] = float(ok.mean())
+            entry["mean_trials_to_success"] = float(res["success_trial"][ok].mean()) if ok.any() else None
+            if ok.any():
+                entry["weight_ratio"] = ratio_stats(res["weights"][ok])
+        cols["status"] += [STATUS_NAMES[int(s)] for s in res["status"]]
+        cols["trials"] += res["trials"].tolist()
+        cols["steps"] += res["steps"].tolist()
+        for j, w in enumerate(weights):
+            cols[w] += res["weights"][:, j].tolist()
+        entry.update(total_steps=int(res["steps"].sum()), core_s=round(core_s[k], 1))
+        summary["results"].append(entry)
+    summary["wall_time_s"] = round(time.monotonic() - t0, 1)
     tmp = os.path.join(out, "runs.parquet.tmp")
-    pq.write_table(table, tmp)
+    pq.write_table(pa.table(cols), tmp)
     os.replace(tmp, os.path.join(out, "runs.parquet"))
     if sw.grid is not None:
         # Fig. 6-style success-rate maps (theta rows, x columns), rate_K for summary["results"][K].
         atomic_save(os.path.join(out, "maps.npz"), theta_deg=sw.grid[0], x_m=sw.grid[1], **maps)
+    atomic_write_text(os.path.join(out, "table.md"), table(sw, summary))
+    from .plots import plot_sweep
+    plot_sweep(sw, summary, maps, os.path.join(out, "sweep.png"))
     atomic_json(os.path.join(out, "summary.json"), summary)
     return summary
+
+
+def _trials(t):
+    return "-" if t is None else f"{t:.1f}"
+
+
+def table(sw, summary):
+    """A Markdown table, a row per variant and a column (or two) per learner."""
+    from .plots import TITLES
+    res = summary["results"]
+    L = len(sw.learners)
+    if sw.task == "cartpole":
+        head = [h for ln in sw.learners for h in (f"{TITLES[ln]}: mean / any / ≥ 50 %", "mean trials to success")]
+    else:
+        head = [f"{TITLES[ln]}: success, trials" for ln in sw.learners]
+        if "combined" in sw.learners:
+            head += ["combined ratio (ρ_G + w_G)/(ρ_B + w_B)", "combined runs with w_G, w_B > 0"]
+    lines = ["| variant | " + " | ".join(head) + " |", "|---" * (len(head) + 1) + "|"]
+    for i in range(len(sw.variants)):
+        row, cells = res[i * L:(i + 1) * L], []
+        for r in row:
+            if sw.task == "cartpole":
+                a = r["areas_percent"]
+                cells += [f"{a['mean_rate']:.1f} / {a['any_success']:.1f} / {a['majority']:.1f}",
+                          _trials(r["mean_trials_to_success"])]
+            else:
+                mt = r["mean_trials_to_success"]
+                cells.append(f"{100 * r['success_rate']:.0f} %, {'-' if mt is None else f'{mt:.0f}'}")
+        if sw.task == "robot" and "combined" in sw.learners:
+            q = row[sw.learners.index("combined")].get("weight_ratio")
+            if q is None or q["n"] == 0:
+                cells += ["-", "-"]
+            else:
+                cells += [f"{q['median']:.2f} (median), {q['mean']:.2f} ± {q['sd']:.2f}",
+                          f"{q['w_positive']['n']} of {q['runs']}"]
+        lines.append(f"| {row[0]['variant']} | " + " | ".join(cells) + " |")
+    where = "" if sw.inits is None else (f" over {len(sw.grid[0])} θ × {len(sw.grid[1])} x" if sw.grid is not None
+                                         else f" at {len(sw.inits)} points")
+    lines.append("")
+    lines.append(f"{sw.runs} runs per learner and variant{where}; {summary['wall_time_s']:.0f} s.")
+    return "\n".join(lines) + "\n"

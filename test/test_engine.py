@@ -160,3 +160,18 @@ def test_static_grid_shape_equals_runtime_shape(paper_cfg):
     assert out[0][2].sum() > 1000
     for a, b in zip(*out):
         assert np.array_equal(a, b)
+
+
+def test_results_files_are_whole_and_have_the_users_file_mode(tmp_path):
+    import json
+    import os
+
+    from dual_learner.io import atomic_json, atomic_save
+    old = os.umask(0)
+    os.umask(old)
+    atomic_json(str(tmp_path / "s.json"), {"a": 1})
+    atomic_save(str(tmp_path / "m.npz"), x=np.arange(3))
+    for name in ("s.json", "m.npz"):
+        assert os.stat(tmp_path / name).st_mode & 0o777 == 0o666 & ~old  # not mkstemp's 0600
+    assert json.loads((tmp_path / "s.json").read_text()) == {"a": 1}
+    assert sorted(os.listdir(tmp_path)) == ["m.npz", "s.json"]  # no temporary file left

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dual_learner import cli
-from dual_learner.engine.sweep import run_batch
+from dual_learner.engine.sweep import run_batch, run_robot_batch
 from dual_learner.tasks.cartpole.experiments import learner_cfg
 
 pq = pytest.importorskip("pyarrow.parquet")
@@ -35,7 +35,10 @@ def _write(tmp_path, text):
     (SMALL.replace("[combined]", "[combined, sarsa]"), ["learners"]),
     (SMALL.replace("{points: [[1.0, -1.0], [-1.8, -5.0]]}", "{grid: [0, 5]}"), ["inits", "grid"]),
     (SMALL.replace("runs: 3", "runs: 0"), ["runs"]),
-    (SMALL.replace("base: paper", "base: robot"), ["cart-pole task only"]),
+    (SMALL.replace("base: paper", "base: robot"), ["inits", "robot"]),
+    (SMALL + "variants:\n  - {label: a, set: {ico_learner.muu: 1.0}}\n", ["variants", "ico_learner.muu"]),
+    (SMALL + "variants:\n  - {label: a}\n  - {label: a, set: {ico_learner.mu: 0.5}}\n", ["label 'a'", "twice"]),
+    (SMALL + "variants:\n  - {name: a}\n", ["variants", "label"]),
     (SMALL.replace("base: paper", "base: nosuchpreset"), ["nosuchpreset", "no such file"]),
 ])
 def test_a_bad_sweep_file_is_one_line_and_exit_2(tmp_path, capsys, text, words):
@@ -176,3 +179,67 @@ def test_a_grid_sweep_writes_its_maps(tmp_path):
         for k, alpha in enumerate((0.1, 0.5)):  # the map is the runs' success rate per grid point
             ok = np.array([s == "success" for s, a in zip(t["status"], t["actor_critic.alpha"]) if a == alpha])
             assert np.array_equal(z[f"rate_{k}"], ok.reshape(3 * 5, 2).mean(axis=1).reshape(3, 5))
+
+
+ROBOT = """base: robot
+variants:
+  - {label: the preset}
+  - {label: ICO threshold 0.3 rad, set: {ico_learner.threshold: 0.3}}
+vary:
+  robot_sim.max_trials: [40]
+learners: [combined, ico]
+runs: 4
+"""
+
+
+def test_a_robot_sweep_of_named_variants_holds_the_engines_runs(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert cli.main(["sweep", _write(tmp_path, ROBOT), "--out", str(out)]) == 0
+    t = _table(out)
+    assert len(t["run"]) == 2 * 2 * 4 and "x_m" not in t
+    base = cli.config_mod.load(cli.preset_paths("robot"))
+    for label, over in (("the preset", {}), ("ICO threshold 0.3 rad", {"ico_learner.threshold": 0.3})):
+        for learner in ("combined", "ico"):
+            rows = [i for i, (v, ln) in enumerate(zip(t["variant"], t["learner"]))
+                    if v.startswith(label) and ln == learner]
+            r = run_robot_batch(learner_cfg(base.with_overrides({**over, "robot_sim.max_trials": 40}), learner),
+                                np.arange(4), progress=False)
+            assert [t["success_trial"][i] for i in rows] == r["success_trial"].tolist()
+            assert [t["steps"][i] for i in rows] == r["steps"].tolist()
+            assert [t["w_G"][i] for i in rows] == r["weights"][:, 2].tolist()
+    assert t["robot_sim.max_trials"] == [40] * 16
+    md = (out / "table.md").read_text()
+    assert "| the preset, robot_sim.max_trials = 40 |" in md and "ICO threshold 0.3 rad" in md
+    assert sum(line.startswith("| ") for line in md.splitlines()) == 3  # the header, two variants
+    ok = [i for i, (v, ln, st) in enumerate(zip(t["variant"], t["learner"], t["status"]))
+          if v.startswith("the preset") and ln == "combined" and st == "success"]
+    assert ok  # some runs succeeded: the table's cell is their share and mean trials
+    trials = np.mean([t["success_trial"][i] for i in ok])
+    assert f"| the preset, robot_sim.max_trials = 40 | {100 * len(ok) / 4:.0f} %, {trials:.0f} |" in md
+    assert (out / "sweep.png").stat().st_size > 0
+
+
+def test_fig14_on_a_local_cluster_gives_the_threads_summary(tmp_path, capsys):
+    pytest.importorskip("distributed")
+    import json
+
+    def summary(out):
+        with open(out / "summary.json") as f:
+            doc = json.load(f)
+        for s in doc["learners"].values():
+            s.pop("core_s")
+        return {k: v for k, v in doc.items() if k != "wall_time_s"}
+    args = ["fig14", "--runs", "4", "--max-trials", "12", "--learners", "combined", "actor_critic"]
+    assert cli.main(args + ["--out", str(tmp_path / "threads")]) == 0
+    assert cli.main(args + ["--out", str(tmp_path / "dask"), "--dask", "local:1"]) == 0
+    assert "dashboard" in capsys.readouterr().err
+    assert summary(tmp_path / "dask") == summary(tmp_path / "threads")
+
+
+@pytest.mark.parametrize("name", sorted(f for f in os.listdir(os.path.join(os.path.dirname(__file__), "..", "config",
+                                                                         "sweeps")) if f.endswith(".yaml")))
+def test_the_shipped_sweep_files_pass_the_schema(name):
+    from dual_learner import sweeps
+    sw = sweeps.load(os.path.join(os.path.dirname(__file__), "..", "config", "sweeps", name), cli.preset_paths)
+    assert sw.variants and sw.learners and sw.runs >= 1
+    assert len({label for label, _, _ in sw.variants}) == len(sw.variants)  # every row of its table named apart

@@ -116,6 +116,13 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
     static_shape=False runs the kernel that reads the critic grid's shape at run time, and
     kernel="scalar" the one-run-at-a-time kernel where the four-lane one would run (the same
     results in every case; for tests and benchmarks)."""
+    job = batch_job(cfg, inits_deg, runs, record_trials, chunk, label, chunk_dir, static_shape, kernel)
+    return run_jobs([job], threads, progress)[0]
+
+
+def batch_job(cfg, inits_deg, runs, record_trials=False, chunk=25, label="runs", chunk_dir=None,
+              static_shape=True, kernel="auto"):
+    """run_batch's runs as a Job, for run_jobs to run beside others."""
     inits_deg = np.asarray(inits_deg, dtype=float).reshape(-1, 2)
     runs = np.asarray(runs, dtype=np.int64)
     if len(inits_deg) != len(runs):
@@ -124,21 +131,17 @@ def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25,
         raise ValueError("no runs requested: the grid is empty")
     inits = np.column_stack([inits_deg[:, 0], np.radians(inits_deg[:, 1])])
     pk = pack(cfg)
-    fn, code = _kernel_for(pk, kernel, static_shape)  # a bad choice fails before any work
+    _kernel_for(pk, kernel, static_shape)  # a bad choice fails before any work
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
     key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
            + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
-    return _chunked(key, len(runs), _Chunk(pk, kernel, static_shape, runs, inits, n_rec), threads, chunk,
-                    label, chunk_dir, progress)
+    return Job(_CartpoleChunk(pk, kernel, static_shape, runs, inits, n_rec), len(runs), key, chunk, label,
+               chunk_dir)
 
 
 class _Chunk:
-    """call(a, b): the kernel on runs a..b-1. Plain data and a module-level class, so that a Dask
-    worker process can receive it; the kernel is looked up (compiled or loaded once) where it runs."""
-
-    def __init__(self, pk, kernel, static_shape, runs, inits, n_rec):
-        self.pk, self.kernel, self.static_shape = pk, kernel, static_shape
-        self.runs, self.inits, self.n_rec = runs, inits, n_rec
+    """call(a, b): a kernel on runs a..b-1. Plain data and module-level classes, so that a Dask
+    worker process can receive them; the kernel is looked up (compiled or loaded once) where it runs."""
 
     def __setstate__(self, state):
         # Arrays arrive read-only from Dask; numba would compile the kernels again for read-only
@@ -148,12 +151,26 @@ class _Chunk:
         state["pk"] = dataclasses.replace(state["pk"], **{k: own(v) for k, v in vars(state["pk"]).items()})
         self.__dict__.update({k: own(v) for k, v in state.items()})
 
+
+class _CartpoleChunk(_Chunk):
+    def __init__(self, pk, kernel, static_shape, runs, inits, n_rec):
+        self.pk, self.kernel, self.static_shape = pk, kernel, static_shape
+        self.runs, self.inits, self.n_rec = runs, inits, n_rec
+
     def __call__(self, a, b):
         fn, code = _kernel_for(self.pk, self.kernel, self.static_shape)
         return _kernel_call(self.pk, fn, code, self.runs[a:b], self.inits[a:b], self.n_rec)
 
 
-# A Dask client the cart-pole sweeps hand their chunks to (`use_dask`); None: this machine's threads.
+class _RobotChunk(_Chunk):
+    def __init__(self, pk, W, checks, runs, n_rec):
+        self.pk, self.W, self.checks, self.runs, self.n_rec = pk, W, checks, runs, n_rec
+
+    def __call__(self, a, b):
+        return _robot_kernel_call(self.pk, self.W, self.checks, self.runs[a:b], self.n_rec)
+
+
+# A Dask client the sweeps hand their chunks to (`use_dask`); None: this machine's threads.
 DASK = {"client": None}
 
 
@@ -194,6 +211,11 @@ def run_robot_batch(cfg, runs, record_trials=False, threads=None, chunk=5, label
     (learning trials at the first passed success test, 0: none), steps, trials (learning trials
     run), arrivals (goal arrivals), weights (n, 4: rho_G, rho_B, w_G, w_B) and, with record_trials,
     recs (n, max_trials, robot_kernel.R_COLS)."""
+    return run_jobs([robot_job(cfg, runs, record_trials, chunk, label, chunk_dir)], threads, progress)[0]
+
+
+def robot_job(cfg, runs, record_trials=False, chunk=5, label="runs", chunk_dir=None):
+    """run_robot_batch's runs as a Job."""
     from ..params import pack_world
     runs = np.asarray(runs, dtype=np.int64).reshape(-1)
     if len(runs) == 0:
@@ -206,65 +228,80 @@ def run_robot_batch(cfg, runs, record_trials=False, threads=None, chunk=5, label
     n_rec = cfg["robot_sim"]["max_trials"] if record_trials else 0
     key = (pk.P.tobytes() + W.tobytes() + checks.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes()
            + pk.rho0.tobytes() + pk.mask.tobytes() + str(pk.seed).encode() + runs.tobytes() + str(n_rec).encode())
-    return _chunked(key, len(runs), lambda a, b: _robot_kernel_call(pk, W, checks, runs[a:b], n_rec), threads,
-                    chunk, label, chunk_dir, progress)
+    return Job(_RobotChunk(pk, W, checks, runs, n_rec), len(runs), key, chunk, label, chunk_dir)
 
 
-def _chunked(key, n, call, threads, chunk, label, chunk_dir, progress):
-    """call(a, b) -> dict of arrays for runs a..b-1, on a thread pool; with chunk_dir each chunk is
-    kept (atomically) under a hash of `key`, so that a rerun with the same inputs resumes."""
+class Job:
+    """n runs of call(a, b) (runs a..b-1) in chunks of `chunk`; key: every input of the runs, so
+    that kept chunks (under chunk_dir) are found again by the same inputs only."""
+
+    def __init__(self, call, n, key, chunk=25, label="runs", chunk_dir=None):
+        self.call, self.n, self.key, self.chunk, self.label, self.chunk_dir = call, n, key, chunk, label, chunk_dir
+
+
+def run_jobs(jobs, threads=None, progress=True, label=None):
+    """Every job's chunks on one pool (this machine's threads, or Dask after use_dask), so that no
+    job waits for the one before it to finish; a finished chunk is kept (atomically) under its
+    job's chunk_dir, and a rerun with the same inputs resumes. Returns one dict of arrays per job;
+    LAST_SWEEP["job_busy_s"] holds each job's seconds in kernel calls (summed over the workers)."""
     threads = threads or os.cpu_count() or 1
-    pieces = [(i, min(i + chunk, n)) for i in range(0, n, chunk)]
-    tag = None
-    if chunk_dir:
-        # The chunk size is part of the key: a kept chunk holds exactly the runs of its index.
-        digest = hashlib.sha256(key + f"/chunk={chunk}".encode()).hexdigest()[:16]
-        tag = os.path.join(chunk_dir, f"{label.replace(' ', '_')}-{digest}")
-        os.makedirs(tag, exist_ok=True)
-    results = [None] * len(pieces)
-    prog = Progress(n, label) if progress else None
-    todo = []
-    for ci, (a, b) in enumerate(pieces):
-        path = tag and os.path.join(tag, f"{ci:06d}.npz")
-        if path and os.path.exists(path):
-            with np.load(path) as z:
-                results[ci] = {k: z[k] for k in z.files}
-            if prog:
-                prog.resume(b - a)
-        else:
-            todo.append((ci, a, b, path))
+    results, todo = [], []
+    total = sum(j.n for j in jobs)
+    prog = Progress(total, label or (jobs[0].label if len(jobs) == 1 else f"{len(jobs)} batches")) \
+        if progress else None
+    for ji, job in enumerate(jobs):
+        pieces = [(i, min(i + job.chunk, job.n)) for i in range(0, job.n, job.chunk)]
+        tag = None
+        if job.chunk_dir:
+            # The chunk size is part of the key: a kept chunk holds exactly the runs of its index.
+            digest = hashlib.sha256(job.key + f"/chunk={job.chunk}".encode()).hexdigest()[:16]
+            tag = os.path.join(job.chunk_dir, f"{job.label.replace(' ', '_')}-{digest}")
+            os.makedirs(tag, exist_ok=True)
+        results.append([None] * len(pieces))
+        for ci, (a, b) in enumerate(pieces):
+            path = tag and os.path.join(tag, f"{ci:06d}.npz")
+            if path and os.path.exists(path):
+                with np.load(path) as z:
+                    results[ji][ci] = {k: z[k] for k in z.files}
+                if prog:
+                    prog.resume(b - a)
+            else:
+                todo.append((ji, ci, a, b, path))
+    busy = [0.0] * len(jobs)
 
-    busy = []
-
-    def work(item):
-        ci, a, b, path = item
-        t = time.perf_counter()
-        res = call(a, b)
-        busy.append(time.perf_counter() - t)
+    def keep(ji, ci, path, res, dt):
         if path:
             atomic_save(path, **res)
-        return ci, res
+        results[ji][ci] = res
+        busy[ji] += dt
+        if prog:
+            prog.add(len(res["status"]))
 
     t0 = time.perf_counter()
     client = DASK["client"]
-    if client is not None and isinstance(call, _Chunk) and todo:
-        _on_dask(client, call, todo, results, prog)
-        LAST_SWEEP.update(threads=None, elapsed_s=time.perf_counter() - t0, busy_s=None, chunks=len(todo))
-        return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
-    with ThreadPoolExecutor(max_workers=threads) as ex:
-        futs = [ex.submit(work, it) for it in todo]
-        try:
-            for fut in as_completed(futs):
-                ci, res = fut.result()
-                results[ci] = res
-                if prog:
-                    prog.add(len(res["status"]))
-        except BaseException:
-            for f in futs:
-                f.cancel()
-            raise
-    LAST_SWEEP.update(threads=threads, elapsed_s=time.perf_counter() - t0, busy_s=sum(busy), chunks=len(todo))
-    return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
+    if client is not None and todo and all(isinstance(j.call, _Chunk) for j in jobs):
+        _on_dask(client, jobs, todo, keep)
+        threads = None
+    else:
+        def work(item):
+            ji, ci, a, b, path = item
+            t = time.perf_counter()
+            res = jobs[ji].call(a, b)
+            return item, res, time.perf_counter() - t
+
+        with ThreadPoolExecutor(max_workers=threads) as ex:
+            futs = [ex.submit(work, it) for it in todo]
+            try:
+                for fut in as_completed(futs):
+                    (ji, ci, _, _, path), res, dt = fut.result()
+                    keep(ji, ci, path, res, dt)
+            except BaseException:
+                for f in futs:
+                    f.cancel()
+                raise
+    LAST_SWEEP.update(threads=threads, elapsed_s=time.perf_counter() - t0,
+                      busy_s=sum(busy) if threads else None, chunks=len(todo), job_busy_s=busy)
+    return [{k: np.concatenate([r[k] for r in res]) for k in res[0]} for res in results]
 
 
 def close_dask():
@@ -277,29 +314,30 @@ def close_dask():
             cluster.close()
 
 
-def _on_dask(client, call, todo, results, prog):
+def _on_dask(client, jobs, todo, keep):
     """The chunks as Dask tasks; this process keeps each result as it arrives (atomically), so
     workers need no shared disk. A task of a worker that dies is rerun by Dask elsewhere; a result
     depends only on its runs, so where it ran changes nothing."""
     from distributed import as_completed as dask_completed
-    remote = client.scatter(call, broadcast=True)
-    futs = {client.submit(_run_remote, remote, a, b, pure=False): (ci, path) for ci, a, b, path in todo}
+    # Every job's data on every worker before any task runs: a broadcast to a worker that dies
+    # while it runs a task would wait for it forever.
+    remote = dict(zip(sorted({item[0] for item in todo}),
+                      client.scatter([jobs[ji].call for ji in sorted({item[0] for item in todo})], broadcast=True)))
+    futs = {client.submit(_run_remote, remote[item[0]], item[2], item[3], pure=False): item for item in todo}
     try:
         for fut in dask_completed(list(futs)):
-            ci, path = futs[fut]
-            res = fut.result()
-            if path:
-                atomic_save(path, **res)
-            results[ci] = res
-            if prog:
-                prog.add(len(res["status"]))
+            ji, ci, _, _, path = futs[fut]
+            res, dt = fut.result()
+            keep(ji, ci, path, res, dt)
     except BaseException:
         client.cancel(list(futs))
         raise
 
 
 def _run_remote(call, a, b):
-    return call(a, b)
+    t = time.perf_counter()
+    res = call(a, b)
+    return res, time.perf_counter() - t
 
 
 # The last sweep of this process: its threads, wall time, and the time its threads spent in

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from ...engine.sweep import atomic_json, atomic_save, run_batch
+from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, batch_job, run_batch, run_jobs
 from ...params import pack
 from ..common import STATUS_NAMES, SUCCESS
 from .kernel import REC_RHO, REC_STEPS, REC_W, rollout
@@ -55,10 +55,12 @@ def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEA
     summary = {"grid": {"theta_deg": thetas.tolist(), "x_m": xs.tolist(), "runs": runs},
                "paper_areas_percent": PAPER_AREAS, "learners": {}}
     maps = {}
-    for name in learners:
-        t0 = time.monotonic()
-        res = run_batch(learner_cfg(cfg, name), inits, run_ids, threads=threads, label=f"fig6 {name}",
-                        chunk=FIG6_CHUNK, chunk_dir=os.path.join(out, "chunks"))
+    t0 = time.monotonic()
+    # The learners' runs on one pool: no core waits at the end of one learner for the next.
+    jobs = [batch_job(learner_cfg(cfg, name), inits, run_ids, label=f"fig6 {name}", chunk=FIG6_CHUNK,
+                      chunk_dir=os.path.join(out, "chunks")) for name in learners]
+    done = run_jobs(jobs, threads, label="fig6")
+    for name, res, core_s in zip(learners, done, LAST_SWEEP["job_busy_s"]):
         ok = (res["status"] == SUCCESS).reshape(n_theta, n_x, runs)
         rate = ok.mean(axis=2)
         maps[name] = rate
@@ -68,10 +70,11 @@ def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEA
             "mean_trials_to_success": float(tr[ok].mean()) if ok.any() else None,
             "diverged_runs": int((res["status"] == 2).sum()),
             "total_steps": int(res["steps"].sum()),
-            "wall_time_s": round(time.monotonic() - t0, 1),
+            "core_s": round(core_s, 1),  # this learner's kernel seconds, summed over the cores
         }
         atomic_save(os.path.join(out, f"fig6_{name}.npz"), rate=rate, trials=tr, status=res["status"].reshape(
             n_theta, n_x, runs), theta_deg=thetas, x_m=xs)
+    summary["wall_time_s"] = round(time.monotonic() - t0, 1)
     from .plots import plot_fig6
     plot_fig6(maps, thetas, xs, summary, os.path.join(out, "fig6.png"))
     atomic_json(os.path.join(out, "summary.json"), summary)

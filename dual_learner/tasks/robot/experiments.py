@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from ...engine.sweep import atomic_json, atomic_save, run_robot_batch
+from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, robot_job, run_jobs, run_robot_batch
 from ...params import W_MAX_STEPS, pack, pack_world
 from ..cartpole.experiments import LEARNERS, learner_cfg
 from ..common import STATUS_NAMES, SUCCESS
@@ -74,12 +74,12 @@ def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
                "success_test": {"headings_deg": cfg["robot_sim"]["check_headings_deg"],
                                 "after": cfg["robot_sim"]["check_after"]},
                "paper_ratio": PAPER_RATIO, "learners": {}}
-    data = {}
-    for name in learners:
-        t0 = time.monotonic()
-        res = run_robot_batch(learner_cfg(cfg, name), np.arange(runs), record_trials=True, threads=threads,
-                              label=f"fig14 {name}", chunk=max(1, runs // (4 * (threads or os.cpu_count() or 1))),
-                              chunk_dir=os.path.join(out, "chunks"))
+    t0 = time.monotonic()
+    chunk = max(1, runs // (4 * (threads or os.cpu_count() or 1)))
+    jobs = [robot_job(learner_cfg(cfg, name), np.arange(runs), record_trials=True, label=f"fig14 {name}",
+                      chunk=chunk, chunk_dir=os.path.join(out, "chunks")) for name in learners]
+    done = run_jobs(jobs, threads, label="fig14")
+    for name, res, core_s in zip(learners, done, LAST_SWEEP["job_busy_s"]):
         ok = res["status"] == SUCCESS
         st = res["success_trial"]
         ends = res["recs"][:, :, R_END][res["recs"][:, :, R_STEPS] > 0].astype(int)
@@ -91,14 +91,14 @@ def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
              "goal_arrivals_mean": float(res["arrivals"].mean()),
              "trial_ends": {END_NAMES[e]: int((ends == e).sum()) for e in range(1, 5)},
              "total_steps": int(res["steps"].sum()),
-             "wall_time_s": round(time.monotonic() - t0, 1)}
+             "core_s": round(core_s, 1)}  # this learner's kernel seconds, summed over the cores
         if ok.any():
             s["weight_ratio"] = ratio_stats(res["weights"][ok])
             s["mean_weights_at_success"] = dict(zip(("rho_G", "rho_B", "w_G", "w_B"),
                                                     res["weights"][ok].mean(axis=0).tolist()))
         summary["learners"][name] = s
-        data[name] = res
         atomic_save(os.path.join(out, f"fig14_{name}.npz"), **{k: v for k, v in res.items()})
+    summary["wall_time_s"] = round(time.monotonic() - t0, 1)
     from .plots import plot_fig14
     plot_fig14(summary, os.path.join(out, "fig14.png"))
     atomic_json(os.path.join(out, "summary.json"), summary)
