@@ -47,6 +47,12 @@ def _positive(v):
     return i
 
 
+def _combination_option(sp):
+    sp.add_argument("--combination", choices=("parallel", "sequential", "adaptive"), default=None,
+                    help="how the combined learner combines ICO and the actor-critic (/**.combination; "
+                         "default: the file's, parallel in the presets)")
+
+
 def _dask_option(sp):
     sp.add_argument("--dask", metavar="local[:N] | tcp://HOST:PORT", default=None,
                     help="run the learning runs on Dask: a LocalCluster of N worker processes, or a running "
@@ -69,6 +75,7 @@ def build_parser():
 
     s = sub.add_parser("fig6", help="success-rate maps over the (theta, x) grid and their areas")
     _dask_option(s)
+    _combination_option(s)
     common(s, "results/fig6")
     s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(25, 49))
     s.add_argument("--runs", type=_positive, default=25)
@@ -76,6 +83,7 @@ def build_parser():
                    default=("combined", "actor_critic", "ico"))
     s = sub.add_parser("fig7", help="success rate against trials at (1.0 m, -1 deg) and (-1.8 m, -5 deg)")
     _dask_option(s)
+    _combination_option(s)
     common(s, "results/fig7")
     s.add_argument("--runs", type=_positive, default=25)
     s = sub.add_parser("fig8", help="weights against time at (2.1 m, 11 deg)")
@@ -91,6 +99,7 @@ def build_parser():
     common(s, "results/fig13", ROBOT_DEFAULT)
     s = sub.add_parser("fig14", help="robot: success rate and trials to success of the three learners")
     _dask_option(s)
+    _combination_option(s)
     common(s, "results/fig14", ROBOT_DEFAULT)
     s.add_argument("--runs", type=_positive, default=50)
     s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
@@ -199,6 +208,8 @@ def _figure(args):
         task = cfg["mixer"]["task"]
         if args.max_trials:
             cfg = cfg.with_overrides({f"{config_mod.sim_section(cfg)}.max_trials": args.max_trials})
+        if getattr(args, "combination", None):
+            cfg = cfg.with_overrides({"/**.combination": args.combination})
         wanted = "robot" if args.cmd in ROBOT_CMDS else "cartpole"
         if task != wanted:
             raise ConfigError(f"{cfg.source}: /**.task is {task!r}, but {args.cmd} is a {wanted} experiment")

@@ -52,8 +52,15 @@ COMMON = [
     _p("use_rl", "bool", True, "The actor-critic learner runs and O_RL enters the mix."),
     _p("task", "str", "cartpole", "The plant: cartpole (Sec. 5.1, section cartpole_sim) or robot (Sec. 5.2, "
        "section robot_sim).", choices=("cartpole", "robot")),
+    # How the two learners combine; the learners act on it too, so every node must agree.
+    _p("combination", "str", "parallel", "parallel: O_COM = zeta (O_ICO + O_RL) (Eq. 10); sequential: ICO alone "
+       "until switch_trial, then the actor-critic alone from ICO's weights (Sec. 4, Fig. 3); adaptive: "
+       "O_COM = zeta_ICO O_ICO + zeta_RL O_RL with weights learned from a signal (Sec. 6; mixer.adapt_*).",
+       choices=("parallel", "sequential", "adaptive")),
+    _p("switch_trial", "int", 50, "sequential: the trial (0-based, counted as start_trial counts) from which the "
+       "actor-critic takes over, its actor weights mapped from ICO's (docs/DESIGN.md); ICO stops there.", lo=1),
 ]
-SHARED = ("use_ico", "use_rl", "seed", "run", "task")
+SHARED = ("use_ico", "use_rl", "seed", "run", "task", "combination", "switch_trial")
 SIM_SECTIONS = {"cartpole": "cartpole_sim", "robot": "robot_sim"}
 
 # The simulator-node protocol, the same for both plants.
@@ -221,6 +228,11 @@ SCHEMA = {
     "mixer": [
         _p("zeta", "float", 0.5, "Scale factor zeta of Eq. 10.", lo=0.0, hi=1e3, lo_open=True, slot="ZETA"),
         _p("zeta_alone", "bool", True, "zeta also scales the output when only one learner runs.", slot="ZETA_ALONE"),
+        _p("adapt_rate", "float", 0.01, "adaptive: the rate eta of the output weights' update "
+           "zeta_j += eta c |O_j| (then zeta_j >= 0 and zeta_ICO + zeta_RL = 2 zeta).", lo=0.0, hi=1e3, slot="ADAPT_RATE"),
+        _p("adapt_signal", "str", "reward", "adaptive: the signal c of that update: reward (R, as Sec. 6 proposes), "
+           "reflex (minus the summed |x0|: a departure) or td (the TD error delta: a departure).",
+           choices=("reward", "reflex", "td"), slot="ADAPT_SIGNAL"),
     ],
 }
 SECTIONS = tuple(SCHEMA)
@@ -234,7 +246,7 @@ LIVE = {
     "ico_learner": {"mu", "threshold"},
     "actor_critic": {"alpha", "lam", "tau", "xi", "v_max", "v_min", "sigma_rate", "noise_filter", "noise_decay",
                      "exploration_cap", "td_clip", "w_reset"},
-    "mixer": {"zeta", "zeta_alone"},
+    "mixer": {"zeta", "zeta_alone", "adapt_rate"},
 }
 
 
@@ -397,6 +409,9 @@ def cross_check(cfg):
                               f"set it in the {WILDCARD} section")
     if not (ico["use_ico"] or ico["use_rl"]):
         raise ConfigError(f"{src}: {WILDCARD}.use_ico / use_rl: at least one learner must run")
+    if ico["combination"] != "parallel" and not (ico["use_ico"] and ico["use_rl"]):
+        raise ConfigError(f"{src}: {WILDCARD}.combination: {ico['combination']} combines two learners; "
+                          f"use_ico and use_rl must both be true")
     if ico["task"] == "robot":
         robot_check(cfg)
     if sim["reflex_x"] > sim["x_limit"] or sim["reflex_theta_deg"] > sim["theta_limit_deg"]:

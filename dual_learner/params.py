@@ -9,6 +9,7 @@ from .config import SCHEMA, critic_grid, sim_section
 from .core.actor import EXPLORATIONS
 from .core.ico import RULES
 from .core.learners import AcParams, ExplParams
+from .core.mixer import COMBINATIONS, SIGNALS
 from .core.td import TERMINALS, TIMINGS, gamma_of
 from .tasks.robot.world import CHECK_AFTER, REWARD_MODES
 
@@ -18,7 +19,7 @@ from .tasks.robot.world import CHECK_AFTER, REWARD_MODES
 # (numba reads module globals as compile-time constants), so a new parameter is one schema entry
 # with a slot.
 P_SECTIONS = ("cartpole_sim", "ico_learner", "actor_critic", "mixer")
-DERIVED_P = ("DT", "ICO_ON", "AC_ON", "GAMMA")
+DERIVED_P = ("DT", "ICO_ON", "AC_ON", "GAMMA", "COMB", "SWITCH")
 DERIVED_W = ("W_HALF", "W_MAX_STEPS")
 
 
@@ -47,7 +48,8 @@ SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_suc
 CODE_TABLES = {("ico_learner", "rule"): RULES, ("actor_critic", "exploration"): EXPLORATIONS,
                ("actor_critic", "td_terminal"): TERMINALS, ("actor_critic", "td_timing"): TIMINGS,
                ("cartpole_sim", "success_rule"): SUCCESS_RULES, ("robot_sim", "check_after"): CHECK_AFTER,
-               ("robot_sim", "reward_mode"): REWARD_MODES}
+               ("robot_sim", "reward_mode"): REWARD_MODES, ("mixer", "adapt_signal"): SIGNALS,
+               ("mixer", "combination"): COMBINATIONS}
 
 
 def packed_value(p, value):
@@ -93,6 +95,8 @@ def pack(cfg, init=None, cartpole=True):
     P[ICO_ON] = ico["use_ico"]
     P[AC_ON] = ac["use_rl"]
     P[GAMMA] = gamma_of(dt, ac["tau"])
+    P[COMB] = COMBINATIONS[cfg["mixer"]["combination"]]
+    P[SWITCH] = cfg["mixer"]["switch_trial"]
     if not sim["friction"]:
         P[MU_C] = P[MU_P] = 0.0
     if init is not None:
@@ -137,3 +141,9 @@ def explore_params(P):
 def mixer_params(P):
     """(zeta, zeta_alone) of Eq. 10 from P."""
     return P[ZETA], P[ZETA_ALONE] != 0.0
+
+
+@njit(cache=True, inline="always")
+def combination_params(P):
+    """(combination, switch_trial, adapt_rate, adapt_signal) from P (core.mixer's codes)."""
+    return int(P[COMB]), int(P[SWITCH]), P[ADAPT_RATE], int(P[ADAPT_SIGNAL])

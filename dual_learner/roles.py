@@ -10,7 +10,7 @@ from numba import njit
 from . import params as L
 from .core.ico import ico_output
 from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
-from .core.mixer import mix
+from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, mix_weighted
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
 from .params import ac_params, explore_params, pack
@@ -41,6 +41,7 @@ class IcoLearner:
         self.use_raw = P[L.ICO_RAW] != 0.0
         self.mu, self.rule, self.thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
         self.start = P[L.ICO_START]
+        self.handover = Handover(cfg)
         self.rho = np.zeros(n) if rho is None else np.array(rho, dtype=float)
         if self.rho.shape != (n,):
             raise ValueError(f"ico_learner: {self.rho.size} saved weights for n_inputs = {n}")
@@ -52,10 +53,11 @@ class IcoLearner:
         self.mu, self.thresh = self.P[L.MU], self.P[L.THRESH]
 
     def active(self, obs):
-        return obs.trial >= self.start
+        return obs.trial >= self.start and not self.handover.done
 
     def on_observation(self, obs):
         """Returns O_ICO(t), or None for the last observation of a trial."""
+        self.handover.see(obs)
         z = obs.raw if self.use_raw else obs.scaled
         if not obs.first and self.prev is not None:
             z_prev, x0_prev, check, act = self.prev
@@ -82,12 +84,13 @@ class ActorCritic:
         self.key = np.uint64(stream_key(cfg["actor_critic"]["seed"], cfg["actor_critic"]["run"], STREAM_EXPLORATION))
         self.actor_raw, self.critic_raw = P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
         self.start = P[L.AC_START]
+        self.handover = Handover(cfg)
         Mb = pk.M
         self.w = np.zeros(n) if w is None else np.array(w, dtype=float)
         self.v = np.zeros(Mb) if v is None else np.array(v, dtype=float)
         if self.w.shape != (n,) or self.v.shape != (Mb,):
             raise ValueError(f"actor_critic: saved weights do not fit {n} inputs and {Mb} critic bases")
-        self.S = np.zeros(9)
+        self.S = np.zeros(10)
         self.S[S_SIG] = float(s)
         self.S[S_ARR] = float(arrivals)
         self.ua_prev = np.zeros(n)
@@ -96,9 +99,28 @@ class ActorCritic:
         self.y_old = np.empty(3 * Mb + 1)
         self.y_new = np.empty(3 * Mb + 1)
 
+    def active(self, obs):
+        return obs.trial >= self.start and self.handover.on_for_rl()
+
+    def takes_over(self, obs):
+        """Whether this observation is the sequential combination's switch: the actor then needs
+        ICO's weights (`take_ico_weights`) before it acts."""
+        return self.handover.due(obs)
+
+    def take_ico_weights(self, rho):
+        """The sequential combination's switch: w from ICO's rho (core.mixer.ico_to_actor)."""
+        ico_to_actor(np.asarray(rho, dtype=float), self.handover.ico_scale, self.handover.actor_scale, self.w)
+
+    @property
+    def delta(self):
+        """The TD error of the last transition learned from (0 if none)."""
+        return self.S[S_DELTA]
+
     def on_observation(self, obs):
         """Returns O_RL(t), or None for the last observation of a trial."""
-        if (obs.first or not self.S[S_PREV]) and obs.trial < self.start:
+        self.handover.see(obs)
+        self.S[S_DELTA] = 0.0
+        if (obs.first or not self.S[S_PREV]) and not self.active(obs):
             self.S[S_PREV] = 0.0
             return 0.0
         pk = self.pk
@@ -125,7 +147,7 @@ class ActorCritic:
         return int(self.S[S_ARR])
 
 
-S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV, S_ARR = range(9)
+S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV, S_ARR, S_DELTA = range(10)
 
 
 @njit(cache=True)
@@ -140,7 +162,7 @@ def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_ol
     else:
         ua_learn = ua if hp.timing == TIMING_PROGRAM else ua_prev
         learn = (not check) or P[L.LEARN_CHECK] != 0.0
-        _, S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
+        S[S_DELTA], S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
             v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
             ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, True, hp)
     S[S_PREV] = 0.0
@@ -157,17 +179,67 @@ def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_ol
     return o_rl
 
 
+class Handover:
+    """The sequential combination's switch as each learner sees it: at the first learning (not
+    check) trial from switch_trial on, ICO stops and the actor-critic starts from ICO's weights,
+    as the kernels do."""
+
+    def __init__(self, cfg):
+        self.sequential = COMBINATIONS[cfg["mixer"]["combination"]] == SEQUENTIAL
+        self.switch = cfg["mixer"]["switch_trial"]
+        self.done = False
+        self.ico_scale = input_scales(cfg, cfg["ico_learner"]["inputs"] == "raw")
+        self.actor_scale = input_scales(cfg, cfg["actor_critic"]["actor_inputs"] == "raw")
+
+    def due(self, obs):
+        return self.sequential and not self.done and obs.first and not obs.check and obs.trial >= self.switch
+
+    def see(self, obs):
+        if self.due(obs):
+            self.done = True
+
+    def on_for_rl(self):
+        return self.done or not self.sequential
+
+
+def input_scales(cfg, raw):
+    """The divisors of a learner's inputs, as the kernels scale them: 1 for raw states; the
+    cart-pole's input ranges; pi for the robot's bearings."""
+    if raw:
+        return np.ones(cfg["ico_learner"]["n_inputs"])
+    if cfg["mixer"]["task"] == "robot":
+        return np.full(2, np.pi)
+    return np.asarray(cfg["cartpole_sim"]["input_range"], dtype=float)
+
+
 class Mixer:
-    """O_COM = zeta (O_ICO + O_RL) (Eq. 10)."""
+    """O_COM = zeta (O_ICO + O_RL) (Eq. 10), or the adaptive combination's zeta_ICO O_ICO +
+    zeta_RL O_RL with the output weights learned after every step (core.mixer.adapt_zeta)."""
 
     def __init__(self, cfg):
         self.P = pack(cfg, cartpole=False).P
+        self.adaptive = COMBINATIONS[cfg["mixer"]["combination"]] == ADAPTIVE
+        self.zeta = np.full(2, self.P[L.ZETA])
+        self.last = None  # (o_ico, o_rl) of a weighted step, for the update after it
 
     def retune(self, cfg):
         self.P[:] = pack(cfg, cartpole=False).P
 
-    def combine(self, o_ico, o_rl, ico_active, rl_active):
+    def combine(self, o_ico, o_rl, ico_active, rl_active, check=False):
+        if self.adaptive and ico_active and rl_active:
+            self.last = None if check else (o_ico, o_rl)
+            return mix_weighted(o_ico, o_rl, self.zeta[0], self.zeta[1])
+        self.last = None
         return mix(o_ico, o_rl, ico_active, rl_active, self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0)
+
+    def adapt(self, obs, delta):
+        """After a weighted step: the update from the observation it led to (R, x0) and the TD
+        error of that transition."""
+        if self.last is not None and not obs.first:
+            c = adapt_signal(int(self.P[L.ADAPT_SIGNAL]), obs.reward, obs.reflex, delta)
+            self.zeta[0], self.zeta[1] = adapt_zeta(self.zeta[0], self.zeta[1], self.last[0], self.last[1], c,
+                                                    self.P[L.ADAPT_RATE], 2.0 * self.P[L.ZETA])
+        self.last = None
 
 
 def run_in_process(cfg):
@@ -178,18 +250,21 @@ def run_in_process(cfg):
     weights = []
     while True:
         obs = sim.observation()
+        if use_rl and ac.takes_over(obs):
+            ac.take_ico_weights(ico.rho)
         o_i = ico.on_observation(obs) if use_ico else 0.0
         o_r = ac.on_observation(obs) if use_rl else 0.0
+        mx.adapt(obs, ac.delta)
         if obs.last:
             # The learners have learned from the trial's last step: the trial's weights.
-            weights.append(np.concatenate([ico.rho, ac.w]))
+            weights.append(np.concatenate([ico.rho, ac.w, mx.zeta]))
             if sim.done:
                 break
             sim.next_trial()
             continue
-        ico_on = use_ico and obs.trial >= ico.start
-        rl_on = use_rl and obs.trial >= ac.start
-        sim.step(mx.combine(o_i, o_r, ico_on, rl_on))
+        ico_on = use_ico and ico.active(obs)
+        rl_on = use_rl and ac.active(obs)
+        sim.step(mx.combine(o_i, o_r, ico_on, rl_on, obs.check))
     return sim.trial_log, np.array(weights), sim.run_summary()
 
 

@@ -153,7 +153,7 @@ def test_static_grid_shape_equals_runtime_shape(paper_cfg):
     out = []
     for code in (shape_code(pk.counts), 0):
         res = [np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros((3, 8)),
-               np.zeros((3, 30, REC_COLS))]
+               np.zeros((3, 30, REC_COLS)), np.zeros((3, 2))]
         run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
                  np.arange(3, dtype=np.int64), inits, *res, code)
         out.append(res)

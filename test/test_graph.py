@@ -43,15 +43,22 @@ def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
 
-@pytest.mark.parametrize("preset,executor", [("paper", "events"), ("paper_range15", "events"),
-                                             ("authors_code", "events"), ("paper", "single")])
-def test_lockstep_graph_equals_engine(ros_graph, monkeypatch, preset, executor):
+@pytest.mark.parametrize("preset,executor,combination", [
+    ("paper", "events", {}), ("paper_range15", "events", {}), ("authors_code", "events", {}),
+    ("paper", "single", {}),
+    # The other two combinations: the actor waits for ICO's weights at the switch; the mixer
+    # learns its output weights from the observations and the TD errors.
+    ("paper", "events", {"/**.combination": "sequential", "/**.switch_trial": 4}),
+    ("paper", "events", {"/**.combination": "adaptive", "mixer.adapt_rate": 0.5, "mixer.adapt_signal": "td"}),
+])
+def test_lockstep_graph_equals_engine(ros_graph, monkeypatch, preset, executor, combination):
     # The nodes spin rclpy's EventsExecutor by default; the SingleThreadedExecutor gives the same run.
     monkeypatch.setenv("DUAL_LEARNER_EXECUTOR", executor)
-    g = ros_graph(preset_paths(preset), overrides=SHORT)
+    g = ros_graph(preset_paths(preset), overrides={**SHORT, **combination})
     trials = g.record("trial_summary", String)
     rho = g.record("ico_weights", JointState)
     w = g.record("rl_weights", JointState)
+    zeta = g.record("mixer_weights", JointState)
     g.wait_for(lambda: g.run_summary() is not None, 180, "run end")
     g.wait_for(lambda: len(rho) == len(w) == g.run_summary()["trials"], 30, "all weights")
     cfg = g.cfg
@@ -62,6 +69,12 @@ def test_lockstep_graph_equals_engine(ros_graph, monkeypatch, preset, executor):
     graph_w = np.array([list(a.position) + list(b.position) for a, b in zip(_by_stamp(rho), _by_stamp(w))])
     # Bitwise: the nodes call the engine's own compiled step functions in the same order.
     assert np.array_equal(graph_w, r["recs"][0, :n, 1:9])
+    if combination.get("/**.combination") == "sequential":
+        assert n > 4 and (graph_w[:4, 4:] == 0).all() and (graph_w[4:, 4:] != 0).all()  # the actor took over
+    if combination.get("/**.combination") == "adaptive":
+        g.wait_for(lambda: len(zeta) == n, 30, "the mixer's weights of every trial")
+        z = np.array([list(m.position) for m in _by_stamp(zeta)])
+        assert np.array_equal(z, r["recs"][0, :n, 9:11]) and not np.allclose(z, 0.5)
     assert any(not json.loads(m.data)["success"] for m in trials)
     # shutdown_on_done: the whole graph leaves with its run.
     g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 30, "the graph shut down")

@@ -133,13 +133,17 @@ def test_time_limit():
     assert obs.last and not obs.terminal  # the time limit is no terminal state: the TD error bootstraps
 
 
-@pytest.mark.parametrize("preset", ["robot", "robot_eq5_draw", "robot_group_code"])
-def test_pymunk_simulator_equals_engine(preset):
+@pytest.mark.parametrize("preset,combination", [
+    ("robot", {}), ("robot_eq5_draw", {}), ("robot_group_code", {}),
+    ("robot", {"/**.combination": "sequential", "/**.switch_trial": 4}),
+    ("robot", {"/**.combination": "adaptive", "mixer.adapt_rate": 0.5}),
+])
+def test_pymunk_simulator_equals_engine(preset, combination):
     # 10 learning trials with the success test after every trial, bitwise: pymunk integrates the
-    # kinematic body exactly as the engine does, for every robot preset.
+    # kinematic body exactly as the engine does, for every robot preset and each combination.
     cfg = config.load(preset_paths(preset)).with_overrides({"robot_sim.max_trials": 10, "robot_sim.check_after": "every",
                                     "robot_sim.check_headings_deg": [0.0], "robot_sim.stop_on_success": False,
-                                    "/**.run": 3})
+                                    "/**.run": 3, **combination})
     log, weights, summary = run_in_process(cfg)
     pk = pack(cfg, cartpole=False)
     W, checks = pack_world(cfg)
@@ -154,8 +158,8 @@ def test_pymunk_simulator_equals_engine(preset):
     assert summary["success_trial"] == first
     assert len(log) - 10 == (first if first else 10)
     ww = np.array([wt for t, wt in zip(log, weights) if not t["check_trial"]])
-    assert np.array_equal(ww, rec[:, K.R_RHO:K.R_W + 2])
-    assert np.array_equal(weights[-1], np.concatenate([rho, w]))
+    assert np.array_equal(ww, rec[:, K.R_RHO:K.R_ZETA + 2])
+    assert np.array_equal(weights[-1, :4], np.concatenate([rho, w]))
 
 
 def test_combined_learner_reaches_the_goal(robot_cfg):

@@ -15,7 +15,7 @@ from std_msgs.msg import String  # noqa: E402
 
 from dual_learner.cli import preset_paths  # noqa: E402
 from dual_learner.engine.sweep import run_robot_batch  # noqa: E402
-from dual_learner.tasks.robot.kernel import R_RHO, R_STEPS, R_W  # noqa: E402
+from dual_learner.tasks.robot.kernel import R_RHO, R_STEPS, R_W, R_ZETA  # noqa: E402
 from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG  # noqa: E402
@@ -107,3 +107,37 @@ def test_robot_graph_free_running(ros_graph):
     log = [json.loads(m.data) for m in trials]
     assert [t["trial"] for t in log] == [0, 1] and not any(t["check_trial"] for t in log)
     assert "re-sending" not in g.log("robot_sim")
+
+
+@pytest.mark.parametrize("combination", [
+    # 8 s trials, so that ICO has learned something to hand over; the switch counts check trials
+    # as the start_trial gates do: trial 4 is the third learning trial.
+    {"/**.combination": "sequential", "/**.switch_trial": 3, "robot_sim.max_trials": 3,
+     "robot_sim.max_trial_time": 8.0, "/**.run": 3},
+    {"/**.combination": "adaptive", "mixer.adapt_rate": 0.5, "mixer.adapt_signal": "reflex",
+     "robot_sim.max_trials": 3, "robot_sim.max_trial_time": 8.0, "/**.run": 3},
+])
+def test_robot_graph_equals_engine_in_the_other_combinations(ros_graph, combination):
+    g = ros_graph(ROBOT, overrides={**SHORT, **combination})
+    trials = g.record("trial_summary", String)
+    rho = g.record("ico_weights", JointState)
+    w = g.record("rl_weights", JointState)
+    zeta = g.record("mixer_weights", JointState)
+    g.wait_for(lambda: g.run_summary() is not None, 240, "run end")
+    run = g.run_summary()
+    g.wait_for(lambda: len(trials) == run["all_trials"] and len(rho) == len(w) == run["all_trials"], 30,
+               "all summaries")
+    log = [json.loads(m.data) for m in trials]
+    learning = [i for i, t in enumerate(log) if not t["check_trial"]]
+    r = run_robot_batch(g.cfg, [g.cfg["mixer"]["run"]], record_trials=True, progress=False)
+    graph_w = np.array([list(a.position) + list(b.position) for a, b in zip(_by_stamp(rho), _by_stamp(w))])
+    assert np.array_equal(graph_w[learning], r["recs"][0, :, R_RHO:R_W + 2])
+    if combination["/**.combination"] == "adaptive":
+        g.wait_for(lambda: len(zeta) == run["all_trials"], 30, "the mixer's weights of every trial")
+        z = np.array([list(m.position) for m in _by_stamp(zeta)])[learning]
+        assert np.array_equal(z, r["recs"][0, :, R_ZETA:R_ZETA + 2]) and not np.allclose(z, 0.5)
+    else:
+        lw = graph_w[learning]
+        assert (lw[:2, 2:] == 0).all() and (lw[:2, :2] != 0).any()  # ICO alone learned first
+        assert (lw[-1, :2] == lw[-2, :2]).all()  # then it stopped, and the actor started from its weights
+        assert np.allclose(lw[-1, 2:], lw[-2, :2], atol=1e-3) and (lw[-1, 2:] != 0).all()

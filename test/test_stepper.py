@@ -18,6 +18,13 @@ from dual_learner.tasks.common import STATUS_NAMES
     ("authors_cfg", {"cartpole_sim.max_trial_steps": 300, "actor_critic.w_reset": 2.0,
                      "actor_critic.td_timing": "paper", "cartpole_sim.success_rule": "two_trial"}),
     ("authors_cfg", {"/**.use_ico": False}),
+    # The two other combinations (docs/DESIGN.md, "Combinations"), a check trial among them.
+    ("paper_cfg", {"/**.combination": "sequential", "/**.switch_trial": 4}),
+    ("authors_cfg", {"/**.combination": "sequential", "/**.switch_trial": 3, "cartpole_sim.max_trial_steps": 300}),
+    ("paper_cfg", {"/**.combination": "adaptive", "mixer.adapt_rate": 0.5}),
+    ("paper_cfg", {"/**.combination": "adaptive", "mixer.adapt_signal": "td"}),
+    ("authors_cfg", {"/**.combination": "adaptive", "mixer.adapt_signal": "reflex",
+                     "cartpole_sim.max_trial_steps": 300}),
 ])
 def test_roles_in_process_equal_engine(request, preset, overrides):
     base = {"cartpole_sim.max_trial_steps": 1500, "cartpole_sim.max_trials": 25,
@@ -30,7 +37,7 @@ def test_roles_in_process_equal_engine(request, preset, overrides):
     assert summary["trials"] == n
     assert summary["status"] == STATUS_NAMES[int(r["status"][0])]
     assert [t["steps"] for t in log] == r["recs"][0, :n, 0].astype(int).tolist()
-    assert np.array_equal(weights, r["recs"][0, :n, 1:9])
+    assert np.array_equal(weights, r["recs"][0, :n, 1:11])  # rho, w, zeta_ICO, zeta_RL
     # The run includes failures and resets, so the check covers them.
     assert any(not t["success"] for t in log)
 

@@ -53,12 +53,12 @@ def ac_act(key, counter, V, w, ua, e_filt, s, scale, xp):
 def act(rho0, x0, rho, z, ico_act, key, counter, V, w, ua, e_filt, s, scale, ac_active, xp, mx):
     """One step's outputs for the plant, as a kernel composes them: O_ICO (Eq. 1) if ico_act,
     O_RL with its exploration (`ac_act`) if ac_active, O_COM (Eq. 10) with mx = (zeta,
-    zeta_alone). Returns (o_com, eps, n, e_filt, sigma)."""
+    zeta_alone). Returns (o_com, o_ico, o_rl, eps, n, e_filt, sigma)."""
     o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
     o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
     if ac_active:
         o_rl, eps, n, e_filt, sigma = ac_act(key, counter, V, w, ua, e_filt, s, scale, xp)
-    return mix(o_ico, o_rl, ico_act, ac_active, mx[0], mx[1]), eps, n, e_filt, sigma
+    return mix(o_ico, o_rl, ico_act, ac_active, mx[0], mx[1]), o_ico, o_rl, eps, n, e_filt, sigma
 
 
 @njit(cache=True, inline="always")

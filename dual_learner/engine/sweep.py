@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from ..io import atomic_json, atomic_save, atomic_write_text  # noqa: F401  (re-exported)
-from ..params import pack
+from ..params import ZETA, pack
 from ..simd.borrow import shape_code
 from ..tasks.cartpole.kernel import REC_COLS, run_many
 from ..tasks.cartpole.lane_kernel import eligible, run_lanes
@@ -72,18 +72,21 @@ def _kernel_call(pk, fn, code, runs, inits, n_rec):
     steps = np.zeros(n, np.int64)
     weights = np.zeros((n, 8))
     recs = np.zeros((n, n_rec, REC_COLS))
+    zetas = np.zeros((n, 2))
     args = (pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
             np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
-            status, trials, steps, weights, recs, code)
+            status, trials, steps, weights, recs)
     if fn is run_lanes:
         busy = np.zeros(2, np.int64)
-        args = args[:-1] + (busy, code)
+        args = args + (busy, code)
         _entry(fn, args)(*args)
         with _BUSY_LOCK:
             LANES_BUSY[:] += busy
+        zetas[:] = pk.P[ZETA]  # lanes run the parallel sum only
     else:
+        args = args + (zetas, code)
         _entry(fn, args)(*args)
-    return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs)
+    return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs, zetas=zetas)
 
 
 # The four-lane kernel's lane steps that stepped a run and those there were, summed over every
@@ -199,9 +202,10 @@ def _robot_kernel_call(pk, W, checks, runs, n_rec):
     out = {k: np.zeros(n, np.int64) for k in ("status", "success_trial", "steps", "trials", "arrivals")}
     out["weights"] = np.zeros((n, 4))
     out["recs"] = np.zeros((n, n_rec, R_COLS))
+    out["zetas"] = np.zeros((n, 2))
     run_many_robot(pk.P, W, checks, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask,
                    np.uint64(pk.seed), np.ascontiguousarray(runs, dtype=np.int64), out["status"],
-                   out["success_trial"], out["steps"], out["trials"], out["arrivals"], out["weights"], out["recs"])
+                   out["success_trial"], out["steps"], out["trials"], out["arrivals"], out["weights"], out["recs"], out["zetas"])
     return out
 
 

@@ -1,8 +1,13 @@
-"""actor_critic: the actor-critic learner (Eq. 3-9) as a node; publishes o_rl and rl_weights."""
+"""actor_critic: the actor-critic learner (Eq. 3-9) as a node; publishes o_rl and rl_weights.
+Sequential combination: at the switch it waits for ICO's weights of the trial before (ico_weights)
+and starts from them. Adaptive combination: o_rl also carries the step's TD error, and is sent for a
+trial's last observation too, for the mixer's output weights."""
 import sys
 
+from sensor_msgs.msg import JointState
+
 from ..roles import ActorCritic
-from .common import run_node
+from .common import LOG_QOS, labelled, run_node, stamp_key
 from .learner import LearnerNode
 
 
@@ -12,6 +17,41 @@ class ActorCriticNode(LearnerNode):
 
     def __init__(self, args):
         super().__init__("actor_critic", args)
+        self.adaptive = self.cfg["mixer"]["combination"] == "adaptive"
+        self.trial_end = None   # stamp key of the last trial-end observation
+        self.ico_rho = {}       # stamp key -> ICO's weights at that trial end
+        self.pending = None     # the switch's observation, until ICO's weights arrive
+        if self.learner.handover.sequential:
+            self.create_subscription(JointState, "ico_weights", self.on_ico_weights, LOG_QOS)
+
+    def ready(self, obs, msg):
+        if obs.last:
+            self.trial_end = stamp_key(msg.header.stamp)
+        if not self.learner.takes_over(obs):
+            return True
+        rho = self.ico_rho.get(self.trial_end)
+        if rho is None:
+            self.pending = msg
+            return False
+        self.learner.take_ico_weights(rho)
+        self.ico_rho.clear()
+        return True
+
+    def on_ico_weights(self, msg):
+        if self.learner.handover.done:
+            return
+        self.ico_rho[stamp_key(msg.header.stamp)] = list(msg.position)
+        if self.pending is not None:
+            m, self.pending = self.pending, None
+            self.on_observation(m)
+
+    def output_message(self, msg, o, obs):
+        if not self.adaptive:
+            return super().output_message(msg, o, obs)
+        return labelled(msg.header.stamp, ["o_rl", "active", "delta"], [o, float(self.active(obs)), self.learner.delta])
+
+    def last_output(self, msg, obs):
+        return self.output_message(msg, 0.0, obs) if self.adaptive else None
 
     def make_learner(self, saved):
         n = self.cfg[self.section]["n_inputs"]
@@ -22,7 +62,7 @@ class ActorCriticNode(LearnerNode):
                            arrivals=int(saved["arrivals"]) if "arrivals" in saved else 0)
 
     def active(self, obs):
-        return obs.trial >= self.learner.start
+        return self.learner.active(obs)
 
     def weights(self):
         return self.learner.w

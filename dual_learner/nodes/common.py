@@ -35,7 +35,7 @@ LOG_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPoli
 LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=1,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-TOPIC_QOS = {"trial_summary": LOG_QOS, "ico_weights": LOG_QOS, "rl_weights": LOG_QOS,
+TOPIC_QOS = {"trial_summary": LOG_QOS, "ico_weights": LOG_QOS, "rl_weights": LOG_QOS, "mixer_weights": LOG_QOS,
              "run_summary": LATCHED_QOS}
 
 

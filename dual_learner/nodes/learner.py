@@ -53,15 +53,29 @@ class LearnerNode(SchemaNode):
         except ValueError as exc:
             self.get_logger().error(f"malformed observation dropped: {exc}")
             return
+        if not self.ready(obs, msg):
+            return  # held until what the step needs has arrived (ready() resumes it)
         self.last_key = key
         o = self.learner.on_observation(obs)
         if obs.last:
-            self.last_out = None
+            self.last_out = self.last_output(msg, obs)
+            if self.last_out is not None:
+                self.out_pub.publish(self.last_out)
             self.save()
             self.w_pub.publish(labelled(msg.header.stamp, self.weight_names, self.weights()))
             return
-        self.last_out = labelled(msg.header.stamp, [self.output, "active"], [o, float(self.active(obs))])
+        self.last_out = self.output_message(msg, o, obs)
         self.out_pub.publish(self.last_out)
+
+    def ready(self, obs, msg):
+        return True
+
+    def output_message(self, msg, o, obs):
+        return labelled(msg.header.stamp, [self.output, "active"], [o, float(self.active(obs))])
+
+    def last_output(self, msg, obs):
+        """A message for a trial's last observation (which needs no command), or None."""
+        return None
 
     def retune(self):
         self.learner.retune(self.cfg)

@@ -1,11 +1,13 @@
 """mixer: O_COM = zeta (O_ICO + O_RL) (Eq. 10); publishes the command of a step once it holds
-every enabled learner's output stamped with that step."""
+every enabled learner's output stamped with that step. Adaptive combination: O_COM = zeta_ICO
+O_ICO + zeta_RL O_RL, the weights learned from each observation (its reward and reflexes) and the
+actor-critic's TD error, published at every trial end on mixer_weights."""
 import sys
 
 from sensor_msgs.msg import JointState
 
 from ..roles import Mixer
-from .common import STEP_QOS, SchemaNode, labelled, run_node, stamp_key
+from .common import LOG_QOS, STEP_QOS, SchemaNode, labelled, parse_observation, run_node, stamp_key
 
 
 class MixerNode(SchemaNode):
@@ -16,11 +18,16 @@ class MixerNode(SchemaNode):
         self.mixer = Mixer(self.cfg)
         self.need = [n for n, on in (("o_ico", self.cfg["mixer"]["use_ico"]), ("o_rl", self.cfg["mixer"]["use_rl"]))
                      if on]
-        self.held = {}       # stamp -> {label: (value, active)}
-        self.sent = {}       # stamp -> the command message, for re-sends
+        self.held = {}       # stamp -> {label: (value, active, delta) or the Observation}
+        self.sent = {}       # stamp -> the command message (None: a trial's end), for re-sends
         self.cmd_pub = self.create_publisher(JointState, "command", STEP_QOS)
         for topic in self.need:
             self.create_subscription(JointState, topic, lambda m, t=topic: self.on_output(t, m), STEP_QOS)
+        if self.mixer.adaptive:
+            self.n_inputs = self.cfg["ico_learner"]["n_inputs"]
+            self.z_pub = self.create_publisher(JointState, "mixer_weights", LOG_QOS)
+            self.create_subscription(JointState, "observation", lambda m: self.on_output("observation", m),
+                                     STEP_QOS)
         self.follow_run_end()
 
     def retune(self):
@@ -29,20 +36,43 @@ class MixerNode(SchemaNode):
     def on_output(self, topic, msg):
         key = stamp_key(msg.header.stamp)
         if key in self.sent:
-            self.cmd_pub.publish(self.sent[key])  # a re-sent output: the same command again
-            return
-        d = dict(zip(msg.name, msg.position))
-        if topic not in d:
-            self.get_logger().error(f"malformed {topic} dropped")
+            if self.sent[key] is not None:
+                self.cmd_pub.publish(self.sent[key])  # a re-sent output: the same command again
             return
         slot = self.held.setdefault(key, {})
-        slot[topic] = (d[topic], bool(d.get("active", 1.0)))
-        if len(slot) < len(self.need):
+        if topic == "observation":
+            try:
+                slot[topic] = parse_observation(msg, self.n_inputs)
+            except ValueError as exc:
+                self.get_logger().error(f"malformed observation dropped: {exc}")
+                return
+        else:
+            d = dict(zip(msg.name, msg.position))
+            if topic not in d:
+                self.get_logger().error(f"malformed {topic} dropped")
+                return
+            slot[topic] = (d[topic], bool(d.get("active", 1.0)), d.get("delta", 0.0))
+        obs = slot.get("observation")
+        if self.mixer.adaptive:
+            # The update from this observation (and the TD error of the step into it) comes before
+            # the step's own command, as in the engine; a trial's end has no command.
+            if obs is None or "o_rl" not in slot or (not obs.last and len(slot) < len(self.need) + 1):
+                return
+            self.mixer.adapt(obs, slot["o_rl"][2])
+            if obs.last:
+                self.z_pub.publish(labelled(msg.header.stamp, ["zeta_ico", "zeta_rl"], self.mixer.zeta))
+                self._done(key, None)
+                return
+        elif len(slot) < len(self.need):
             return
-        o_ico, a_ico = slot.get("o_ico", (0.0, False))
-        o_rl, a_rl = slot.get("o_rl", (0.0, False))
-        cmd = labelled(msg.header.stamp, ["o_com"], [self.mixer.combine(o_ico, o_rl, a_ico, a_rl)])
+        o_ico, a_ico, _ = slot.get("o_ico", (0.0, False, 0.0))
+        o_rl, a_rl, _ = slot.get("o_rl", (0.0, False, 0.0))
+        cmd = labelled(msg.header.stamp, ["o_com"],
+                       [self.mixer.combine(o_ico, o_rl, a_ico, a_rl, obs is not None and obs.check)])
         self.cmd_pub.publish(cmd)
+        self._done(key, cmd)
+
+    def _done(self, key, cmd):
         self.sent = {key: cmd}
         # Steps are strictly sequential: anything older than this one is done.
         self.held = {k: v for k, v in self.held.items() if k > key}

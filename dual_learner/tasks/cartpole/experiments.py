@@ -13,10 +13,11 @@ from .kernel import REC_RHO, REC_STEPS, REC_W, rollout
 
 # Each learner's switches, set explicitly: a file that switches a learner off still gives the
 # three learners their own runs.
+# A learner alone has nothing to combine: its runs are the same whatever /**.combination says.
 LEARNERS = {
     "combined": {"/**.use_ico": True, "/**.use_rl": True},
-    "actor_critic": {"/**.use_ico": False, "/**.use_rl": True},
-    "ico": {"/**.use_ico": True, "/**.use_rl": False},
+    "actor_critic": {"/**.use_ico": False, "/**.use_rl": True, "/**.combination": "parallel"},
+    "ico": {"/**.use_ico": True, "/**.use_rl": False, "/**.combination": "parallel"},
 }
 PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}
 

@@ -10,17 +10,17 @@ from ...core.actor import actor_output
 from ...core.critic import n_bases
 from ...core.ico import ico_output
 from ...core.learners import ac_begin, ac_learn, act, ico_learn
-from ...core.mixer import mix
+from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, mix_weighted
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
-from ...params import ac_params, explore_params, mixer_params
+from ...params import ac_params, combination_params, explore_params, mixer_params
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ..common import RUNNING, TRIAL_LIMIT, pick
 from .dynamics import failed, reflex, rk4, scale, trial_result
 
-# Columns of the per-trial record.
-REC_STEPS, REC_RHO, REC_W = 0, 1, 5
-REC_COLS = 9
+# Columns of the per-trial record: steps, rho, w, and the combination's output weights.
+REC_STEPS, REC_RHO, REC_W, REC_ZETA = 0, 1, 5, 9
+REC_COLS = 11
 
 
 @njit(cache=True, inline="always")
@@ -49,10 +49,13 @@ def initial_velocities(P, seed, run, trial):
 
 @njit(cache=True, nogil=True)
 def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-            rho, w, v, rec, code):
+            rho, w, v, rec, code, zeta=None):
     """One learning run from (x_init [m], th_init [rad]); rho, w, v are the starting weights and
-    receive the final ones. rec (n_trials x REC_COLS, or 0 rows) receives the per-trial record.
-    Returns (status, trials, total_steps). code: the grid's shape_code (simd.borrow), or 0."""
+    receive the final ones; zeta (2) receives the final (zeta_ICO, zeta_RL). rec (n_trials x
+    REC_COLS, or 0 rows) receives the per-trial record. Returns (status, trials, total_steps).
+    code: the grid's shape_code (simd.borrow), or 0."""
+    if zeta is None:
+        zeta = np.empty(2)
     literally(code)
     Mb = v.shape[0]
     # Scratch for the critic's factors (outer and inner blocks), old and new state; the inputs
@@ -62,12 +65,18 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
     return _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
                 rho, w, v, rec, np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_e),
                 np.empty(n_e), np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4),
-                np.zeros(1), np.zeros(1), code)
+                np.zeros(1), np.zeros(1), zeta, code)
+
+
+@njit(cache=True, inline="always")
+def input_scales(P, raw, out):
+    """The divisors of the inputs a learner reads: the scaling ranges, or 1 for raw states."""
+    out[0], out[1], out[2], out[3] = (1.0, 1.0, 1.0, 1.0) if raw else (P[L.R_X], P[L.R_XD], P[L.R_TH], P[L.R_THD])
 
 
 @njit(cache=True, nogil=True)
 def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-         rho, w, v, rec, y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, code):
+         rho, w, v, rec, y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, zeta, code):
     # Every array as a view without an owner (simd.borrow): no atomic reference counting in
     # the step loop. The caller keeps each array alive. With a shape code, the grid's counts
     # and offsets are constants.
@@ -93,6 +102,10 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
     hp = ac_params(P)
     program = hp.timing == TIMING_PROGRAM
+    comb, switch, eta, signal = combination_params(P)
+    zeta[0] = zeta[1] = mx[0]
+    z_total = 2.0 * mx[0]
+    switched = False
     s_sig = 0.0
     total = 0
     trial = 0
@@ -101,6 +114,17 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     while trial < max_trials:
         ico_act = ico_on and trial >= P[L.ICO_START]
         ac_active = ac_on and trial >= P[L.AC_START]
+        if comb == SEQUENTIAL:
+            if not switched and not checking and trial >= switch:
+                # ICO's weights become the actor's; from here the actor-critic learns alone.
+                s_ico, s_act = np.empty(4), np.empty(4)
+                input_scales(P, ico_raw, s_ico)
+                input_scales(P, actor_raw, s_act)
+                ico_to_actor(rho, s_ico, s_act, w)
+                switched = True
+            ico_act = ico_act and not switched
+            ac_active = ac_active and switched
+        weighted = comb == ADAPTIVE and ico_act and ac_active
         xd0, thd0 = initial_velocities(P, seed, run, trial)
         x, xd, th, thd = x_init, xd0, th_init, thd0
         observe(x, xd, th, thd, P, raw, sc)
@@ -119,8 +143,10 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
         while True:
             pick(raw, sc, ico_raw, z)
             pick(raw, sc, actor_raw, ua)
-            o_com, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt, s_sig,
-                                               explore, ac_active, xp, mx)
+            o_com, o_ico, o_rl, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt,
+                                                            s_sig, explore, ac_active, xp, mx)
+            if weighted:
+                o_com = mix_weighted(o_ico, o_rl, zeta[0], zeta[1])
             F = gain * o_com
             if not math.isfinite(F):
                 diverged = True
@@ -130,8 +156,9 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             steps += 1
             fail = failed(x, th, x_lim, th_lim)
             observe(x, xd, th, thd, P, raw, sc)
+            R = -1.0 if fail else 0.0
+            delta = 0.0
             if ac_active:
-                R = -1.0 if fail else 0.0
                 pick(raw, sc, critic_raw, uc)
                 if program:
                     pick(raw, sc, actor_raw, ua)
@@ -141,6 +168,9 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             x0_n[0] = reflex(x, th, ref_x, ref_th)
             if ico_act and not checking:
                 ico_learn(rho, z, x0, x0_n, mask, mu, rule, thresh)
+            if weighted and not checking:
+                zeta[0], zeta[1] = adapt_zeta(zeta[0], zeta[1], o_ico, o_rl, adapt_signal(signal, R, x0_n, delta),
+                                              eta, z_total)
             x0[0] = x0_n[0]
             if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th) and math.isfinite(thd)):
                 diverged = True
@@ -155,6 +185,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             for k in range(4):
                 rec[trial, REC_RHO + k] = rho[k]
                 rec[trial, REC_W + k] = w[k]
+            rec[trial, REC_ZETA] = zeta[0]
+            rec[trial, REC_ZETA + 1] = zeta[1]
         trial += 1
         for k in range(4):
             if not (math.isfinite(rho[k]) and math.isfinite(w[k])):
@@ -167,9 +199,10 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
 
 @njit(cache=True, nogil=True)
 def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
-             status, trials, steps, weights, recs, code):
+             status, trials, steps, weights, recs, zetas, code):
     """Runs i = 0..n-1 from inits[i] = (x, theta [rad]) with run index runs[i]; weights[i] receives
-    (rho, w); recs is (n, n_trials, REC_COLS) or (n, 0, REC_COLS). code: shape_code(counts)."""
+    (rho, w), zetas[i] (zeta_ICO, zeta_RL); recs is (n, n_trials, REC_COLS) or (n, 0, REC_COLS).
+    code: shape_code(counts)."""
     literally(code)
     Mb = n_bases(counts)
     for i in range(runs.shape[0]):
@@ -177,7 +210,7 @@ def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, in
         w = np.zeros(4)
         v = np.zeros(Mb)
         status[i], trials[i], steps[i] = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i],
-                                                 inits[i, 0], inits[i, 1], rho, w, v, recs[i], code)
+                                                 inits[i, 0], inits[i, 1], rho, w, v, recs[i], code, zetas[i])
         weights[i, :4] = rho
         weights[i, 4:] = w
 

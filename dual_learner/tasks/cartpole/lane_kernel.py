@@ -35,7 +35,7 @@ from ...simd.borrow import borrowed, static_counts, static_offsets
 from ...simd.generic import put_weight, weight
 from ..common import RUNNING
 from .dynamics import failed, reflex, rk4, scale, trial_result
-from .kernel import REC_RHO, REC_STEPS, REC_W, initial_velocities
+from .kernel import REC_RHO, REC_STEPS, REC_W, REC_ZETA, initial_velocities
 
 W = lanes.WIDTH
 
@@ -43,7 +43,7 @@ W = lanes.WIDTH
 def eligible(P, counts, code, rho0):
     """Whether run_lanes covers this configuration (else use kernel.run_many)."""
     return (code != 0 and len(counts) == 4 and P[L.ICO_START] == 0.0 and P[L.AC_START] == 0.0
-            and len(rho0) == 1)
+            and len(rho0) == 1 and P[L.COMB] == 0.0)  # the parallel combination only
 
 
 @njit(cache=True, nogil=True)
@@ -245,6 +245,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                 for q in range(4):
                     recs[i, trial, REC_RHO + q] = rhoA[q, k]
                     recs[i, trial, REC_W + q] = wA[q, k]
+                recs[i, trial, REC_ZETA] = recs[i, trial, REC_ZETA + 1] = mx[0]  # the parallel sum's zeta
             trial += 1
             ist[I_TRIAL, k] = trial
             ist[I_STEPS, k] = -1

@@ -9,9 +9,10 @@ from numba import njit
 from ... import params as L
 from ...core.critic import n_bases
 from ...core.learners import ac_begin, ac_learn, act, decay_scale, ico_learn
+from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix_weighted
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
-from ...params import ac_params, explore_params, mixer_params
+from ...params import ac_params, combination_params, explore_params, mixer_params
 from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, copy, pick
 from .world import (
     END_BLUE,
@@ -31,9 +32,9 @@ from .world import (
     trial_end,
 )
 
-# Columns of the per-learning-trial record.
-R_STEPS, R_END, R_TOTAL, R_CHECKS, R_RHO, R_W = 0, 1, 2, 3, 4, 6
-R_COLS = 8
+# Columns of the per-learning-trial record (R_ZETA: the combination's output weights).
+R_STEPS, R_END, R_TOTAL, R_CHECKS, R_RHO, R_W, R_ZETA = 0, 1, 2, 3, 4, 6, 8
+R_COLS = 10
 # Columns of a trajectory trace.
 T_T, T_X, T_Y, T_A, T_PHI_G, T_PHI_B, T_U = range(7)
 T_COLS = 7
@@ -77,17 +78,20 @@ def start_heading(W, seed, run, trial):
 
 @njit(cache=True, nogil=True)
 def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, heading, rho, w, v,
-                total, arrivals, s_sig, ico_act, ac_active, check, scratch, trace):
+                total, arrivals, s_sig, ico_act, ac_active, check, scratch, trace, zeta):
     """One trial from the start point at `heading`. check: exploration and ICO learning off, and the
     actor-critic learns only if learn_in_check. trace (steps x T_COLS, or 0 rows) receives the path.
     Returns (end, steps, total, s_sig, arrived): arrived if the trial ended at a terminal step with
-    positive reward (a goal arrival, which lowers the exploration)."""
+    positive reward (a goal arrival, which lowers the exploration). zeta: (zeta_ICO, zeta_RL) of the
+    adaptive combination, learned in place outside check trials."""
     y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n = scratch
     dt = P[L.DT]
     ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
     prune = P[L.PRUNE]
     hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
     program = hp.timing == TIMING_PROGRAM
+    comb, _, eta, signal = combination_params(P)
+    weighted = comb == ADAPTIVE and ico_act and ac_active
     learn_ac = (not check) or P[L.LEARN_CHECK] != 0.0
     scale = 0.0 if check else decay_scale(arrivals, P[L.DECAY])
     speed, base, uclip, half, radius = W[L.W_SPEED], W[L.W_BASE], W[L.W_UCLIP], W[L.W_HALF], W[L.W_RADIUS]
@@ -107,8 +111,10 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     while True:
         pick(raw, sc, ico_raw, z)
         pick(raw, sc, actor_raw, ua)
-        u, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt, s_sig, scale,
-                                       ac_active, xp, mx)
+        u, o_ico, o_rl, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt, s_sig,
+                                                    scale, ac_active, xp, mx)
+        if weighted:
+            u = mix_weighted(o_ico, o_rl, zeta[0], zeta[1])
         trace_row(trace, steps, dt, x, y, a, raw, u)
         if not math.isfinite(u):
             end = END_INVALID
@@ -123,15 +129,19 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
         dg_prev, db_prev = dg, db
         terminal = end == END_GOAL or end == END_BLUE or end == END_WALL
         arrived = terminal and R > 0.0
+        delta = 0.0
         if ac_active:
             pick(raw, sc, critic_raw, uc)
             if program:
                 pick(raw, sc, actor_raw, ua)
-            _, V, s_sig, inv_z = ac_learn(
+            delta, V, s_sig, inv_z = ac_learn(
                 v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
                 R, terminal, V, eps, sigma, s_sig, learn_ac, True, hp)
         if ico_act and not check:
             ico_learn(rho, z, x0, x0_n, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH])
+        if weighted and not check:
+            zeta[0], zeta[1] = adapt_zeta(zeta[0], zeta[1], o_ico, o_rl, adapt_signal(signal, R, x0_n, delta), eta,
+                                          2.0 * mx[0])
         copy(x0_n, x0)
         if end != END_NONE:
             break
@@ -146,10 +156,12 @@ def make_scratch(n_centres, Mb):
 
 
 @njit(cache=True, nogil=True)
-def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, run, rho, w, v, rec):
+def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, run, rho, w, v, rec, zeta=None):
     """One learning run. rec (max_trials x R_COLS, or 0 rows) receives the per-learning-trial record.
     Returns (status, learning trials at the first passed success test (0: none), total steps,
-    learning trials, goal arrivals)."""
+    learning trials, goal arrivals); zeta (2) receives the final (zeta_ICO, zeta_RL)."""
+    if zeta is None:
+        zeta = np.empty(2)
     Mb = v.shape[0]
     scratch = make_scratch(centres.shape[0], Mb)
     no_trace = np.empty((0, 7))
@@ -164,12 +176,23 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
     n_all = 0  # learning and check trials: the start_trial gates count both, as the graph's do
     first_pass = 0
     trial = 0
+    comb, switch, _, _ = combination_params(P)
+    zeta[0] = zeta[1] = P[L.ZETA]
+    switched = False
     while trial < max_trials:
         ico_act = ico_on and n_all >= P[L.ICO_START]
         ac_active = ac_on and n_all >= P[L.AC_START]
+        if comb == SEQUENTIAL:
+            if n_all >= switch and not switched:
+                # ICO's weights become the actor's (inputs phi, or phi / pi); the actor-critic goes on alone.
+                ico_to_actor(rho, np.full(2, 1.0 if P[L.ICO_RAW] != 0.0 else math.pi),
+                             np.full(2, 1.0 if P[L.ACTOR_RAW] != 0.0 else math.pi), w)
+                switched = True
+            ico_act = ico_act and not switched
+            ac_active = ac_active and switched
         end, steps, total, s_sig, arrived = robot_trial(
             P, W, centres, inv_widths, offsets, counts, rho0, mask, key, start_heading(W, seed, run, trial), rho, w,
-            v, total, arrivals, s_sig, ico_act, ac_active, False, scratch, no_trace)
+            v, total, arrivals, s_sig, ico_act, ac_active, False, scratch, no_trace, zeta)
         trial += 1
         n_all += 1
         if ac_active and arrived:
@@ -181,11 +204,11 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
         if not bad and starts_success_test(end, first_pass, check_after):
             passed = 0
             for j in range(checks.shape[0]):
-                ico_act = ico_on and n_all >= P[L.ICO_START]
-                ac_active = ac_on and n_all >= P[L.AC_START]
+                ico_act = ico_on and n_all >= P[L.ICO_START] and not (comb == SEQUENTIAL and switched)
+                ac_active = ac_on and n_all >= P[L.AC_START] and not (comb == SEQUENTIAL and not switched)
                 c_end, _, total, s_sig, _ = robot_trial(
                     P, W, centres, inv_widths, offsets, counts, rho0, mask, key, W[L.W_HEAD] + checks[j], rho, w, v,
-                    total, arrivals, s_sig, ico_act, ac_active, True, scratch, no_trace)
+                    total, arrivals, s_sig, ico_act, ac_active, True, scratch, no_trace, zeta)
                 n_all += 1
                 if c_end != END_GOAL:
                     break
@@ -201,6 +224,7 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
             for k in range(2):
                 r[R_RHO + k] = rho[k]
                 r[R_W + k] = w[k]
+                r[R_ZETA + k] = zeta[k]
         if bad:
             return DIVERGED, first_pass, total, trial, arrivals
         status = run_status(first_pass, W[L.W_STOP] != 0.0, trial, max_trials)
@@ -211,15 +235,16 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
 
 @njit(cache=True, nogil=True)
 def run_many_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, status,
-                   first, steps, trials, arrivals, weights, recs):
-    """Runs runs[i] into row i; weights[i] receives (rho, w); recs is (n, max_trials or 0, R_COLS)."""
+                   first, steps, trials, arrivals, weights, recs, zetas):
+    """Runs runs[i] into row i; weights[i] receives (rho, w), zetas[i] (zeta_ICO, zeta_RL); recs is
+    (n, max_trials or 0, R_COLS)."""
     Mb = n_bases(counts)
     for i in range(runs.shape[0]):
         rho = np.zeros(2)
         w = np.zeros(2)
         v = np.zeros(Mb)
         status[i], first[i], steps[i], trials[i], arrivals[i] = run_robot(
-            P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i], rho, w, v, recs[i])
+            P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i], rho, w, v, recs[i], zetas[i])
         weights[i, :2] = rho
         weights[i, 2:] = w
 
@@ -234,5 +259,5 @@ def rollout_robot(P, W, centres, inv_widths, offsets, counts, rho0, mask, rho, w
     Q[L.LEARN_CHECK] = 0.0
     end, steps, _, _, _ = robot_trial(Q, W, centres, inv_widths, offsets, counts, rho0, mask, np.uint64(0), heading,
                                    rho.copy(), w.copy(), np.zeros(Mb), 0, 0, 0.0, use_ico, use_rl, True,
-                                   make_scratch(centres.shape[0], Mb), trace)
+                                   make_scratch(centres.shape[0], Mb), trace, np.full(2, P[L.ZETA]))
     return end, steps
