@@ -59,3 +59,34 @@ def plot_sweep(sw, summary, maps, path):
     ax.legend(fontsize=7, loc="lower right")
     ax.grid(axis="x", alpha=0.3)
     save(fig, path)
+
+
+def plot_sweep_curves(sw, done, path):
+    """Learning curves of a sweep without a grid: the share of runs that have succeeded against the
+    trials, a line per (variant, learner), a panel per initial point (the cart-pole) or one (the robot)."""
+    L = len(sw.learners)
+    points = [None] if sw.inits is None else list(range(len(sw.inits)))
+    fig, axes = plt.subplots(1, len(points), figsize=(6.0 * len(points), 4.0), squeeze=False)
+    max_trials = sw.base["robot_sim" if sw.task == "robot" else "cartpole_sim"]["max_trials"]
+    t = np.arange(0, max_trials + 1)
+    for ax, p in zip(axes[0], points):
+        for k, res in enumerate(done):
+            label, learner = sw.variants[k // L][0], sw.learners[k % L]
+            ok = res["status"] == 1
+            tr = res["success_trial"] if sw.task == "robot" else res["trials"]
+            if p is not None:
+                sel = np.repeat(np.arange(len(sw.inits)), sw.runs) == p
+                ok, tr = ok[sel], tr[sel]
+            tt = np.where(ok, tr, np.inf)
+            ax.step(t, 100 * (tt[None, :] <= t[:, None]).mean(axis=1), where="post",
+                    label=f"{label[:40]}" + (f" ({TITLES[learner]})" if L > 1 else ""))
+        ax.set_xscale("symlog", linthresh=10)
+        ax.set_xlim(0, max_trials)
+        ax.set_ylim(-2, 102)
+        ax.set_xlabel("trials")
+        ax.set_ylabel("runs succeeded [%]")
+        if p is not None:
+            ax.set_title(f"x = {sw.inits[p][0]:g} m, theta = {sw.inits[p][1]:g} deg", fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(fontsize=6, loc="lower right")
+    save(fig, path)

@@ -184,7 +184,7 @@ def run(sw, out, threads=None):
     os.makedirs(out, exist_ok=True)
     t0 = time.monotonic()
     done = run_jobs(_jobs(sw, out), threads, label="sweep")
-    core_s = LAST_SWEEP["job_busy_s"]
+    core_s, resumed = LAST_SWEEP["job_busy_s"], LAST_SWEEP["resumed_runs"]
     weights = WEIGHTS[sw.task]
     cols = {k: [] for k in ["variant", "overrides", *sw.names, "learner"]}
     if sw.task == "cartpole":
@@ -193,6 +193,7 @@ def run(sw, out, threads=None):
     if sw.task == "robot":
         cols.update({k: [] for k in ("success_trial", "arrivals")})
     cols.update({k: [] for k in weights})
+    cols.update({"zeta_ico": [], "zeta_rl": []})
     summary = {"source": sw.source, "task": sw.task, "varied": sw.names, "runs_per_point": sw.runs,
                "points": None if sw.inits is None else len(sw.inits), "results": []}
     maps = {}
@@ -218,6 +219,11 @@ def run(sw, out, threads=None):
                 maps[f"rate_{k}"] = rate
             entry["areas_percent"] = areas(rate)
             entry["mean_trials_to_success"] = float(res["trials"][ok].mean()) if ok.any() else None
+            if sw.grid is None:
+                okp, trp = ok.reshape(len(sw.inits), sw.runs), res["trials"].reshape(len(sw.inits), sw.runs)
+                entry["points"] = [{"x_m": float(x), "theta_deg": float(th), "success_rate": float(o.mean()),
+                                    "mean_trials_to_success": float(t[o].mean()) if o.any() else None}
+                                   for (x, th), o, t in zip(sw.inits, okp, trp)]
         else:
             cols["run"] += np.arange(n).tolist()
             cols["success_trial"] += res["success_trial"].tolist()
@@ -231,9 +237,13 @@ def run(sw, out, threads=None):
         cols["steps"] += res["steps"].tolist()
         for j, w in enumerate(weights):
             cols[w] += res["weights"][:, j].tolist()
+        cols["zeta_ico"] += res["zetas"][:, 0].tolist()
+        cols["zeta_rl"] += res["zetas"][:, 1].tolist()
+        entry["mean_zeta"] = res["zetas"].mean(axis=0).tolist()  # the combination's final output weights
         entry.update(total_steps=int(res["steps"].sum()), core_s=round(core_s[k], 1))
         summary["results"].append(entry)
     summary["wall_time_s"] = round(time.monotonic() - t0, 1)
+    summary["resumed_runs"] = resumed  # read from kept chunks, not run: the wall time leaves them out
     tmp = os.path.join(out, "runs.parquet.tmp")
     pq.write_table(pa.table(cols), tmp)
     os.replace(tmp, os.path.join(out, "runs.parquet"))
@@ -241,8 +251,10 @@ def run(sw, out, threads=None):
         # Fig. 6-style success-rate maps (theta rows, x columns), rate_K for summary["results"][K].
         atomic_save(os.path.join(out, "maps.npz"), theta_deg=sw.grid[0], x_m=sw.grid[1], **maps)
     atomic_write_text(os.path.join(out, "table.md"), table(sw, summary))
-    from .plots import plot_sweep
+    from .plots import plot_sweep, plot_sweep_curves
     plot_sweep(sw, summary, maps, os.path.join(out, "sweep.png"))
+    if sw.grid is None:
+        plot_sweep_curves(sw, done, os.path.join(out, "curves.png"))
     atomic_json(os.path.join(out, "summary.json"), summary)
     return summary
 
@@ -256,17 +268,24 @@ def table(sw, summary):
     from .plots import TITLES
     res = summary["results"]
     L = len(sw.learners)
-    if sw.task == "cartpole":
+    if sw.task == "cartpole" and sw.grid is None:
+        head = [f"{TITLES[ln]} at ({x:g} m, {th:g}°): success, trials" for ln in sw.learners for x, th in sw.inits]
+    elif sw.task == "cartpole":
         head = [h for ln in sw.learners for h in (f"{TITLES[ln]}: mean / any / ≥ 50 %", "mean trials to success")]
     else:
         head = [f"{TITLES[ln]}: success, trials" for ln in sw.learners]
         if "combined" in sw.learners:
             head += ["combined ratio (ρ_G + w_G)/(ρ_B + w_B)", "combined runs with w_G, w_B > 0"]
+    adaptive = any(over.get("/**.combination") == "adaptive" for _, over, _ in sw.variants)
+    if adaptive:
+        head.append("final ζ_ICO, ζ_RL (mean)")
     lines = ["| variant | " + " | ".join(head) + " |", "|---" * (len(head) + 1) + "|"]
     for i in range(len(sw.variants)):
         row, cells = res[i * L:(i + 1) * L], []
         for r in row:
-            if sw.task == "cartpole":
+            if sw.task == "cartpole" and sw.grid is None:
+                cells += [f"{100 * q['success_rate']:.0f} %, {_trials(q['mean_trials_to_success'])}" for q in r["points"]]
+            elif sw.task == "cartpole":
                 a = r["areas_percent"]
                 cells += [f"{a['mean_rate']:.1f} / {a['any_success']:.1f} / {a['majority']:.1f}",
                           _trials(r["mean_trials_to_success"])]
@@ -280,9 +299,12 @@ def table(sw, summary):
             else:
                 cells += [f"{q['median']:.2f} (median), {q['mean']:.2f} ± {q['sd']:.2f}",
                           f"{q['w_positive']['n']} of {q['runs']}"]
+        if adaptive:
+            cells.append(" / ".join(f"{r['mean_zeta'][0]:.2f}, {r['mean_zeta'][1]:.2f}" for r in row))
         lines.append(f"| {row[0]['variant']} | " + " | ".join(cells) + " |")
     where = "" if sw.inits is None else (f" over {len(sw.grid[0])} θ × {len(sw.grid[1])} x" if sw.grid is not None
                                          else f" at {len(sw.inits)} points")
     lines.append("")
-    lines.append(f"{sw.runs} runs per learner and variant{where}; {summary['wall_time_s']:.0f} s.")
+    kept = f" ({summary['resumed_runs']} runs resumed from kept chunks)" if summary.get("resumed_runs") else ""
+    lines.append(f"{sw.runs} runs per learner and variant{where}; {summary['wall_time_s']:.0f} s{kept}.")
     return "\n".join(lines) + "\n"

@@ -116,3 +116,15 @@ def test_a_bad_combination_is_refused(paper_cfg, over, words):
     with pytest.raises(config.ConfigError) as exc:
         paper_cfg.with_overrides(over)
     assert all(w in str(exc.value) for w in words), str(exc.value)
+
+
+def test_the_cli_flag_changes_the_combined_learner_only(tmp_path, capsys):
+    from dual_learner import cli
+    args = ["fig7", "--runs", "3", "--max-trials", "60"]
+    assert cli.main(args + ["--out", str(tmp_path / "p")]) == 0
+    assert cli.main(args + ["--out", str(tmp_path / "s"), "--combination", "sequential"]) == 0
+    p, s = (json.load(open(tmp_path / d / "summary.json"))["points"] for d in ("p", "s"))
+    for key in p:
+        for learner in ("actor_critic", "ico"):
+            assert p[key]["learners"][learner] == s[key]["learners"][learner]
+    assert any(p[k]["learners"]["combined"] != s[k]["learners"]["combined"] for k in p)

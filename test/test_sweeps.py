@@ -68,6 +68,16 @@ def test_the_table_holds_the_engines_runs_and_a_rerun_resumes(tmp_path, capsys):
         assert [t["x_m"][i] for i in rows] == inits[:, 0].tolist()
         trials[alpha] = r["trials"].tolist()
     assert trials[0.1] != trials[0.5]  # the varied value reached the learner
+    # The table: per variant, each point's success share and mean trials to success.
+    md = (out / "table.md").read_text()
+    assert "combinatorial at (1 m, -1°): success, trials" in md and (out / "curves.png").exists()
+    for alpha in (0.1, 0.5):
+        cells = []
+        for p in (0, 1):
+            tr = [t["trials"][i] for i, (a, q, st) in enumerate(zip(t["actor_critic.alpha"], t["point"], t["status"]))
+                  if a == alpha and q == p and st == "success"]
+            cells.append(f"{100 * len(tr) / 3:.0f} %, {np.mean(tr):.1f}" if tr else "0 %, -")
+        assert f"| actor_critic.alpha = {alpha} | {cells[0]} | {cells[1]} |" in md, md
     chunks = sorted(os.listdir(out / "chunks"))
     kept = {c: os.stat(out / "chunks" / c).st_mtime_ns for c in chunks}
     before = (out / "runs.parquet").read_bytes()

@@ -304,7 +304,8 @@ def run_jobs(jobs, threads=None, progress=True, label=None):
                     f.cancel()
                 raise
     LAST_SWEEP.update(threads=threads, elapsed_s=time.perf_counter() - t0,
-                      busy_s=sum(busy) if threads else None, chunks=len(todo), job_busy_s=busy)
+                      busy_s=sum(busy) if threads else None, chunks=len(todo), job_busy_s=busy,
+                      resumed_runs=total - sum(b - a for _, _, a, b, _ in todo))
     return [{k: np.concatenate([r[k] for r in res]) for k in res[0]} for res in results]
 
 
