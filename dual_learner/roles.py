@@ -203,13 +203,15 @@ class Handover:
 
 
 def input_scales(cfg, raw):
-    """The divisors of a learner's inputs, as the kernels scale them: 1 for raw states; the
-    cart-pole's input ranges; pi for the robot's bearings."""
-    if raw:
-        return np.ones(cfg["ico_learner"]["n_inputs"])
+    """The divisors of a learner's inputs: the task kernel's own (1 for raw states; the cart-pole's
+    input ranges; pi for the robot's bearings)."""
     if cfg["mixer"]["task"] == "robot":
-        return np.full(2, np.pi)
-    return np.asarray(cfg["cartpole_sim"]["input_range"], dtype=float)
+        from .tasks.robot.kernel import input_scales as robot_scales
+        return robot_scales(raw)
+    from .tasks.cartpole.kernel import input_scales as cartpole_scales
+    out = np.empty(4)
+    cartpole_scales(pack(cfg, cartpole=False).P, raw, out)
+    return out
 
 
 class Mixer:

@@ -47,6 +47,8 @@ class Sweep:
     def __init__(self, base, task, names, variants, learners, inits, grid, runs, source):
         self.base, self.task, self.names, self.variants = base, task, names, variants
         self.learners, self.inits, self.grid, self.runs, self.source = learners, inits, grid, runs, source
+        # Every learning run's start (cart-pole): each point `runs` times, as the rows list them.
+        self.run_inits = None if inits is None else np.repeat(inits, runs, axis=0)
 
 
 def _fail(source, what):
@@ -166,8 +168,7 @@ def _jobs(sw, out):
                 jobs.append(robot_job(learner_cfg(cfg, learner), np.arange(sw.runs), chunk=CHUNK["robot"],
                                       label=label, chunk_dir=chunk_dir))
             else:
-                inits = np.repeat(sw.inits, sw.runs, axis=0)
-                jobs.append(batch_job(learner_cfg(cfg, learner), inits, np.arange(len(inits)),
+                jobs.append(batch_job(learner_cfg(cfg, learner), sw.run_inits, np.arange(len(sw.run_inits)),
                                       chunk=CHUNK["cartpole"], label=label, chunk_dir=chunk_dir))
     return jobs
 
@@ -208,9 +209,8 @@ def run(sw, out, threads=None):
         ok = res["status"] == SUCCESS
         entry = {"variant": label, "overrides": over, "learner": learner}
         if sw.task == "cartpole":
-            inits = np.repeat(sw.inits, sw.runs, axis=0)
-            cols["x_m"] += inits[:, 0].tolist()
-            cols["theta_deg"] += inits[:, 1].tolist()
+            cols["x_m"] += sw.run_inits[:, 0].tolist()
+            cols["theta_deg"] += sw.run_inits[:, 1].tolist()
             cols["point"] += np.repeat(np.arange(len(sw.inits)), sw.runs).tolist()
             cols["run"] += np.arange(n).tolist()
             rate = ok.reshape(len(sw.inits), sw.runs).mean(axis=1)

@@ -326,8 +326,8 @@ def _on_dask(client, jobs, todo, keep):
     from distributed import as_completed as dask_completed
     # Every job's data on every worker before any task runs: a broadcast to a worker that dies
     # while it runs a task would wait for it forever.
-    remote = dict(zip(sorted({item[0] for item in todo}),
-                      client.scatter([jobs[ji].call for ji in sorted({item[0] for item in todo})], broadcast=True)))
+    needed = sorted({item[0] for item in todo})
+    remote = dict(zip(needed, client.scatter([jobs[ji].call for ji in needed], broadcast=True)))
     futs = {client.submit(_run_remote, remote[item[0]], item[2], item[3], pure=False): item for item in todo}
     try:
         for fut in dask_completed(list(futs)):

@@ -149,6 +149,12 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     return end, steps, total, s_sig, arrived
 
 
+@njit(cache=True, inline="always")
+def input_scales(raw):
+    """The divisors of the inputs a learner reads: 1 for the raw bearings, pi for phi / pi (`sense`)."""
+    return np.full(2, 1.0 if raw else math.pi)
+
+
 @njit(cache=True)
 def make_scratch(n_centres, Mb):
     return (np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_centres), np.empty(n_centres),
@@ -185,8 +191,7 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
         if comb == SEQUENTIAL:
             if n_all >= switch and not switched:
                 # ICO's weights become the actor's (inputs phi, or phi / pi); the actor-critic goes on alone.
-                ico_to_actor(rho, np.full(2, 1.0 if P[L.ICO_RAW] != 0.0 else math.pi),
-                             np.full(2, 1.0 if P[L.ACTOR_RAW] != 0.0 else math.pi), w)
+                ico_to_actor(rho, input_scales(P[L.ICO_RAW] != 0.0), input_scales(P[L.ACTOR_RAW] != 0.0), w)
                 switched = True
             ico_act = ico_act and not switched
             ac_active = ac_active and switched
