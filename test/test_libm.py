@@ -10,7 +10,7 @@ from numba import njit
 from dual_learner.simd import lanes
 from dual_learner.simd.arrays import axpy4
 from dual_learner.simd.lanes import WIDTH as W
-from dual_learner.simd.libm import LOG_INLINE, SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, cos_wide, exp, exp4, log, sin
+from dual_learner.simd.libm import LOG_INLINE, SC_CORRECTIONS, SC_STRIDE, SC_TABLE, T, cos, cos_wide, exp, exp4, log, sin, sincos
 
 
 def _has_fma():
@@ -145,6 +145,20 @@ def _lanes_sincos(xs, s, c):
 
 
 @njit(cache=True)
+def _inline_pair(xs, s, c):
+    for i in range(xs.shape[0]):
+        s[i], c[i] = sincos(xs[i])
+
+
+@njit(cache=True)
+def _lanes_pair(xs, s, c):
+    for i in range(0, xs.shape[0] - W + 1, W):
+        sv, cv = sincos(lanes.load(xs, i))
+        lanes.store(s, i, sv)
+        lanes.store(c, i, cv)
+
+
+@njit(cache=True)
 def _libm_sincos(xs, s, c):
     for i in range(xs.shape[0]):
         s[i] = math.sin(xs[i])
@@ -155,7 +169,7 @@ def _libm_sincos(xs, s, c):
 def test_sin_cos_equal_libm_bitwise():
     rng = np.random.default_rng(11)
     edges = [0.0, -0.0, 5e-324, 1e-300, 2.0 ** -27, -2.0 ** -27, 2.0 ** -26, 0.126, -0.126,
-             np.nextafter(0.126, 0.0), 0.85546875, np.nextafter(0.85546875, 0.0), -0.855, 3.0, -1e10,
+             2.0 ** -26.5, -2.0 ** -26.5, np.nextafter(0.126, 0.0), 0.85546875, np.nextafter(0.85546875, 0.0), -0.855, 3.0, -1e10,
              np.inf, -np.inf, np.nan] + [(i + 0.5) / 128 for i in range(110)]
     xs = np.concatenate([
         rng.normal(0.0, 0.05, 400_000),           # the cart-pole's angles, RK4 stages
@@ -166,7 +180,7 @@ def test_sin_cos_equal_libm_bitwise():
     xs = np.concatenate([xs, np.zeros(-len(xs) % W)])
     want_s, want_c = np.empty_like(xs), np.empty_like(xs)
     _libm_sincos(xs, want_s, want_c)
-    for fn in (_inline_sincos, _lanes_sincos):
+    for fn in (_inline_sincos, _lanes_sincos, _inline_pair, _lanes_pair):
         got_s, got_c = np.empty_like(xs), np.empty_like(xs)
         fn(xs, got_s, got_c)
         for got, want in ((got_s, want_s), (got_c, want_c)):

@@ -248,22 +248,47 @@ def value_of(v, e, inv_z, offsets, counts, prune, f):
         outer(e, inv_z, offsets, counts, prune, f)
         return value(v, f)
     Ai, Bi = factors(e, inv_z, offsets, counts, f)
-    A, B = uint64(Ai), uint64(Bi)
-    t = A + B
-    zero = zero_like(inv_z)
-    for b in range(B):
-        put_weight(f, t + b, zero)
-    for a in range(A):
-        axpy(f, t, weight(f, a), v, a * B, B)
-    s0 = s1 = zero
-    b = uint64(0)
-    while b + uint64(2) <= B:
-        s0 = s0 + weight(f, t + b) * weight(f, A + b)
-        s1 = s1 + weight(f, t + b + uint64(1)) * weight(f, A + b + uint64(1))
-        b += uint64(2)
-    if b < B:
-        s0 = s0 + weight(f, t + b) * weight(f, A + b)
-    return s0 + s1
+    return factored_value(v, f, uint64(Ai), uint64(Bi))
+
+
+def factored_value(v, f, A, B):
+    """sum_b t_b f_{A+b} with t_b = sum_a f_a v_{aB+b}: each t_b summed over a in order from 0,
+    then V in two partial sums, of even and of odd b. One run's (n,) arrays keep the t_b in the
+    scratch f[A+B:A+2B] and go four b at a time; (n, WIDTH) arrays keep each t_b in a register."""
+
+
+@overload(factored_value)
+def _ov_factored_value(v, f, A, B):
+    if isinstance(f, types.Array) and f.ndim == 2:
+        def rows(v, f, A, B):
+            s0 = s1 = zero_like(weight(f, 0))
+            for b in range(B):
+                t = zero_like(s0)
+                for a in range(A):
+                    t = t + weight(f, a) * weight(v, a * B + b)
+                if b & uint64(1):
+                    s1 = s1 + t * weight(f, A + b)
+                else:
+                    s0 = s0 + t * weight(f, A + b)
+            return s0 + s1
+        return rows
+
+    def flat(v, f, A, B):
+        t = A + B
+        for b in range(B):
+            f[t + b] = 0.0
+        for a in range(A):
+            axpy(f, t, f[a], v, a * B, B)
+        s0 = s1 = 0.0
+        b = uint64(0)
+        while b + uint64(2) <= B:
+            s0 = s0 + f[t + b] * f[A + b]
+            s1 = s1 + f[t + b + uint64(1)] * f[A + b + uint64(1)]
+            b += uint64(2)
+        if b < B:
+            s0 = s0 + f[t + b] * f[A + b]
+        return s0 + s1
+    return flat
 
 
 @njit(cache=True, inline="always")
@@ -300,11 +325,18 @@ def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, 
         for j in range(v.shape[0]):
             put_weight(v, j, weight(v, j) + g * weight(f_old, j))
         return value(v, f_new)
+    critic_update(v, g, f_old, counts)
+    return V_new + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
+
+
+@njit(cache=True, inline="always")
+def critic_update(v, g, f, counts):
+    """v_j += g y_j (Eq. 8, g = lambda delta) with y_{aB+b} = f_a f_{A+b}, the factors of
+    `value_of` in f."""
     Ai, Bi = blocks(counts)
     A, B = uint64(Ai), uint64(Bi)
     for a in range(A):
-        axpy(v, a * B, g * weight(f_old, a), f_old, A, B)
-    return V_new + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
+        axpy(v, a * B, g * weight(f, a), f, A, B)
 
 
 def features_direct(u, C, S):

@@ -7,7 +7,7 @@ from numba import njit
 
 from ..simd.generic import any_of, both, select, zero_like
 from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma, learned_sigma_update, lowpass, reset_large
-from .critic import exponentials, keep_next, update_value_kept, value_of
+from .critic import exponentials, keep_next, overlap, update_value_kept, value_of
 from .ico import ico_output, ico_update
 from .mixer import mix
 from .noise import normal
@@ -94,15 +94,11 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
     was before the update. learn: whether the learners learn at this step; on: where the actor
     does (True, or a lane mask). hp: the learner's AcParams. Floats, or Lanes with (n, WIDTH)
     arrays (the critic's and the actor's) and tuples of Lanes (uc_next, ua)."""
-    exploration, alpha, lam, gamma, terminal_rule, td_clip, sigma_rate, xi, timing, w_reset = hp
+    lam, timing = hp.lam, hp.timing
     inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new)
-    delta = td_error(R, V, V_next, gamma, terminal, terminal_rule, td_clip)
+    delta = td_error(R, V, V_next, hp.gamma, terminal, hp.terminal_rule, hp.td_clip)
     if learn:
-        if exploration == EXPLORATION_DOYA:
-            actor_update(w, ua, alpha, delta, eps, on)
-        elif any_of(both(sigma > 0.0, eps != 0.0)):
-            s = learned_sigma_update(w, ua, s, eps, sigma, alpha, sigma_rate, xi, delta, on)
-        reset_large(w, w_reset, on)
+        s = actor_learn(w, ua, delta, eps, sigma, s, on, hp)
         if timing == TIMING_PROGRAM:
             update_value_kept(v, e_new, inv_z_new, lam * delta, e_new, inv_z_new, V_next, offsets,
                               counts, prune, y_new, y_new)
@@ -111,6 +107,32 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
                                        counts, prune, y_old, y_new)
     keep_next(e_new, y_new, e_old, y_old, counts, prune)
     return delta, V_next, s, inv_z_new
+
+
+@njit(cache=True, inline="always")
+def actor_learn(w, ua, delta, eps, sigma, s, on, hp):
+    """The actor's update (Eq. 5, or the learned sigma's) and the weight reset; returns s."""
+    if hp.exploration == EXPLORATION_DOYA:
+        actor_update(w, ua, hp.alpha, delta, eps, on)
+    elif any_of(both(sigma > 0.0, eps != 0.0)):
+        s = learned_sigma_update(w, ua, s, eps, sigma, hp.alpha, hp.sigma_rate, hp.xi, delta, on)
+    reset_large(w, hp.w_reset, on)
+    return s
+
+
+@njit(cache=True, inline="always")
+def ac_learn_deferred(v, w, e_old, inv_z_old, e_new, y_new, uc_next, centres, inv_widths, offsets,
+                      counts, ua, R, terminal, V, eps, sigma, s, on, hp):
+    """`ac_learn` under the paper's timing, without pruning, learning, with the critic's weight
+    update left to the caller: returns (delta, V(x'), s, 1/Z of x', g), and
+    `critic.critic_update(v, g, y_old, counts)` must run before v is next read (V(x') already
+    includes it, as in `ac_learn`). e_old, y_old are left as they are, so that the caller can
+    keep the factors for that update and swap buffers instead of copying (keep_next)."""
+    inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, 0.0, e_new, y_new)
+    delta = td_error(R, V, V_next, hp.gamma, terminal, hp.terminal_rule, hp.td_clip)
+    s = actor_learn(w, ua, delta, eps, sigma, s, on, hp)
+    g = hp.lam * delta
+    return delta, V_next + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts), s, inv_z_new, g
 
 
 @njit(cache=True, inline="always")

@@ -59,7 +59,7 @@ def _const(ty, v):
 
 class _Ops:
     """IR helpers for a double or a vector of doubles x (one lane each): the types, constants,
-    LLVM's fma, fabs and copysign of that shape, and table loads lane by lane."""
+    LLVM's fma, fabs and copysign of that shape, and table loads."""
 
     def __init__(self, builder, x):
         self.b = builder
@@ -83,16 +83,29 @@ class _Ops:
     def ci(self, v):
         return _const(self.fi, v - (1 << 64) if v >= 1 << 63 else v)
 
-    def gather(self, tab, idx):
-        """tab[idx] in each lane (idx: i64 of x's shape)."""
+    def gather_rows(self, tab, idx, n):
+        """tab[idx + j] for j < n in each lane: n values. For vectors one n-wide load per lane (the
+        entries a lookup needs sit side by side), transposed into n vectors."""
         b = self.b
         if not self.lanes:
-            return b.load(b.gep(tab, [idx]))
-        v = ir.Constant(ir.VectorType(tab.type.pointee, self.lanes), ir.Undefined)
-        for q in range(self.lanes):
-            lane = ir.Constant(ir.IntType(32), q)
-            v = b.insert_element(v, b.load(b.gep(tab, [b.extract_element(idx, lane)])), lane)
-        return v
+            return [b.load(b.gep(tab, [b.add(idx, self.ci(j))])) for j in range(n)]
+        et = tab.type.pointee
+        i32 = ir.IntType(32)
+        rows = [b.load(b.bitcast(b.gep(tab, [b.extract_element(idx, ir.Constant(i32, q))]),
+                                 ir.VectorType(et, n).as_pointer()), align=8)
+                for q in range(self.lanes)]
+        cols = []
+        for j in range(n):
+            if self.lanes == 4:
+                lo = b.shuffle_vector(rows[0], rows[1], ir.Constant(ir.VectorType(i32, 2), [j, n + j]))
+                hi = b.shuffle_vector(rows[2], rows[3], ir.Constant(ir.VectorType(i32, 2), [j, n + j]))
+                cols.append(b.shuffle_vector(lo, hi, ir.Constant(ir.VectorType(i32, 4), [0, 1, 2, 3])))
+                continue
+            v = ir.Constant(ir.VectorType(et, self.lanes), ir.Undefined)
+            for q in range(self.lanes):
+                v = b.insert_element(v, b.extract_element(rows[q], ir.Constant(i32, j)), ir.Constant(i32, q))
+            cols.append(v)
+        return cols
 
 
 def _exp_ir(builder, x, tab):
@@ -111,8 +124,8 @@ def _exp_ir(builder, x, tab):
     kd = builder.fsub(kd, c(SHIFT))
     r = fma(kd, c(NEGLN2LON), fma(kd, c(NEGLN2HIN), x))
     idx = builder.shl(builder.and_(ki, ci(N - 1)), ci(1))
-    tail = builder.bitcast(o.gather(tab, idx), o.fd)
-    sb = o.gather(tab, builder.add(idx, ci(1)))
+    tail, sb = o.gather_rows(tab, idx, 2)
+    tail = builder.bitcast(tail, o.fd)
     scale = builder.bitcast(builder.add(sb, builder.shl(ki, ci(52 - TABLE_BITS))), o.fd)
     r2 = builder.fmul(r, r)
     tmp = fma(builder.fmul(r2, r2), fma(r, c(C5), c(C4)),
@@ -236,6 +249,50 @@ def _sincos_ir(builder, x, tab, want_sin):
     return (sin_r if want_sin else cos_r), special
 
 
+def _sincos_pair_ir(builder, x, tab):
+    """(sin x, cos x, sin special, cos special) from one table lookup: the lanes where cos is
+    special are among those where sin is (|x| < 2^-27 against 2^-26, or |x| >= 0.855469), and
+    below 2^-26 the table index is 0 either way."""
+    o = _Ops(builder, x)
+    hi = builder.and_(builder.lshr(builder.bitcast(x, o.fi), o.ci(32)), o.ci(0x7FFFFFFF))
+    big = builder.icmp_unsigned(">=", hi, o.ci(0x3FEB6000))
+    special_sin = builder.or_(builder.icmp_unsigned("<", hi, o.ci(0x3E500000)), big)
+    special_cos = builder.or_(builder.icmp_unsigned("<", hi, o.ci(0x3E400000)), big)
+    sin_r, cos_r = _do_sin_cos_ir(o, x, o.c(0.0), tab, builder.not_(special_sin))
+    return sin_r, cos_r, special_sin, special_cos
+
+
+@intrinsic
+def _sincos(typingctx, x, table):
+    if x == lanes.lanes_t:
+        sig = types.UniTuple(lanes.lanes_t, 2)(x, table)
+    elif isinstance(x, types.Float):
+        sig = types.UniTuple(types.float64, 2)(x, table)
+    else:
+        return None
+
+    def codegen(context, builder, signature, args):
+        v = args[0] if x == lanes.lanes_t else context.cast(builder, args[0], signature.args[0], types.float64)
+        tab = context.make_array(signature.args[1])(context, builder, args[1]).data
+        sin_r, cos_r, special_sin, special_cos = _sincos_pair_ir(builder, v, tab)
+        res = []
+        for r, special, name in ((sin_r, special_sin, "sin"), (cos_r, special_cos, "cos")):
+            out = cgutils.alloca_once_value(builder, r)
+            if x != lanes.lanes_t:
+                with cgutils.if_unlikely(builder, special):
+                    builder.store(_libm_call(builder, name, v), out)
+            else:
+                with cgutils.if_unlikely(builder, lanes.any_ir(builder, special)):
+                    for q in range(v.type.count):
+                        lane = ir.Constant(ir.IntType(32), q)
+                        with builder.if_then(builder.extract_element(special, lane)):
+                            redo = _libm_call(builder, name, builder.extract_element(v, lane))
+                            builder.store(builder.insert_element(builder.load(out), redo, lane), out)
+            res.append(builder.load(out))
+        return context.make_tuple(builder, signature.return_type, res)
+    return sig, codegen
+
+
 _sin = _libm_function(lambda builder, x, tab: _sincos_ir(builder, x, tab, True), "sin")
 _cos = _libm_function(lambda builder, x, tab: _sincos_ir(builder, x, tab, False), "cos")
 
@@ -250,6 +307,13 @@ def sin(x):
 def cos(x):
     """cos(x), equal to glibc's (FMA build) for every x; x a float or `lanes` Lanes."""
     return _cos(x, SC_TABLE)
+
+
+@njit(cache=True, inline="always")
+def sincos(x):
+    """(sin(x), cos(x)), each equal to `sin`'s and `cos`'s, sharing their table lookup; x a float
+    or `lanes` Lanes."""
+    return _sincos(x, SC_TABLE)
 
 
 # cos beyond 0.855469 (s_sin.c's __cos: pi/2 - |x| below 2.426265, reduce_sincos below 105414350),
@@ -271,7 +335,7 @@ def _do_sin_cos_ir(o, a, da, tab, index_ok):
     xr = b.fsub(aa, b.fsub(u, c(SC_BIG)))
     k = b.and_(b.bitcast(u, o.fi), ci(0xFFFFFFFF))
     base = b.mul(b.select(index_ok, k, ci(0)), ci(SC_STRIDE))
-    sn, ssn, cs, ccs = (o.gather(tab, b.add(base, ci(j))) for j in range(4))
+    sn, ssn, cs, ccs = o.gather_rows(tab, base, 4)
     neg_da = b.fneg(da)
     # do_sin: dx negated where a <= 0; below 0.126 TAYLOR_SIN(a * a, a, da).
     dx = b.select(b.fcmp_ordered("<=", a, c(0.0)), neg_da, da)
@@ -427,8 +491,7 @@ def _log_ir(builder, x, tab):
     i = b.and_(b.lshr(tmp, ci(52 - TABLE_BITS)), ci(N - 1))
     kd = b.sitofp(b.ashr(tmp, ci(52)), o.fd)
     z = b.bitcast(b.sub(ix, b.and_(tmp, ci(0xFFF << 52))), o.fd)
-    invc = o.gather(tab, b.shl(i, ci(1)))
-    logc = o.gather(tab, b.add(b.shl(i, ci(1)), ci(1)))
+    invc, logc = o.gather_rows(tab, b.shl(i, ci(1)), 2)
     r = fma(z, invc, c(-1.0))
     w = fma(kd, c(LN2HI), logc)
     hi = b.fadd(w, r)

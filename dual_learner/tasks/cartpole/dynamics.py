@@ -4,7 +4,7 @@ import numpy as np
 from numba import njit
 
 from ...simd.generic import absolute, either, select
-from ...simd.libm import cos, sin
+from ...simd.libm import sincos
 from ..common import DIVERGED, RUNNING, SUCCESS, TRIAL_LIMIT
 
 
@@ -17,8 +17,7 @@ def sgn(v):
 def accelerations(xd, th, thd, F, g, M, m, l, mu_c, mu_p):
     """(x_dd, th_dd) of Eq. 11-12; theta > 0 leans towards +x, F > 0 pushes to +x. The state
     and F may be floats or `lanes` Lanes (four runs at once); sin and cos equal libm's."""
-    s = sin(th)
-    c = cos(th)
+    s, c = sincos(th)
     Mm = M + m
     fc = mu_c * sgn(xd)
     th_dd = (g * s + c * ((-F - m * l * thd * thd * s + fc) / Mm) - mu_p * thd / (m * l)) / (

@@ -1,7 +1,9 @@
 """Four cart-pole learning runs side by side in one thread, one per SIMD lane.
 
 The runs are independent, so their RK4 steps and critic updates can share vector instructions.
-Each lane performs exactly the operations of `kernel._run` for its run, in the same order: the
+Each lane performs exactly the operations of `kernel._run` for its run, in the same order (but
+for the critic's weight update under the paper's timing, which waits until the next step's RK4
+and still comes before v is next read): the
 scalar kernel's functions run on `simd.lanes` values (written with `simd.generic`, where a
 float's branch is a lane's select). RK4, the scaling, the reflex and the failure test
 (`dynamics`); Eqs. 1 to 10 and the learner's step (`core`), the critic's arrays holding one row
@@ -23,9 +25,9 @@ from numba import literally, njit
 
 from ... import params as L
 from ...core.actor import actor_output
-from ...core.critic import n_bases
+from ...core.critic import critic_update, n_bases
 from ...core.ico import ico_output, ico_update
-from ...core.learners import ac_begin, ac_learn, exploration_noise
+from ...core.learners import ac_begin, ac_learn, ac_learn_deferred, exploration_noise
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, box_muller, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
@@ -59,7 +61,7 @@ def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, i
     # here so that _lanes may use views without an owner.
     _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
            steps, weights, recs, np.zeros((Mb, W)), np.zeros((n_e, W)), np.zeros((n_e, W)),
-           np.zeros((n_e, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)),
+           np.zeros((n_e, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)),
            np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64), busy, code)
 
 
@@ -77,7 +79,7 @@ def _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip):
 
 @njit(cache=True, nogil=True)
 def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
-           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, rhoA, wA, ist, keys, busy, code):
+           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, f_pend, rhoA, wA, ist, keys, busy, code):
     literally(code)
     offsets, counts = static_offsets(code, offsets), static_counts(code, counts)
     P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
@@ -85,7 +87,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     status, trials, steps, weights, recs = (borrowed(status), borrowed(trials), borrowed(steps),
                                             borrowed(weights), borrowed(recs))
     vL, e_old, e_new, e_tmp = borrowed(vL), borrowed(e_old), borrowed(e_new), borrowed(e_tmp)
-    f_old, f_new, f_tmp = borrowed(f_old), borrowed(f_new), borrowed(f_tmp)
+    f_old, f_new, f_tmp, f_pend = borrowed(f_old), borrowed(f_new), borrowed(f_tmp), borrowed(f_pend)
     rhoA, wA, ist, keys = borrowed(rhoA), borrowed(wA), borrowed(ist), borrowed(keys)
     n_runs = runs.shape[0]
     n_rec = recs.shape[1]
@@ -106,6 +108,14 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
     two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
     program = hp.timing == TIMING_PROGRAM
+    # The paper's timing without pruning: the critic's update of each step waits (g_pend, the
+    # factors in f_pend) until the next step's RK4, which it does not feed, and the factor
+    # buffers are swapped rather than copied. It runs before v is next read: the next value of
+    # x', or a new trial's first value, or a new run's v = 0.
+    deferred = prune == 0.0 and not program
+    pending = False
+    ended = True  # a lane has ended a trial (or has no run yet): lanes to start or refill
+    g_pend = lanes.splat(0.0)
     zero, one, quarter = lanes.splat(0.0), lanes.splat(1.0), lanes.splat(0.25)
     # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
     # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
@@ -121,41 +131,47 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     for k in range(W):
         ist[I_RUN, k] = -1
     while True:
-        # Free lanes take the next run; lanes between trials start one.
+        # Free lanes take the next run; lanes between trials start one (after the pending update:
+        # a new trial's first value reads v, a new run sets it to 0).
         starting = zero
-        for k in range(W):
-            if ist[I_RUN, k] < 0 and nxt < n_runs:
-                i = nxt
-                nxt += 1
-                n_active += 1
-                ist[I_RUN, k] = i
-                ist[I_TRIAL, k] = 0
-                ist[I_TOTAL, k] = 0
-                ist[I_CHECK, k] = 0
-                ist[I_STEPS, k] = -1
-                keys[k] = stream_key(seed, runs[i], STREAM_EXPLORATION)
-                for q in range(4):
-                    rhoA[q, k] = 0.0
-                    wA[q, k] = 0.0
-                for j in range(Mb):
-                    vL[j, k] = 0.0
-                s_sig = lanes.with_lane(s_sig, k, 0.0)
-                active = lanes.with_lane(active, k, 1.0)
-            if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
-                i = ist[I_RUN, k]
-                xd0, thd0 = initial_velocities(P, seed, runs[i], ist[I_TRIAL, k])
-                x = lanes.with_lane(x, k, inits[i, 0])
-                xd = lanes.with_lane(xd, k, xd0)
-                th = lanes.with_lane(th, k, inits[i, 1])
-                thd = lanes.with_lane(thd, k, thd0)
-                x0 = lanes.with_lane(x0, k, reflex(inits[i, 0], inits[i, 1], ref_x, ref_th))
-                V = lanes.with_lane(V, k, 0.0)
-                e_filt = lanes.with_lane(e_filt, k, 0.0)
-                check = ist[I_CHECK, k] != 0
-                explore = lanes.with_lane(explore, k, 0.0 if check else 1.0)
-                notcheck = lanes.with_lane(notcheck, k, 0.0 if check else 1.0)
-                ist[I_STEPS, k] = 0
-                starting = lanes.with_lane(starting, k, 1.0)
+        if ended:
+            if pending:
+                critic_update(vL, g_pend, f_pend, counts)
+                pending = False
+            for k in range(W):
+                if ist[I_RUN, k] < 0 and nxt < n_runs:
+                    i = nxt
+                    nxt += 1
+                    n_active += 1
+                    ist[I_RUN, k] = i
+                    ist[I_TRIAL, k] = 0
+                    ist[I_TOTAL, k] = 0
+                    ist[I_CHECK, k] = 0
+                    ist[I_STEPS, k] = -1
+                    keys[k] = stream_key(seed, runs[i], STREAM_EXPLORATION)
+                    for q in range(4):
+                        rhoA[q, k] = 0.0
+                        wA[q, k] = 0.0
+                    for j in range(Mb):
+                        vL[j, k] = 0.0
+                    s_sig = lanes.with_lane(s_sig, k, 0.0)
+                    active = lanes.with_lane(active, k, 1.0)
+                if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
+                    i = ist[I_RUN, k]
+                    xd0, thd0 = initial_velocities(P, seed, runs[i], ist[I_TRIAL, k])
+                    x = lanes.with_lane(x, k, inits[i, 0])
+                    xd = lanes.with_lane(xd, k, xd0)
+                    th = lanes.with_lane(th, k, inits[i, 1])
+                    thd = lanes.with_lane(thd, k, thd0)
+                    x0 = lanes.with_lane(x0, k, reflex(inits[i, 0], inits[i, 1], ref_x, ref_th))
+                    V = lanes.with_lane(V, k, 0.0)
+                    e_filt = lanes.with_lane(e_filt, k, 0.0)
+                    check = ist[I_CHECK, k] != 0
+                    explore = lanes.with_lane(explore, k, 0.0 if check else 1.0)
+                    notcheck = lanes.with_lane(notcheck, k, 0.0 if check else 1.0)
+                    ist[I_STEPS, k] = 0
+                    starting = lanes.with_lane(starting, k, 1.0)
+            ended = False
         if n_active == 0:
             break
         lane_steps += n_active
@@ -202,6 +218,9 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         xn, xdn, thn, thdn = rk4(x, xd, th, thd, F, dt, g, Mc, m, l, mu_c, mu_p)
         x, xd = lanes.where(stepping, xn, x), lanes.where(stepping, xdn, xd)
         th, thd = lanes.where(stepping, thn, th), lanes.where(stepping, thdn, thd)
+        if pending:
+            critic_update(vL, g_pend, f_pend, counts)
+            pending = False
         fail = failed(x, th, x_lim, th_lim)
         s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
         if ac_on:
@@ -210,9 +229,18 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             ua = (a0, a1, a2, a3)
             if program:  # the actor learns with the inputs of x'
                 ua = (x, xd, th, thd) if actor_raw else (s0, s1, s2, s3)
-            _, V, s_sig, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths, offsets,
-                                          counts, prune, ua, lanes.where(fail, -1.0, 0.0), fail, V, eps, sigma, s_sig,
-                                          True, stepping, hp)
+            R = lanes.where(fail, -1.0, 0.0)
+            if deferred:
+                _, V, s_sig, inv_z, g_pend = ac_learn_deferred(vL, wA, e_old, inv_z, e_new, f_new, uc, centres,
+                                                               inv_widths, offsets, counts, ua, R, fail, V, eps,
+                                                               sigma, s_sig, stepping, hp)
+                pending = True
+                f_pend, f_old, f_new = f_old, f_new, f_pend
+                e_old, e_new = e_new, e_old
+            else:
+                _, V, s_sig, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths,
+                                              offsets, counts, prune, ua, R, fail, V, eps, sigma, s_sig, True,
+                                              stepping, hp)
         x0n = reflex(x, th, ref_x, ref_th)
         if ico_on:
             # Eq. 2 where the rule lets it learn, outside two-trial checks.
@@ -238,6 +266,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                     ends = ENDS_LIMIT
                 else:
                     continue
+            ended = True
             i = ist[I_RUN, k]
             trial = ist[I_TRIAL, k]
             if trial < n_rec:
