@@ -195,12 +195,14 @@ def main():
     before, peak = sweep_peak_memory(cfg, os.cpu_count())
     cores = os.cpu_count() or 1
     rates = {}
-    for chunk in (25, FIG6_CHUNK):
+    # The 200-run chunks on a sweep with enough of them (19) that the threads stay busy to its end,
+    # as on a paper-scale map (459 chunks); the 25-run chunks (one grid point's runs) on a smaller one.
+    for chunk, (n_theta, n_x, runs) in ((25, (13, 25, 2)), (FIG6_CHUNK, (25, 49, 3))):
         for threads in sorted({1, cores}):
-            rate, lanes, util = sweep_rate(cfg, threads, chunk=chunk)
+            rate, lanes, util = sweep_rate(cfg, threads, chunk, n_theta, n_x, runs)
             rates[chunk, threads] = rate
-            print(f"sweep, {threads} thread{'s' if threads > 1 else ' '}, {chunk:3d}-run chunks: {rate / 1e6:8.3f} M steps/s"
-                  f"   lanes busy {100 * lanes:5.1f} %   threads busy {100 * util:5.1f} %")
+            print(f"sweep {n_theta}x{n_x}x{runs}, {threads} thread{'s' if threads > 1 else ' '}, {chunk:3d}-run chunks: "
+                  f"{rate / 1e6:7.3f} M steps/s   lanes busy {100 * lanes:5.1f} %   threads busy {100 * util:5.1f} %")
     best = rates[FIG6_CHUNK, cores]
     print(f"goal, >= 16 M steps/s on a sweep   : {best / 1e6:8.3f} M steps/s on {cores} cores ({best / 16e6:.2f} of the goal)")
     steps = fig6_steps()

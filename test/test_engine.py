@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from dual_learner.engine.sweep import run_batch
+from dual_learner.engine.sweep import interleaved, run_batch
 from dual_learner.tasks.cartpole.experiments import LEARNERS, areas, learner_cfg
 from dual_learner.tasks.common import DIVERGED, SUCCESS
 
@@ -28,6 +28,19 @@ def test_fixed_seed_sweep_stable_and_thread_independent(paper_cfg):
     # The runs differ from each other (noise streams), and some succeed.
     assert (a["status"] == SUCCESS).any()
     assert len(set(a["steps"].tolist())) > 3
+
+
+@pytest.mark.parametrize("n, chunk", [(1, 4), (6, 2), (7, 3), (30625, 400)])
+def test_chunks_interleave_the_runs(n, chunk):
+    order = interleaved(n, chunk)
+    assert np.array_equal(np.sort(order), np.arange(n))
+    K = -(-n // chunk)
+    steps = np.diff(order)
+    assert (steps[steps > 0] == K).all()  # within a stride the runs step by K
+    # Every full chunk spans the whole range of runs (the grid), not a block of neighbours.
+    for a in range(0, n - chunk + 1, chunk):
+        piece = order[a:a + chunk]
+        assert piece.max() - piece.min() >= n - 2 * K
 
 
 def test_run_is_a_function_of_its_index_not_of_its_neighbours(paper_cfg):
@@ -112,8 +125,11 @@ def test_resume_from_chunks(paper_cfg, tmp_path):
     d["steps"] = d["steps"] + 1000
     _np.savez_compressed(files[0], **d)
     b = run_batch(cfg, INITS, np.arange(6), chunk=2, chunk_dir=str(tmp_path), label="t", progress=False)
-    assert np.array_equal(b["steps"][:2], a["steps"][:2] + 1000)
-    assert np.array_equal(b["steps"][2:], a["steps"][2:])
+    held = interleaved(6, 2)[:2]  # the first chunk's runs: 0 and 3
+    rest = np.setdiff1d(np.arange(6), held)
+    assert np.array_equal(held, [0, 3])
+    assert np.array_equal(b["steps"][held], a["steps"][held] + 1000)
+    assert np.array_equal(b["steps"][rest], a["steps"][rest])
     # Another chunk size does not read chunks kept with this one (their runs differ).
     c = run_batch(cfg, INITS, np.arange(6), chunk=3, chunk_dir=str(tmp_path), label="t", progress=False)
     assert np.array_equal(c["steps"], a["steps"]) and len(sorted(tmp_path.rglob("*.npz"))) == 5

@@ -138,8 +138,19 @@ def batch_job(cfg, inits_deg, runs, record_trials=False, chunk=25, label="runs",
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
     key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
            + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
-    return Job(_CartpoleChunk(pk, kernel, static_shape, runs, inits, n_rec), len(runs), key, chunk, label,
-               chunk_dir)
+    order = interleaved(len(runs), chunk)
+    return Job(_CartpoleChunk(pk, kernel, static_shape, runs[order], inits[order], n_rec), len(runs), key, chunk,
+               label, chunk_dir, order)
+
+
+def interleaved(n, chunk):
+    """An order of n runs in which chunk k holds runs k, k + K, k + 2K, ... (K chunks): every chunk
+    spans the whole grid. Neighbouring grid points have runs of like length (tens of steps to
+    millions), and a chunk's lanes wait for its longest run, so chunks of neighbours waited most
+    where the runs are long; mixed chunks also take alike times, so the threads end together.
+    Each run's result depends on its own index only."""
+    K = -(-n // chunk)
+    return np.concatenate([np.arange(k, n, K) for k in range(K)])
 
 
 class _Chunk:
@@ -239,8 +250,9 @@ class Job:
     """n runs of call(a, b) (runs a..b-1) in chunks of `chunk`; key: every input of the runs, so
     that kept chunks (under chunk_dir) are found again by the same inputs only."""
 
-    def __init__(self, call, n, key, chunk=25, label="runs", chunk_dir=None):
+    def __init__(self, call, n, key, chunk=25, label="runs", chunk_dir=None, order=None):
         self.call, self.n, self.key, self.chunk, self.label, self.chunk_dir = call, n, key, chunk, label, chunk_dir
+        self.order = order  # call's run a is run order[a] of the results (None: the same)
 
 
 def run_jobs(jobs, threads=None, progress=True, label=None):
@@ -257,8 +269,9 @@ def run_jobs(jobs, threads=None, progress=True, label=None):
         pieces = [(i, min(i + job.chunk, job.n)) for i in range(0, job.n, job.chunk)]
         tag = None
         if job.chunk_dir:
-            # The chunk size is part of the key: a kept chunk holds exactly the runs of its index.
-            digest = hashlib.sha256(job.key + f"/chunk={job.chunk}".encode()).hexdigest()[:16]
+            # The chunk size and order are part of the key: a kept chunk holds exactly the runs of its index.
+            layout = f"/chunk={job.chunk}" + ("" if job.order is None else "/interleaved")
+            digest = hashlib.sha256(job.key + layout.encode()).hexdigest()[:16]
             tag = os.path.join(job.chunk_dir, f"{job.label.replace(' ', '_')}-{digest}")
             os.makedirs(tag, exist_ok=True)
         results.append([None] * len(pieces))
@@ -306,7 +319,18 @@ def run_jobs(jobs, threads=None, progress=True, label=None):
     LAST_SWEEP.update(threads=threads, elapsed_s=time.perf_counter() - t0,
                       busy_s=sum(busy) if threads else None, chunks=len(todo), job_busy_s=busy,
                       resumed_runs=total - sum(b - a for _, _, a, b, _ in todo))
-    return [{k: np.concatenate([r[k] for r in res]) for k in res[0]} for res in results]
+    return [_in_order({k: np.concatenate([r[k] for r in res]) for k in res[0]}, job.order)
+            for job, res in zip(jobs, results)]
+
+
+def _in_order(arrays, order):
+    if order is None:
+        return arrays
+    out = {}
+    for k, v in arrays.items():
+        out[k] = np.empty_like(v)
+        out[k][order] = v
+    return out
 
 
 def close_dask():

@@ -40,9 +40,10 @@ def areas(rate):
 
 
 # Runs per chunk of a Fig. 6 sweep: the four-lane kernel's lanes stand idle only at a chunk's
-# end, while its longest run finishes; 200 runs keep them about 96 % busy against 61 % with one
-# grid point's 25 (make bench), and a paper-scale map still has 153 chunks for the threads.
-FIG6_CHUNK = 200
+# end, while its longest run (up to millions of steps) finishes: on the 25 x 49 x 3 sweep of make
+# bench 400 runs keep them 94-95 % busy, against 88 % with 200 and 61 % with one grid point's 25,
+# and a paper-scale map still has 77 chunks a learner for the threads.
+FIG6_CHUNK = 400
 
 
 def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEARNERS)):
