@@ -5,8 +5,8 @@ minutes; two processes running at once see the same drift, so their ratio is the
 
     python scripts/bench_ab.py ../other-checkout [--rounds 3] [--learner combined]
 
-The sweep: one learner over the 13 x 25 Fig. 6 grid, one run a point, chunks of 200 runs (as
-fig6), whole learning runs, timed twice after a warm-up. Each checkout compiles into its own
+The sweep: one learner over the 13 x 25 Fig. 6 grid, one run a point, chunks of 200 runs in
+both checkouts (whatever their fig6 uses), whole learning runs, timed twice after a warm-up. Each checkout compiles into its own
 numba cache (.numba_cache/<hash of its sources>, as make does), the first round included.
 """
 import argparse
@@ -18,6 +18,7 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CHUNK = 200  # the same in both checkouts: the comparison is of the kernels
 
 
 def source_hash(repo):
@@ -39,15 +40,15 @@ def worker(repo, learner, reps):
 
     from dual_learner import config
     from dual_learner.engine.sweep import run_batch
-    from dual_learner.tasks.cartpole.experiments import FIG6_CHUNK, grid_axes, learner_cfg
+    from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
     cfg = learner_cfg(config.load(os.path.join(repo, "config", "paper.yaml")), learner)
     thetas, xs = grid_axes(13, 25)
     T, X = np.meshgrid(thetas, xs, indexing="ij")
     inits = np.column_stack([X.ravel(), T.ravel()])
-    run_batch(cfg, inits[:8], np.arange(8), threads=1, chunk=FIG6_CHUNK, progress=False)
+    run_batch(cfg, inits[:8], np.arange(8), threads=1, chunk=CHUNK, progress=False)
     for _ in range(reps):
         t = time.perf_counter()
-        r = run_batch(cfg, inits, np.arange(len(inits)), threads=1, chunk=FIG6_CHUNK, progress=False)
+        r = run_batch(cfg, inits, np.arange(len(inits)), threads=1, chunk=CHUNK, progress=False)
         print(r["steps"].sum() / (time.perf_counter() - t), flush=True)
 
 
