@@ -154,20 +154,25 @@ def _libm_function(ir_of, name):
             v = args[0] if x == lanes.lanes_t else context.cast(builder, args[0], signature.args[0], types.float64)
             tab = context.make_array(signature.args[1])(context, builder, args[1]).data
             res, special = ir_of(builder, v, tab)
-            out = cgutils.alloca_once_value(builder, res)
-            if x != lanes.lanes_t:
-                with cgutils.if_unlikely(builder, special):
-                    builder.store(_libm_call(builder, name, v), out)
-                return builder.load(out)
-            with cgutils.if_unlikely(builder, lanes.any_ir(builder, special)):
-                for q in range(v.type.count):
-                    lane = ir.Constant(ir.IntType(32), q)
-                    with builder.if_then(builder.extract_element(special, lane)):
-                        redo = _libm_call(builder, name, builder.extract_element(v, lane))
-                        builder.store(builder.insert_element(builder.load(out), redo, lane), out)
-            return builder.load(out)
+            return _redo_special(builder, name, v, res, special)
         return sig, codegen
     return _f
+
+
+def _redo_special(builder, name, v, res, special):
+    """res, with libm's `name` of v where special holds (for a vector, lane by lane)."""
+    out = cgutils.alloca_once_value(builder, res)
+    if not isinstance(v.type, ir.VectorType):
+        with cgutils.if_unlikely(builder, special):
+            builder.store(_libm_call(builder, name, v), out)
+        return builder.load(out)
+    with cgutils.if_unlikely(builder, lanes.any_ir(builder, special)):
+        for q in range(v.type.count):
+            lane = ir.Constant(ir.IntType(32), q)
+            with builder.if_then(builder.extract_element(special, lane)):
+                redo = _libm_call(builder, name, builder.extract_element(v, lane))
+                builder.store(builder.insert_element(builder.load(out), redo, lane), out)
+    return builder.load(out)
 
 
 _exp = _libm_function(_exp_ir, "exp")
@@ -275,20 +280,7 @@ def _sincos(typingctx, x, table):
         v = args[0] if x == lanes.lanes_t else context.cast(builder, args[0], signature.args[0], types.float64)
         tab = context.make_array(signature.args[1])(context, builder, args[1]).data
         sin_r, cos_r, special_sin, special_cos = _sincos_pair_ir(builder, v, tab)
-        res = []
-        for r, special, name in ((sin_r, special_sin, "sin"), (cos_r, special_cos, "cos")):
-            out = cgutils.alloca_once_value(builder, r)
-            if x != lanes.lanes_t:
-                with cgutils.if_unlikely(builder, special):
-                    builder.store(_libm_call(builder, name, v), out)
-            else:
-                with cgutils.if_unlikely(builder, lanes.any_ir(builder, special)):
-                    for q in range(v.type.count):
-                        lane = ir.Constant(ir.IntType(32), q)
-                        with builder.if_then(builder.extract_element(special, lane)):
-                            redo = _libm_call(builder, name, builder.extract_element(v, lane))
-                            builder.store(builder.insert_element(builder.load(out), redo, lane), out)
-            res.append(builder.load(out))
+        res = [_redo_special(builder, "sin", v, sin_r, special_sin), _redo_special(builder, "cos", v, cos_r, special_cos)]
         return context.make_tuple(builder, signature.return_type, res)
     return sig, codegen
 
