@@ -313,6 +313,11 @@ def run_node(factory, args=None):
     stop = []
 
     def ask_stop(*_):
+        if not stop:
+            # The last resort, a C thread that needs no GIL: should the main thread hang in C++
+            # while holding it (so that the watchdog thread below cannot run either), dump every
+            # thread's stack and leave, with status 1.
+            faulthandler.dump_traceback_later(LEAVE_BOUND_S + 10.0, exit=True)
         stop.append(True)
     signal.signal(signal.SIGINT, ask_stop)
     signal.signal(signal.SIGTERM, ask_stop)
