@@ -31,6 +31,9 @@ def msg_class(type_name):
     return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
 
+READY_BOUND_S = 30.0  # the longest the recorder waits for the graph's publishers to match
+
+
 class Recorder(Node):
     def __init__(self, args):
         super().__init__("recorder")
@@ -58,16 +61,41 @@ class Recorder(Node):
         self.writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
         self.count = 0
-        # trial_summary last: a simulator with wait_subscribers starts once this subscriber is
-        # matched, and by then the other subscriptions of this node exist.
-        for topic in sorted(topics, key=lambda t: t == "trial_summary"):
+        self.subs, self.pending = {}, []
+        for topic in topics:
             name = self.resolve_topic_name(topic)
             conn = self.writer.add_connection(name, TYPES[topic], typestore=store)
-            self.create_subscription(msg_class(TYPES[topic]), topic, lambda raw, c=conn: self.on_message(c, raw),
-                                     deep_qos(qos_for(topic)), raw=True)
+            sub = (msg_class(TYPES[topic]), topic, lambda raw, c=conn: self.on_message(c, raw), deep_qos(qos_for(topic)))
+            if topic == "trial_summary":
+                self.pending.append(sub)
+            else:
+                self.subs[name] = self.create_subscription(*sub, raw=True)
+        if self.pending:
+            # trial_summary last: a simulator with wait_subscribers starts once this subscriber is
+            # matched, so it waits until every publisher of the graph so far is matched here, the
+            # mixer's command among them (messages sent before a match would be lost).
+            from rclpy.clock import Clock, ClockType
+            self.ready_by = time.monotonic() + READY_BOUND_S
+            self.ready_timer = self.create_timer(0.02, self.check_ready, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self.get_parameter("stop_on_run_end").value:
             self.create_subscription(String, "run_summary", self.on_run_end, LATCHED_QOS)
         self.get_logger().info(f"recording {len(topics)} topics into {out}")
+
+    def check_ready(self):
+        """Subscribe to trial_summary once every recorded topic's publishers are matched (and the
+        command has one), or after READY_BOUND_S with a warning."""
+        cmd = self.resolve_topic_name("command")
+        ready = all(sub.get_publisher_count() >= self.count_publishers(name) for name, sub in self.subs.items())
+        ready = ready and (cmd not in self.subs or self.subs[cmd].get_publisher_count() >= 1)
+        late = time.monotonic() > self.ready_by
+        if not (ready or late):
+            return
+        if late and not ready:
+            self.get_logger().warning(f"not every publisher matched within {READY_BOUND_S:.0f} s; recording anyway")
+        self.ready_timer.cancel()
+        for sub in self.pending:
+            self.create_subscription(*sub, raw=True)
+        self.pending = []
 
     def on_message(self, conn, raw):
         self.writer.write(conn, time.time_ns(), raw)
