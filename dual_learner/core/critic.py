@@ -326,6 +326,12 @@ def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, 
             put_weight(v, j, weight(v, j) + g * weight(f_old, j))
         return value(v, f_new)
     critic_update(v, g, f_old, counts)
+    return value_after_update(V_new, g, e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
+
+
+@njit(cache=True, inline="always")
+def value_after_update(V_new, g, e_old, inv_z_old, e_new, inv_z_new, offsets, counts):
+    """V(x') after v_j += g y_j(x), from V(x') before it: V_new + g sum_j y_j(x) y_j(x')."""
     return V_new + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
 
 

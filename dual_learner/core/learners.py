@@ -7,7 +7,7 @@ from numba import njit
 
 from ..simd.generic import any_of, both, select, zero_like
 from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma, learned_sigma_update, lowpass, reset_large
-from .critic import exponentials, keep_next, overlap, update_value_kept, value_of
+from .critic import exponentials, keep_next, update_value_kept, value_after_update, value_of
 from .ico import ico_output, ico_update
 from .mixer import mix
 from .noise import normal
@@ -132,7 +132,8 @@ def ac_learn_deferred(v, w, e_old, inv_z_old, e_new, y_new, uc_next, centres, in
     delta = td_error(R, V, V_next, hp.gamma, terminal, hp.terminal_rule, hp.td_clip)
     s = actor_learn(w, ua, delta, eps, sigma, s, on, hp)
     g = hp.lam * delta
-    return delta, V_next + g * overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts), s, inv_z_new, g
+    return (delta, value_after_update(V_next, g, e_old, inv_z_old, e_new, inv_z_new, offsets, counts), s,
+            inv_z_new, g)
 
 
 @njit(cache=True, inline="always")
