@@ -2,10 +2,8 @@
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-# numba's cache does not notice a change in an inlined callee: the cache is keyed on the
-# package's sources, so a change compiles afresh and an unchanged tree reuses what it compiled.
-SRC_HASH := $(shell cat $$(find dual_learner -name '*.py' | sort) | sha1sum | cut -c1-12)
-export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(SRC_HASH)
+# numba's compiled kernels are cached in ~/.cache/dual_learner/numba/<hash of the sources>: the
+# package picks the folder itself (dual_learner/__init__.py), so make, the CLI and the nodes share it.
 
 .PHONY: demo demo-robot test figures robot-figures bench bench-graph clean
 
@@ -50,4 +48,4 @@ bench-graph: $(STAMP)
 	$(PY) scripts/bench_graph.py
 
 clean:
-	rm -rf $(VENV) .numba_cache results build install log
+	rm -rf $(VENV) results build install log

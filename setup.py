@@ -34,17 +34,14 @@ setup(
     maintainer_email="maintainers@dual-learner.invalid",
     description="Combinatorial ICO + actor-critic learning (Manoonpong et al. 2013) for ROS 2",
     license="Apache-2.0",
-    tests_require=["pytest"],
+    # The nodes' executables are small scripts, not console_scripts: a console_scripts wrapper
+    # spends its first ~0.15 s in importlib.metadata, where a Ctrl-C is a KeyboardInterrupt
+    # traceback; these import the package's signal handlers first (bin/*).
+    scripts=sorted(glob("bin/*")),
     entry_points={
         "console_scripts": [
             "dual-learner = dual_learner.cli:main",
             "dual-learner-graph-demo = dual_learner.tools.graph_demo:main",
-            "cartpole_sim = dual_learner.nodes.cartpole_sim:main",
-            "robot_sim = dual_learner.nodes.robot_sim:main",
-            "ico_learner = dual_learner.nodes.ico_learner:main",
-            "actor_critic = dual_learner.nodes.actor_critic:main",
-            "mixer = dual_learner.nodes.mixer:main",
-            "recorder = dual_learner.nodes.recorder:main",
         ],
     },
 )

@@ -20,7 +20,46 @@ def preset_path(name):
     for c in candidates:
         if os.path.exists(c):
             return c
-    raise ConfigError(f"{name}: no such file or preset (looked in {', '.join(candidates)})")
+    raise ConfigError(f"{name}: no such file or preset (the presets: {', '.join(preset_names())})")
+
+
+def preset_names():
+    folders = [PRESETS_DIR, os.path.join(sys.prefix, "share", "dual_learner", "config")]
+    return sorted({f[:-5] for d in folders if os.path.isdir(d) for f in os.listdir(d) if f.endswith(".yaml")})
+
+
+def check_out(out):
+    """--out must be a folder this user can create or write into: refused before any work (a
+    results folder that fails at the end loses the whole run)."""
+    path = os.path.abspath(out)
+    if os.path.exists(path):
+        if not os.path.isdir(path):
+            raise ConfigError(f"--out {out}: exists and is not a folder")
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise ConfigError(f"--out {out}: the folder is not writable")
+        return
+    parent = os.path.dirname(path)
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        raise ConfigError(f"--out {out}: {parent} is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ConfigError(f"--out {out}: cannot create it ({parent} is not writable)")
+
+
+def check_dask(spec):
+    """--dask: local, local:N or a scheduler's address with its protocol (refused at once: an
+    address without one is taken as a host name and fails only after the connect timeout)."""
+    if spec is None:
+        return
+    if spec == "local" or spec.startswith("local:"):
+        n = spec.partition(":")[2]
+        if n and not (n.isdigit() and int(n) >= 1):
+            raise ConfigError(f"--dask {spec}: local:N takes a number of workers, at least one worker")
+        return
+    if "://" not in spec or spec.split("://", 1)[0] not in ("tcp", "tls", "ucx", "inproc", "ws", "wss"):
+        raise ConfigError(f"--dask {spec}: expected local, local:N or a scheduler address such as "
+                          "tcp://HOST:8786")
 
 
 # Presets that hold only what they change, and the preset each one overlays.
@@ -173,7 +212,7 @@ def _connect(args):
     except ImportError:
         raise ConfigError("--dask needs dask and distributed (pip install 'dual_learner[dask]')") from None
     except (OSError, ValueError, TimeoutError) as exc:
-        raise ConfigError(f"--dask {args.dask}: {exc}") from None
+        raise ConfigError(f"--dask {args.dask}: {' '.join(str(exc).split())}") from None
 
 
 def _sweep(args):
@@ -196,10 +235,46 @@ def _sweep(args):
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        return _sweep(args) if args.cmd == "sweep" else _figure(args)
+        check_out(args.out)
+        check_dask(getattr(args, "dask", None))
+    except ConfigError as exc:
+        print(f"dual-learner: error: {exc}", file=sys.stderr)
+        return 2
+    from .engine.sweep import close_dask
+    from .notice import compile_notice
+    try:
+        with compile_notice():
+            return _sweep(args) if args.cmd == "sweep" else _figure(args)
+    except KeyboardInterrupt:
+        _interrupted(args.out, close_dask)
     finally:
-        from .engine.sweep import close_dask
         close_dask()
+
+
+def _interrupted(out, close_dask):
+    """Ctrl-C: one line, what is kept, exit 130 at once (a running chunk is not waited for; every
+    kept chunk was written whole)."""
+    import glob
+    import logging
+    import threading
+
+    import numpy as np
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)  # its warnings about the closing client
+    closing = threading.Thread(target=close_dask, daemon=True)
+    closing.start()
+    closing.join(10.0)
+    chunks = os.path.join(out, "chunks")
+    kept = 0
+    for path in glob.glob(os.path.join(chunks, "*", "*.npz")):
+        try:
+            with np.load(path) as z:
+                kept += len(z["status"])
+        except (OSError, ValueError, KeyError):
+            pass
+    sys.stdout.flush()
+    print(f"\ninterrupted: {kept} runs kept in {chunks}; rerun the same command to resume" if os.path.isdir(chunks)
+          else "\ninterrupted: nothing kept (this experiment keeps no chunks; rerun it)", file=sys.stderr, flush=True)
+    os._exit(130)
 
 
 def _figure(args):

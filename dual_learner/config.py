@@ -4,6 +4,7 @@ nodes declare their ROS parameters from it, and `load` refuses a bad file before
 """
 import math
 import os
+import re
 from dataclasses import dataclass, field
 
 import yaml
@@ -328,57 +329,173 @@ def _read(path):
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
     except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+        raise ConfigError(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from None
 
 
-def read_merged(path):
-    """The parameter document of a file, or of a list of files applied in order (the last wins, as
-    for several ROS 2 --params-file), each file checked on its own; returns (doc, name)."""
-    paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
-    if len(paths) == 1:
-        return _read(paths[0]), str(paths[0])
-    merged = {}
-    for p in paths:
-        doc = _read(p)
-        from_dict(doc, str(p), cross=False)  # each file's own names and values, with its name
-        for section, body in doc.items():
-            merged.setdefault(section, {"ros__parameters": {}})["ros__parameters"].update(body["ros__parameters"])
-    return merged, " + ".join(str(p) for p in paths)
+# -- Node names in parameter files, matched as rcl matches them ------------------------------------
+# A key is a node's name (`mixer`), its fully qualified name (`/cartpole/mixer`, or `cartpole/mixer`),
+# or a pattern with `*` (one name) and `**` (any number of names): `/**`, `/**/mixer`, `/cartpole/*`.
+# rcl turns "/*" into "(/\w+)" (so "/**" into "(/\w+)*") and matches the whole name; a key without
+# a leading slash gets one. Departure: a bare node name (no slash at all) matches that node in any
+# namespace, as the presets need (rcl would read it as /mixer, in the root namespace only).
+PARAMS_KEY = "ros__parameters"
 
 
-def load(path):
-    """Read and check an experiment file, or a list of them applied in order (the last wins, as
-    for several ROS 2 --params-file); raises ConfigError naming the file and key."""
-    return from_dict(*read_merged(path))
-
-
-def from_dict(doc, source="<dict>", cross=True):
+def _flatten(doc, source, prefix=""):
+    """(key, parameters) of a parameter document in the file's order; nested mappings are namespaces
+    (`cartpole: {mixer: {ros__parameters: ...}}` is `cartpole/mixer`), as rcl reads them."""
     if not isinstance(doc, dict):
-        raise ConfigError(f"{source}: expected a mapping of node names to ros__parameters")
-    sections = {s: {p.name: p.default for p in COMMON + SCHEMA[s]} for s in SCHEMA}
-    given = {}
-    # The wildcard section applies first, so a node's own section wins over it.
-    for section in sorted(doc, key=lambda s: s != WILDCARD):
-        body = doc[section]
-        name = section.lstrip("/")
-        if section != WILDCARD and name not in SCHEMA:
-            raise ConfigError(f"{source}: unknown section {section!r} (known: {', '.join(SECTIONS)}, {WILDCARD})")
-        if not isinstance(body, dict) or set(body) != {"ros__parameters"} or not isinstance(
-                body["ros__parameters"], dict):
-            raise ConfigError(f"{source}: section {section!r} must hold exactly one mapping 'ros__parameters'")
-        targets = list(SCHEMA) if section == WILDCARD else [name]
-        for key, value in body["ros__parameters"].items():
-            where = f"{source}: {section}.{key}"
-            known = [t for t in targets if key in params_of(t)]
+        raise ConfigError(f"{source}: expected a mapping of node names to {PARAMS_KEY}")
+    out = []
+    for key, body in doc.items():
+        name = f"{prefix}/{key}" if prefix else str(key)
+        if not isinstance(body, dict) or not body:
+            raise ConfigError(f"{source}: section {name!r} must hold a mapping '{PARAMS_KEY}'")
+        if PARAMS_KEY in body:
+            if set(body) != {PARAMS_KEY} or not isinstance(body[PARAMS_KEY], dict):
+                raise ConfigError(f"{source}: section {name!r} must hold exactly one mapping '{PARAMS_KEY}'")
+            out.append((name, body[PARAMS_KEY]))
+        else:
+            out.extend(_flatten(body, source, name))
+    return out
+
+
+def _pattern(key):
+    key = key if key.startswith("/") else "/" + key
+    return re.compile(key.replace("/*", r"(/\w+)"))
+
+
+def _last_name(key):
+    return key.rstrip("/").rpartition("/")[2]
+
+
+def key_targets(key, namespace=None, node=None):
+    """The schema sections a parameter-file key reaches. namespace: the graph's (every node of it
+    in that namespace under its section's name, this process's own node under `node` = (section,
+    name)); None (the engine): any namespace."""
+    own = {node[0]: node[1]} if node else {}
+    if namespace is None:  # any namespace, and any of the own node's two names
+        last = _last_name(key)
+        return [s for s in SCHEMA if last in ("*", "**", s, own.get(s))]
+    if "/" not in key and "*" not in key:  # a bare node name: in any namespace
+        return [s for s in SCHEMA if key == own.get(s, s)]
+    ns = namespace.rstrip("/")
+    pat = _pattern(key)
+    return [s for s in SCHEMA if pat.fullmatch(f"{ns}/{own.get(s, s)}")]
+
+
+# Parameters every rclpy node has of its own, which `ros2 param dump` writes beside the schema's.
+RCLPY_PARAMETERS = ("start_type_description_service",)
+
+
+def _dotted(params, prefix=""):
+    """(name, value) with nested mappings as dotted names, as rcl reads them."""
+    for name, value in params.items():
+        if isinstance(value, dict):
+            yield from _dotted(value, f"{prefix}{name}.")
+        else:
+            yield f"{prefix}{name}", value
+
+
+def _can_match(key, node=None):
+    last = _last_name(key)
+    return last in ("*", "**") or last in SCHEMA or (node is not None and last == node[1])
+
+
+def _check_entries(entries, source, node=None, agree=True):
+    """Each key can reach a node of the package, each name is a parameter of a node it reaches, each
+    value is checked; the graph-wide (SHARED) values of one file agree. Returns the checked entries."""
+    checked, shared = [], {}
+    for key, params in entries:
+        if not _can_match(key, node):
+            raise ConfigError(f"{source}: unknown section {key!r}: it names none of the package's nodes "
+                              f"({', '.join(SECTIONS)}; a key may also be {WILDCARD}, /NAMESPACE/NODE or a "
+                              "pattern with * and **)")
+        targets = key_targets(key, None, node)
+        body = {}
+        for name, value in _dotted(params):
+            where = f"{source}: {key}.{name}"
+            if name in RCLPY_PARAMETERS or name.startswith("qos_overrides."):
+                continue  # rclpy's own (`ros2 param dump` writes them); rclpy reads them itself
+            known = [t for t in targets if name in params_of(t)]
             if not known:
                 raise ConfigError(f"{where}: unknown parameter")
-            for t in known:
-                sections[t][key] = check_value(params_of(t)[key], value, where)
-                given.setdefault(t, set()).add(key)
+            body[name] = check_value(params_of(known[0])[name], value, where)
+            if name in SHARED and agree:
+                if name in shared and shared[name][1] != body[name]:
+                    raise ConfigError(f"{source}: {name}: nodes disagree ({shared[name][0]}: {shared[name][1]}, "
+                                      f"{key}: {body[name]}); it is the whole graph's: set it once, in the "
+                                      f"{WILDCARD} section")
+                shared[name] = (key, body[name])
+        checked.append((key, body))
+    return checked
+
+
+def _merge(entries_of_files):
+    """rcl's merge of several files: a key keeps the place of its first appearance, and a later
+    file's values for it replace the earlier ones."""
+    merged = {}
+    for entries in entries_of_files:
+        for key, body in entries:
+            merged.setdefault(key, {}).update(body)
+    return list(merged.items())
+
+
+def read_merged(path, node=None):
+    """The parameter document of a file, or of a list of files applied in order (as several ROS 2
+    --params-file: rcl's merge), each file checked on its own; returns (doc, name)."""
+    paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
+    entries = [_check_entries(_flatten(_read(p), str(p)), str(p), node) for p in paths]
+    doc = {key: {PARAMS_KEY: body} for key, body in _merge(entries)}
+    return doc, " + ".join(str(p) for p in paths)
+
+
+def load(path, namespace=None, node=None):
+    """Read and check an experiment file, or a list of them applied in order (the last wins, as
+    for several ROS 2 --params-file); raises ConfigError naming the file and key. namespace and
+    node: as key_targets takes them (a node's process); None: the engine's reading."""
+    return from_dict(*read_merged(path, node), namespace=namespace, node=node, merged=True)
+
+
+def from_dict(doc, source="<dict>", cross=True, namespace=None, node=None, merged=False):
+    """A Config from a parameter document. The keys apply in their order (rcl's): a later key
+    that reaches a node replaces what an earlier one gave it. The graph-wide parameters (SHARED:
+    which learners run, how they combine, the seed, the task) are the whole graph's wherever they
+    are given: a node's section (launch_ros writes its dict parameters there, `ros2 param dump`
+    every parameter) gives them for every node; within one file they must agree (merged: the
+    document merges several files, each checked on its own by read_merged)."""
+    entries = _check_entries(_flatten(doc, source), source, node, agree=not merged)
+    sections = {s: {p.name: p.default for p in COMMON + SCHEMA[s]} for s in SCHEMA}
+    given, shared = {}, {}
+    for key, body in entries:
+        targets = key_targets(key, namespace, node)
+        if not targets:
+            continue  # another graph's node (another namespace)
+        for name, value in body.items():
+            if name in SHARED:
+                shared[name] = value
+                continue
+            for t in targets:
+                if name in params_of(t):
+                    sections[t][name] = value
+                    given.setdefault(t, set()).add(name)
+    for name, value in shared.items():
+        for t in SCHEMA:
+            sections[t][name] = value
+            given.setdefault(t, set()).add(name)
     cfg = Config(sections, source, given)
     if cross:
         cross_check(cfg)
     return cfg
+
+
+def to_dict(cfg):
+    """Every parameter of every node as a parameter document (the graph-wide ones under /**),
+    which `from_dict` reads back to the same Config: what a results folder or the harness keeps."""
+    doc = {WILDCARD: {PARAMS_KEY: {k: cfg[SECTIONS[0]][k] for k in SHARED}}}
+    for s in SCHEMA:
+        doc[s] = {PARAMS_KEY: {p.name: cfg[s][p.name] for p in COMMON + SCHEMA[s] if p.name not in SHARED}}
+    return doc
 
 
 def cross_check(cfg):

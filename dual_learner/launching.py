@@ -2,16 +2,36 @@
 process in one namespace, all reading one experiment file and, after it, an optional overlay (a
 preset such as paper_range15.yaml that holds only what it changes). Needs the `launch` and `launch_ros`
 packages of a ROS 2 installation (they are not on the Python package index); the harness
-(dual_learner.tools.harness) starts the same graph without them."""
+(dual_learner.tools.harness) starts the same graph without them, and `ARGUMENTS` / `NODE_PARAMETERS`
+say as plain data what the launch files hand each node (a test builds the command lines from them
+as launch_ros does)."""
 import os
 
 LEARNERS = ("ico_learner", "actor_critic", "mixer")
 # Which launch argument switches a learner off (the mixer always runs).
 SWITCHES = {"ico_learner": "use_ico", "actor_critic": "use_rl"}
+# (name, default or None for the task's own, description) of the launch arguments.
+ARGUMENTS = (
+    ("params_file", None, "experiment file (ROS 2 parameter YAML)"),
+    # Loading params_file a second time changes nothing: the default is no overlay.
+    ("overlay_file", "params_file", "a file loaded after params_file whose values win (an overlay preset)"),
+    ("namespace", None, "the graph's namespace"),
+    ("use_ico", "true", "run the ICO learner"),
+    ("use_rl", "true", "run the actor-critic learner"),
+)
+# Each node's `parameters`, in order: the two files, then a dict of the switches. launch_ros writes
+# the dict to a temporary file under the node's fully qualified name; the switches are graph-wide
+# parameters, which a node section gives for the whole graph (config.from_dict).
+NODE_PARAMETERS = ("params_file", "overlay_file", {"use_ico": "use_ico", "use_rl": "use_rl"})
+
+
+def nodes(simulator):
+    """(executable, the launch argument that must be true for it to start, or None) of a graph."""
+    return [(exe, SWITCHES.get(exe)) for exe in (simulator,) + LEARNERS]
 
 
 def graph(simulator, default_params, default_namespace):
-    """A LaunchDescription with the arguments params_file, overlay_file, namespace, use_ico and use_rl."""
+    """A LaunchDescription with the arguments of ARGUMENTS."""
     from ament_index_python.packages import get_package_share_directory
     from launch.actions import DeclareLaunchArgument
     from launch.conditions import IfCondition
@@ -21,22 +41,15 @@ def graph(simulator, default_params, default_namespace):
     from launch import LaunchDescription
 
     share = get_package_share_directory("dual_learner")
-    params, ns = LaunchConfiguration("params_file"), LaunchConfiguration("namespace")
-    overlay = LaunchConfiguration("overlay_file")
-    switches = {name: LaunchConfiguration(name) for name in ("use_ico", "use_rl")}
+    own = {"params_file": os.path.join(share, "config", default_params), "namespace": default_namespace}
+    arg = {name: LaunchConfiguration(name) for name, _, _ in ARGUMENTS}
     ld = LaunchDescription([
-        DeclareLaunchArgument("params_file", default_value=os.path.join(share, "config", default_params),
-                              description="experiment file (ROS 2 parameter YAML)"),
-        # Loading params_file a second time changes nothing: the default is no overlay.
-        DeclareLaunchArgument("overlay_file", default_value=params,
-                              description="a file loaded after params_file whose values win (an overlay preset)"),
-        DeclareLaunchArgument("namespace", default_value=default_namespace, description="the graph's namespace"),
-        DeclareLaunchArgument("use_ico", default_value="true", description="run the ICO learner"),
-        DeclareLaunchArgument("use_rl", default_value="true", description="run the actor-critic learner"),
-    ])
-    # Every node must agree on use_ico and use_rl (a /** parameter), so all of them get both.
-    for exe in (simulator,) + LEARNERS:
-        cond = IfCondition(switches[SWITCHES[exe]]) if exe in SWITCHES else None
-        ld.add_action(Node(package="dual_learner", executable=exe, name=exe, namespace=ns, output="screen",
-                           parameters=[params, overlay, switches], condition=cond))
+        DeclareLaunchArgument(name, default_value=own[name] if default is None else arg.get(default, default),
+                              description=text)
+        for name, default, text in ARGUMENTS])
+    params = [arg[p] if isinstance(p, str) else {k: arg[v] for k, v in p.items()} for p in NODE_PARAMETERS]
+    for exe, switch in nodes(simulator):
+        ld.add_action(Node(package="dual_learner", executable=exe, name=exe, namespace=arg["namespace"],
+                           output="screen", parameters=params,
+                           condition=IfCondition(arg[switch]) if switch else None))
     return ld

@@ -118,8 +118,12 @@ def from_dict(doc, source, preset_paths):
             try:
                 cfg.with_overrides(over)  # the schema's check of each name and value, and the cross-checks
             except ConfigError as exc:
-                _fail(source, f"{'variants' if v.get('set') else 'vary'}: {v['label']}: "
-                              f"{str(exc).removeprefix('override ')}")
+                reason = str(exc).removeprefix("override ")
+                bad = next((k for k in over if reason.startswith(k + ":")), None)
+                where = (f"vary: {reason}" if bad in varied else
+                         f"variants: {v['label']!r}: {reason}" if bad is not None else
+                         f"{'variant ' + repr(v['label']) if v.get('set') else 'vary'}: {reason}")
+                _fail(source, where)
             variants.append((label, over, varied))
     learners = doc.get("learners", list(LEARNERS))
     if not isinstance(learners, list) or not learners or any(ln not in LEARNERS for ln in learners):

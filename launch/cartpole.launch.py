@@ -3,8 +3,9 @@
 from dual_learner.launching import graph
 
 SIMULATOR = "cartpole_sim"
+NAMESPACE = "/cartpole"
 PARAMS = "paper.yaml"
 
 
 def generate_launch_description():
-    return graph(SIMULATOR, PARAMS, "/cartpole")
+    return graph(SIMULATOR, PARAMS, NAMESPACE)

@@ -3,8 +3,9 @@
 from dual_learner.launching import graph
 
 SIMULATOR = "robot_sim"
+NAMESPACE = "/robot"
 PARAMS = "robot.yaml"
 
 
 def generate_launch_description():
-    return graph(SIMULATOR, PARAMS, "/robot")
+    return graph(SIMULATOR, PARAMS, NAMESPACE)

@@ -7,10 +7,10 @@ minutes; two processes running at once see the same drift, so their ratio is the
 
 The sweep: one learner over the 13 x 25 Fig. 6 grid, one run a point, chunks of 200 runs in
 both checkouts (whatever their fig6 uses), whole learning runs, timed twice after a warm-up. Each checkout compiles into its own
-numba cache (.numba_cache/<hash of its sources>, as make does), the first round included.
+numba cache (~/.cache/dual_learner/numba/<hash of its sources>, as the package picks it), the first
+round included.
 """
 import argparse
-import hashlib
 import os
 import statistics
 import subprocess
@@ -19,18 +19,6 @@ import time
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CHUNK = 200  # the same in both checkouts: the comparison is of the kernels
-
-
-def source_hash(repo):
-    """make's SRC_HASH: sha1 of the package's sources, in sorted path order."""
-    h = hashlib.sha1()
-    paths = []
-    for root, _, files in os.walk(os.path.join(repo, "dual_learner")):
-        paths += [os.path.join(root, f) for f in files if f.endswith(".py")]
-    for p in sorted(paths):
-        with open(p, "rb") as f:
-            h.update(f.read())
-    return h.hexdigest()[:12]
 
 
 def worker(repo, learner, reps):
@@ -53,7 +41,10 @@ def worker(repo, learner, reps):
 
 
 def launch(repo, core, learner, reps):
-    env = dict(os.environ, NUMBA_CACHE_DIR=os.path.join(repo, ".numba_cache", source_hash(repo)))
+    sys.path.insert(0, HERE)
+    from dual_learner import numba_cache_dir, source_hash  # an older checkout does not pick its own
+    cache = os.path.join(os.path.dirname(numba_cache_dir()), source_hash(os.path.join(repo, "dual_learner")))
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache)
     cmd = [sys.executable, os.path.abspath(__file__), "--worker", repo, "--learner", learner, "--reps", str(reps)]
     if hasattr(os, "sched_setaffinity"):
         cmd = ["taskset", "-c", str(core)] + cmd

@@ -8,7 +8,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from dual_learner.tools.harness import Graph, free_domain_id  # noqa: E402
+from dual_learner.tools.harness import Graph, held_domain  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
@@ -34,7 +34,12 @@ def graph_rate(seconds, extra=None, executor="events"):
 
 
 def bare_rate(seconds, executor="default"):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(free_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    with held_domain() as dom:
+        return _bare_rate(seconds, executor, dom)
+
+
+def _bare_rate(seconds, executor, dom):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     mod = [sys.executable, "-m", "dual_learner.tools.bare_chain"]
     kind = ["--executor", executor]
     others = [subprocess.Popen(mod + [r] + kind, env=env, cwd=ROOT) for r in ("echo_a", "echo_b", "join")]

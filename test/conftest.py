@@ -19,6 +19,14 @@ def authors_cfg():
     return config.load(preset_paths("authors_code"))
 
 
+@pytest.fixture
+def ros_domain():
+    """A ROS domain id no other harness on the machine holds, for the test's own processes."""
+    from dual_learner.tools.harness import held_domain
+    with held_domain() as dom:
+        yield dom
+
+
 ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py"}
 
 

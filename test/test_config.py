@@ -165,3 +165,79 @@ def test_packed_vectors_are_derived_from_the_schema():
         {"robot_sim.goal": [-1.5, 1.25], "robot_sim.check_after": "never", "robot_sim.max_trial_time": 2.0}))
     assert (W[params.W_GX], W[params.W_GY]) == (-1.5, 1.25) and W[params.W_CHECK_AFTER] == 2
     assert W[params.W_MAX_STEPS] == 200
+
+
+def _file(tmp_path, name, doc):
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return str(p)
+
+
+PAPER = os.path.join(CONFIG, "paper.yaml")
+
+
+def _params(**kw):
+    return {"ros__parameters": kw}
+
+
+@pytest.mark.parametrize("key,reaches", [
+    ("ico_learner", True), ("/cartpole/ico_learner", True), ("cartpole/ico_learner", True), ("/**", True),
+    ("/**/ico_learner", True), ("/cartpole/*", True), ("/*/ico_learner", True), ("/cartpole/**", True),
+    ("/robot/ico_learner", False), ("/ico_learner", False), ("/cartpole/*/ico_learner", False),
+])
+def test_node_names_of_parameter_files_match_as_rcl_matches_them(tmp_path, key, reaches):
+    """The forms a ROS 2 parameter file may use, for the node ico_learner in /cartpole: a bare name
+    reaches it in any namespace (the presets'); every other key is matched as rcl matches it."""
+    over = _file(tmp_path, "over.yaml", {key: _params(mu=0.25)})
+    cfg = config.load(over, namespace="/cartpole", node=("ico_learner", "ico_learner"))
+    assert cfg["ico_learner"]["mu"] == (0.25 if reaches else 0.1)  # 0.1: the default
+
+
+def test_nested_namespaces_and_the_order_of_keys(tmp_path):
+    nested = _file(tmp_path, "nested.yaml", {"cartpole": {"ico_learner": _params(mu=0.3)}})
+    assert config.load([PAPER, nested], "/cartpole")["ico_learner"]["mu"] == 0.3
+    # rcl applies the keys in the order they first appear: a later /** wins over an earlier node key.
+    later = _file(tmp_path, "later.yaml", {"/cartpole/ico_learner": _params(mu=0.3), "/**": _params(mu=0.2)})
+    assert config.load(later, "/cartpole")["ico_learner"]["mu"] == 0.2
+    earlier = _file(tmp_path, "earlier.yaml", {"/**": _params(mu=0.2), "/cartpole/ico_learner": _params(mu=0.3)})
+    assert config.load(earlier, "/cartpole")["ico_learner"]["mu"] == 0.3
+    # Across files too: a key keeps the place where it first appeared, so a /** in a later file
+    # does not override an earlier file's node section (paper.yaml's ico_learner comes after its /**).
+    wild = _file(tmp_path, "wild.yaml", {"/**": _params(mu=0.2)})
+    assert config.load([PAPER, wild], "/cartpole")["ico_learner"]["mu"] == 0.1
+    # The engine (no namespace) reads every namespace's key.
+    assert config.load([PAPER, _file(tmp_path, "r.yaml", {"/robot/ico_learner": _params(mu=0.3)})]
+                       )["ico_learner"]["mu"] == 0.3
+
+
+def test_a_renamed_node_reads_its_own_name(tmp_path):
+    f = _file(tmp_path, "renamed.yaml", {"/cartpole/learner_a": _params(mu=0.3), "ico_learner": _params(mu=0.4)})
+    cfg = config.load([PAPER, f], "/cartpole", ("ico_learner", "learner_a"))
+    assert cfg["ico_learner"]["mu"] == 0.3
+
+
+def test_launch_ros_and_param_dump_files_are_read(tmp_path):
+    # launch_ros writes a Node's dict parameters under the node's fully qualified name.
+    launch = _file(tmp_path, "launch_params_x", {"/cartpole/mixer": _params(use_ico=True, use_rl=False)})
+    cfg = config.load([PAPER, PAPER, launch], "/cartpole", ("mixer", "mixer"))
+    assert all(cfg[s]["use_rl"] is False for s in config.SCHEMA)  # the graph-wide switch, for every node
+    # What `ros2 param dump /cartpole/actor_critic` writes: every parameter of the node, the
+    # graph-wide ones among them, under its fully qualified name; read alone it gives the same node.
+    plain = config.load(PAPER, "/cartpole", ("actor_critic", "actor_critic"))
+    dump = {p: plain["actor_critic"][p] for p in config.params_of("actor_critic")}
+    dumped = _file(tmp_path, "dump.yaml", {"/cartpole/actor_critic": {"ros__parameters": dump}})
+    again = config.load(dumped, "/cartpole", ("actor_critic", "actor_critic"))
+    assert again["actor_critic"] == plain["actor_critic"]
+
+
+@pytest.mark.parametrize("key", ["/cartpole/mixr", "controller_server", "/**/ico"])
+def test_a_section_that_reaches_none_of_the_nodes_is_refused(tmp_path, key):
+    f = _file(tmp_path, "bad.yaml", {key: _params(zeta=0.3)})
+    with pytest.raises(ConfigError) as exc:
+        config.load([PAPER, f], "/cartpole")
+    assert key in str(exc.value) and f in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_the_resolved_document_reads_back_to_the_same_config(paper_cfg, authors_cfg):
+    for cfg in (paper_cfg, authors_cfg, config.load(os.path.join(CONFIG, "robot.yaml"))):
+        assert config.from_dict(config.to_dict(cfg)).sections == cfg.sections

@@ -109,7 +109,7 @@ def test_running_graph_topics_match_the_table(ros_graph):
 def test_ico_killed_and_restarted_from_its_weights(ros_graph, tmp_path):
     wf = str(tmp_path / "ico.npz")
     g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 40, "cartpole_sim.max_trial_steps": 400,
-                                    "cartpole_sim.command_timeout": 0.3, "ico_learner.weights_file": wf})
+                                    "ico_learner.weights_file": wf})
     trials = g.record("trial_summary", String)
     g.wait_for(lambda: len(trials) >= 3, 120, "three trials")
     g.kill("ico_learner", signal.SIGKILL)
@@ -125,6 +125,7 @@ def test_ico_killed_and_restarted_from_its_weights(ros_graph, tmp_path):
 
 def test_invalid_command_refused(ros_graph):
     g = ros_graph(PAPER, overrides={"/**.use_rl": False, **SHORT}, nodes=["cartpole_sim"])
+    g.stand_in_for_learners()
     obs = g.record("observation", JointState, STEP_QOS)
     trials = g.record("trial_summary", String)
     pub = g.publisher("command", JointState)
@@ -157,13 +158,13 @@ def test_malformed_observation_dropped(ros_graph):
     assert "malformed observation dropped" in g.log("ico_learner")
 
 
-def test_misspelled_parameter_stops_node(tmp_path):
+def test_misspelled_parameter_stops_node(tmp_path, ros_domain):
     bad = tmp_path / "bad.yaml"
     text = open(PAPER).read().replace("    mu: 0.1", "    mu_rate: 0.1")
     bad.write_text(text)
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.ico_learner", "--ros-args", "--params-file",
                         str(bad)], capture_output=True, text=True, timeout=60,
-                       env=dict(os.environ, ROS_DOMAIN_ID="77", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
+                       env=dict(os.environ, ROS_DOMAIN_ID=str(ros_domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
     assert r.returncode == 2
     assert "ico_learner.mu_rate" in r.stderr and str(bad) in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
@@ -234,12 +235,12 @@ def test_learners_are_task_agnostic(ros_graph):
     assert ico.rho[0] != 0.0 and ico.rho[1] == 0.0  # reflex 1 trains input 1 only
 
 
-def test_runtime_parameter_changes_are_validated():
+def test_runtime_parameter_changes_are_validated(ros_domain):
     from rclpy.parameter import Parameter
 
     from dual_learner.nodes.ico_learner import IcoNode
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=93)
+    rclpy.init(context=ctx, domain_id=ros_domain)
     try:
         node = IcoNode(["ico_learner", "--ros-args", "--params-file", PAPER], context=ctx)
         bad = node.set_parameters([Parameter("mu", value=5.0)])[0]

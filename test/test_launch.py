@@ -23,8 +23,19 @@ def _constants(path):
 
 
 def _console_scripts():
+    """The executables setup.py installs: its console_scripts and the nodes' scripts in bin/."""
     text = open(os.path.join(ROOT, "setup.py")).read()
-    return set(re.findall(r'"([a-z_-]+) = dual_learner\.', text))
+    assert 'scripts=sorted(glob("bin/*"))' in text
+    return set(re.findall(r'"([a-z_-]+) = dual_learner\.', text)) | {
+        os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "bin", "*"))}
+
+
+def test_each_node_script_installs_the_signal_handlers_before_anything_else():
+    from dual_learner.nodes import EXECUTABLES
+    for name in EXECUTABLES:
+        lines = [ln for ln in open(os.path.join(ROOT, "bin", name)) if ln.strip() and not ln.startswith(("#", '"'))]
+        assert lines[0].startswith("import dual_learner.nodes  "), name
+        assert lines[1] == f"from dual_learner.nodes.{name} import main\n", name
 
 
 def test_launch_files_name_installed_executables_and_configs():

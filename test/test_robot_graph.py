@@ -83,10 +83,10 @@ def test_robot_graph_equals_engine(ros_graph, preset):
     assert all(p.returncode == 0 for p in g.procs.values())
 
 
-def test_robot_sim_refuses_bad_geometry(tmp_path):
+def test_robot_sim_refuses_bad_geometry(tmp_path, ros_domain):
     bad = tmp_path / "bad.yaml"
     bad.write_text(open(ROBOT).read().replace("goal: [-1.4, 1.2]", "goal: [-3.4, 1.2]"))
-    env = dict(os.environ, ROS_DOMAIN_ID="78", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.robot_sim", "--ros-args", "--params-file",
                         str(bad)], capture_output=True, text=True, timeout=60, env=env)
     assert r.returncode == 2

@@ -58,5 +58,81 @@ def test_installed_executable_runs(install_prefix):
     with g:
         obs = g.record("observation", JointState)
         g.publisher("command", JointState)  # the simulator starts once a command publisher exists
+        g.stand_in_for_learners()
         g.wait_for(lambda: len(obs) >= 1, 60, "an observation from the installed cartpole_sim")
         assert "x_1" in obs[0].name
+
+
+def _launch_constants(path):
+    import ast
+    tree = ast.parse(open(path).read())
+    return {t.id: node.value.value for node in tree.body if isinstance(node, ast.Assign)
+            for t in node.targets if isinstance(t, ast.Name) and isinstance(node.value, ast.Constant)}
+
+
+def launch_ros_commands(prefix, launch_file, arguments, tmp):
+    """The processes `ros2 launch dual_learner <launch_file> name:=value ...` starts, built as
+    launch_ros's Node action builds them: the executable, then `--ros-args -r __node:=NAME -r
+    __ns:=NS`, then each entry of `parameters` in order (a file as --params-file; a dict written to
+    a temporary file under the node's fully qualified name, its values read as YAML, as
+    evaluate_parameters reads substitutions)."""
+    import yaml
+
+    from dual_learner import launching
+    c = _launch_constants(launch_file)
+    share = os.path.join(prefix, "share", "dual_learner")
+    own = {"params_file": os.path.join(share, "config", c["PARAMS"]), "namespace": c["NAMESPACE"]}
+    values = {}
+    for name, default, _ in launching.ARGUMENTS:
+        values[name] = arguments.get(name, own[name] if default is None else values.get(default, default))
+    commands = {}
+    for exe, switch in launching.nodes(c["SIMULATOR"]):
+        if switch and values[switch].lower() not in ("true", "1"):  # IfCondition
+            continue
+        ns = values["namespace"]
+        cmd = [os.path.join(prefix, "lib", "dual_learner", exe), "--ros-args", "-r", f"__node:={exe}",
+               "-r", f"__ns:={ns}"]
+        for entry in launching.NODE_PARAMETERS:
+            if isinstance(entry, str):
+                cmd += ["--params-file", values[entry]]
+            else:
+                path = tmp / f"launch_params_{exe}"
+                fqn = ns.rstrip("/") + "/" + exe
+                body = {k: yaml.safe_load(values[v]) for k, v in entry.items()}
+                path.write_text(yaml.dump({fqn: {"ros__parameters": body}}, default_flow_style=False))
+                cmd += ["--params-file", str(path)]
+        commands[exe] = cmd
+    return commands
+
+
+@pytest.mark.parametrize("use_rl", ["true", "false"])
+def test_the_launch_files_command_lines_run_the_graph(install_prefix, tmp_path, use_rl):
+    """What `ros2 launch dual_learner cartpole.launch.py overlay_file:=short.yaml use_rl:=...` runs
+    (launch is not on the package index, so its command lines are built here as launch_ros builds
+    them): every node starts, reads the temporary file launch_ros writes, runs the run to its end
+    and leaves with status 0; with use_rl:=false no actor_critic runs and the others know it."""
+    import yaml
+    from std_msgs.msg import String
+    short = tmp_path / "short.yaml"
+    short.write_text(yaml.safe_dump({"cartpole_sim": {"ros__parameters": {"max_trials": 3, "max_trial_steps": 200}}}))
+    launch_file = os.path.join(ROOT, "launch", "cartpole.launch.py")
+    commands = launch_ros_commands(install_prefix, launch_file, {"overlay_file": str(short), "use_rl": use_rl},
+                                   tmp_path)
+    assert ("actor_critic" in commands) == (use_rl == "true")
+    share = os.path.join(install_prefix, "share", "dual_learner", "config", "paper.yaml")
+    g = Graph(share, nodes=[], installed_prefix=install_prefix)
+    with g:
+        runs = g.record("run_summary", String)
+        procs = {exe: subprocess.Popen(cmd, env=g.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                       start_new_session=True) for exe, cmd in commands.items()}
+        try:
+            g.wait_for(lambda: runs or any(p.poll() is not None for p in procs.values()), 180, "the run's end")
+            codes = {exe: p.wait(60) for exe, p in procs.items()}
+        finally:
+            for p in procs.values():
+                if p.poll() is None:
+                    p.kill()
+        logs = {exe: p.stdout.read() for exe, p in procs.items()}
+        assert all(c == 0 for c in codes.values()), (codes, logs)
+        summary = __import__("json").loads(runs[-1].data)
+        assert summary["trials"] == 3 and summary["status"] == "trial_limit"

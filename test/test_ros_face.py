@@ -18,7 +18,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
-from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
+from dual_learner.tools.harness import held_domain, ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG, ROOT  # noqa: E402
 
@@ -96,11 +96,13 @@ def test_every_parameter_has_a_value(ros_graph, node):
         assert mask.type == ParameterType.PARAMETER_INTEGER_ARRAY and list(mask.integer_array_value) == []
 
 
-def _node(name, *extra, env=None):
-    return subprocess.run([sys.executable, "-m", f"dual_learner.nodes.{name}", "--ros-args", "--params-file", PAPER,
-                           *extra], capture_output=True, text=True, timeout=120, cwd=ROOT,
-                          env=dict(os.environ, ROS_DOMAIN_ID="97", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-                                   **(env or {})))
+def _node(name, *extra, env=None, params=(PAPER,)):
+    files = [a for f in params for a in ("--params-file", f)]
+    with held_domain() as dom:
+        return subprocess.run([sys.executable, "-m", f"dual_learner.nodes.{name}", "--ros-args", *files, *extra],
+                              capture_output=True, text=True, timeout=120, cwd=ROOT,
+                              env=dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                                       **(env or {})))
 
 
 @pytest.mark.parametrize("node,extra,words", [
@@ -125,11 +127,11 @@ def test_an_unknown_executor_is_one_line():
     assert len(lines) == 1 and "DUAL_LEARNER_EXECUTOR='multi'" in lines[0] and "events, single" in lines[0], r.stderr
 
 
-def test_command_line_override_wins_over_the_file():
+def test_command_line_override_wins_over_the_file(ros_domain):
     from dual_learner.nodes.ico_learner import IcoNode
     args = ["ico_learner", "--ros-args", "--params-file", PAPER, "-p", "mu:=1", "-p", "other_node:threshold:=0.5"]
     ctx = rclpy.Context()
-    rclpy.init(args=args, context=ctx, domain_id=96)
+    rclpy.init(args=args, context=ctx, domain_id=ros_domain)
     try:
         node = IcoNode(args, context=ctx)
         assert node.get_parameter("mu").value == 1.0 and node.learner.mu == 1.0  # an integer taken as 1.0
@@ -139,7 +141,7 @@ def test_command_line_override_wins_over_the_file():
         ctx.try_shutdown()
 
 
-def test_sigint_while_importing_is_noted_and_the_node_leaves_cleanly():
+def test_sigint_while_importing_is_noted_and_the_node_leaves_cleanly(ros_domain):
     # The signal lands after the package's first import and before rclpy's and numpy's C
     # extensions load. An exception raised from the handler inside an extension's initialisation
     # becomes an ImportError (status 1), so the handler only notes it and the imports go on.
@@ -147,7 +149,7 @@ def test_sigint_while_importing_is_noted_and_the_node_leaves_cleanly():
             "os.kill(os.getpid(), signal.SIGINT); print('imports go on', flush=True); "
             "from dual_learner.nodes.cartpole_sim import main; sys.exit(main(['cartpole_sim']))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
-                       env=dict(os.environ, ROS_DOMAIN_ID="95"))
+                       env=dict(os.environ, ROS_DOMAIN_ID=str(ros_domain)))
     assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
     assert r.stdout.strip() == "imports go on"
 
@@ -164,7 +166,7 @@ def _moment_cases():
 def test_sigint_at_any_moment_exits_cleanly(ros_graph, tmp_path, kind, at):
     wi, wa = str(tmp_path / "ico.npz"), str(tmp_path / "ac.npz")
     g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 40, "cartpole_sim.max_trial_steps": 400,
-                                    "cartpole_sim.command_timeout": 0.2, "ico_learner.weights_file": wi,
+                                    "ico_learner.weights_file": wi,
                                     "actor_critic.weights_file": wa})
     obs = g.record("observation", JointState)
     if kind == "start":
@@ -202,16 +204,18 @@ def test_services_pause_resume_reset_and_save(ros_graph, tmp_path):
     g.wait_for(lambda: len(g.trials) >= 2, 120, "two trials")
     r = _call(g, SetBool, "cartpole_sim/pause", SetBool.Request(data=True), "pause")
     assert r.success and "paused" in r.message
-    # Paused at step S: the simulator has published observation S and holds its command, so no
-    # observation of a later step may come while it is paused, however late messages arrive.
+    # Paused at step S: the simulator has published observation S; once the mixer's command for
+    # it has come, the simulator holds it (a pause request again says so) and steps no further.
     paused_at = int(r.message.split("step ")[1].split()[0])
 
     def step_of(m):
         return int(m.position[list(m.name).index("step")])
-    import time
-    t_end = time.monotonic() + 1.5
-    g.wait_for(lambda: time.monotonic() > t_end, 5, "a paused interval")
-    assert max(step_of(m) for m in obs) <= paused_at
+    g.wait_for(lambda: "holding its command" in _call(g, SetBool, "cartpole_sim/pause", SetBool.Request(data=True),
+                                                      "pause").message, 60, "the command held")
+    g.wait_for(lambda: any(step_of(m) == paused_at for m in obs), 60, f"observation {paused_at}")
+    assert max(step_of(m) for m in obs) == paused_at
+    assert f"paused at step {paused_at} " in _call(g, SetBool, "cartpole_sim/pause", SetBool.Request(data=True),
+                                                   "pause").message
     r = _call(g, Trigger, "cartpole_sim/resume", Trigger.Request(), "resume")
     assert r.success
     g.wait_for(lambda: max(step_of(m) for m in obs) > paused_at + 20, 60, "steps after resume")
@@ -228,8 +232,9 @@ def test_services_pause_resume_reset_and_save(ros_graph, tmp_path):
 
 
 def test_foreign_commands_are_logged(ros_graph):
-    g = ros_graph(PAPER, overrides={"/**.use_rl": False, "cartpole_sim.command_timeout": 0.3},
+    g = ros_graph(PAPER, overrides={"/**.use_rl": False},
                   nodes=["cartpole_sim"])
+    g.stand_in_for_learners()
     obs = g.record("observation", JointState)  # stands in for the one learner
     pubs = [g.publisher("command", JointState), g.publisher("command", JointState)]
     g.wait_for(lambda: len(obs) >= 1, 60, "the first observation")
@@ -254,6 +259,16 @@ def test_run_recorded_as_rosbag2(ros_graph, tmp_path):
     with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
         topics = {c.topic: c.msgtype for c in reader.connections}
         assert topics["/cartpole/command"] == "sensor_msgs/msg/JointState"
+        # The task's own topics only, each with the profile its publisher offers, for `ros2 bag play`.
+        assert "/cartpole/odom" not in topics and "/cartpole/joint_states" in topics
+        qos = {c.topic: c.ext.offered_qos_profiles[0] for c in reader.connections}
+        assert qos["/cartpole/run_summary"].durability.name == "TRANSIENT_LOCAL" and qos["/cartpole/run_summary"].depth == 1
+        assert qos["/cartpole/trial_summary"].durability.name == "TRANSIENT_LOCAL"
+        assert qos["/cartpole/trial_summary"].depth == 1000
+        assert qos["/cartpole/observation"].durability.name == "VOLATILE"
+        assert all(q.reliability.name == "RELIABLE" for q in qos.values())
+    assert "ros_distro: kilted" in (bag / "metadata.yaml").read_text()
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
         got = {}
         for conn, _t, raw in reader.messages():
             got.setdefault(conn.topic, []).append(reader.deserialize(raw, conn.msgtype))
@@ -303,3 +318,50 @@ def test_a_node_stuck_after_sigint_still_saves_and_leaves():
     out, err = p.communicate(timeout=30)
     assert p.returncode == 0 and out.strip() == "saved", (out, err)
     assert "did not leave within" in err and 'File "<string>", line 8' in err, err  # where it was stuck
+
+
+def _node_parameters(cls, files, ros_domain, extra=()):
+    args = [cls.section, "--ros-args", *[a for f in files for a in ("--params-file", str(f))], "-r",
+            "__ns:=/cartpole", *extra]
+    ctx = rclpy.Context()
+    rclpy.init(args=args, context=ctx, domain_id=ros_domain)
+    try:
+        node = cls(args, context=ctx)
+        values = {n: node.get_parameter(n).value for n in node._parameters}
+        node.destroy_node()
+        return {n: list(v) if isinstance(v, (list, tuple)) or hasattr(v, "tolist") else v for n, v in values.items()}
+    finally:
+        ctx.try_shutdown()
+
+
+@pytest.mark.parametrize("cls_path", ["ico_learner:IcoNode", "actor_critic:ActorCriticNode"])
+def test_launch_ros_and_param_dump_files_give_the_plain_files_parameters(tmp_path, ros_domain, cls_path):
+    import importlib
+
+    import yaml
+    mod, name = cls_path.split(":")
+    cls = getattr(importlib.import_module(f"dual_learner.nodes.{mod}"), name)
+    plain = _node_parameters(cls, [PAPER], ros_domain)
+    # launch_ros: the files, then its temporary file of the Node's dict under the fully qualified name.
+    launch = tmp_path / "launch_params_abc"
+    launch.write_text(yaml.dump({f"/cartpole/{cls.section}": {"ros__parameters": {"use_ico": True, "use_rl": True}}},
+                                default_flow_style=False))
+    assert _node_parameters(cls, [PAPER, PAPER, launch], ros_domain) == plain
+    # `ros2 param dump /cartpole/<node>`: every parameter under the fully qualified name.
+    dump = tmp_path / "dump.yaml"
+    dump.write_text(yaml.dump({f"/cartpole/{cls.section}": {"ros__parameters": plain}}, default_flow_style=False))
+    assert _node_parameters(cls, [dump], ros_domain) == plain
+    # A graph-wide switch with -p applies to the node's whole view of the graph.
+    off = _node_parameters(cls, [PAPER], ros_domain, ["-p", "use_rl:=false"])
+    assert off["use_rl"] is False and {k: v for k, v in off.items() if k != "use_rl"} == {
+        k: v for k, v in plain.items() if k != "use_rl"}
+
+
+def test_a_broken_or_missing_params_file_is_one_line(tmp_path):
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("actor_critic:\n  ros__parameters:\n    alpha: [0.5\n")
+    for path in (broken, tmp_path / "missing.yaml"):
+        r = _node("actor_critic", params=(str(path),))
+        lines = r.stderr.strip().splitlines()
+        assert r.returncode == 2 and len(lines) == 1 and str(path) in lines[0], r.stderr
+        assert "Traceback" not in r.stderr

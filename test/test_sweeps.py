@@ -1,6 +1,7 @@
 """`dual-learner sweep`: the sweep file checked against the schema before anything runs (one line,
 exit 2), the table's rows equal to the engine's own runs, and a rerun resuming from kept chunks."""
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -114,8 +115,6 @@ runs: 4
 def test_threads_a_local_cluster_and_a_killed_worker_give_one_table(tmp_path, capsys):
     pytest.importorskip("distributed")
     import signal
-    import threading
-    import time
 
     from dual_learner import sweeps
     from dual_learner.engine.sweep import DASK, close_dask, use_dask
@@ -129,27 +128,33 @@ def test_threads_a_local_cluster_and_a_killed_worker_give_one_table(tmp_path, ca
     assert _same(_table(tmp_path / "cluster"), want)
     assert not (tmp_path / "threads" / "maps.npz").exists()  # points, not a grid
     # A worker killed while it runs a task: Dask reruns the task elsewhere, the table is the same.
-    client = use_dask("local:2")
-    killed = []
+    # The first worker to start a task kills itself there (a plugin's transition hook), so the
+    # kill always lands on a running task, however fast the sweep.
+    import cloudpickle
+    from distributed.diagnostics.plugin import WorkerPlugin
 
-    def kill_a_busy_worker():
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and not killed:
-            busy = [w for w, tasks in client.processing().items() if tasks]
-            if busy:
-                pid = client.run(os.getpid, workers=busy[:1])[busy[0]]
-                os.kill(pid, signal.SIGKILL)
-                killed.append(pid)
-            time.sleep(0.005)
-    t = threading.Thread(target=kill_a_busy_worker)
+    class KillOnFirstTask(WorkerPlugin):
+        def __init__(self, marker):
+            self.marker = marker
+
+        def transition(self, key, start, finish, **kwargs):
+            if finish == "executing":
+                try:
+                    os.close(os.open(self.marker, os.O_CREAT | os.O_EXCL))
+                except FileExistsError:
+                    return
+                os.kill(os.getpid(), signal.SIGKILL)
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    marker = str(tmp_path / "killed")
+    client = use_dask("local:2")
     try:
-        t.start()
-        sweeps.run(sweeps.load(path, cli.preset_paths), str(tmp_path / "killed"))
-        t.join()
+        client.register_plugin(KillOnFirstTask(marker))
+        sweeps.run(sweeps.load(path, cli.preset_paths), str(tmp_path / "killed_run"))
     finally:
         close_dask()
-    assert killed
-    assert _same(_table(tmp_path / "killed"), want)
+        cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
+    assert os.path.exists(marker)
+    assert _same(_table(tmp_path / "killed_run"), want)
 
 
 def test_a_slurm_cluster_writes_its_job_script_and_takes_the_sweeps():

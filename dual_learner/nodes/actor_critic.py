@@ -15,8 +15,8 @@ class ActorCriticNode(LearnerNode):
     section = "actor_critic"
     output = "o_rl"
 
-    def __init__(self, args):
-        super().__init__("actor_critic", args)
+    def __init__(self, args, context=None):
+        super().__init__("actor_critic", args, context)
         self.adaptive = self.cfg["mixer"]["combination"] == "adaptive"
         self.trial_end = None   # stamp key of the last trial-end observation
         self.ico_rho = {}       # stamp key -> ICO's weights at that trial end

@@ -107,6 +107,51 @@ _ROS_TYPES = {"float": Parameter.Type.DOUBLE, "int": Parameter.Type.INTEGER, "bo
               "int_array": Parameter.Type.INTEGER_ARRAY}
 
 
+def load_node_config(args, section, namespace, name):
+    """The experiment as the node `name` of `section` in `namespace` reads it: its --params-file
+    files (rcl's order and node-name matching, config.from_dict) and, last, its `-p` overrides,
+    which win. A graph-wide parameter (config.SHARED, e.g. use_rl) given with -p is the whole
+    graph's as this node sees it: the other nodes need the same -p (docs/INTERFACE.md)."""
+    paths = params_files_from_args(args)
+    node = (section, name)
+    cfg = config_mod.load(paths, namespace, node) if paths else config_mod.defaults()
+    where = " + ".join(paths) or "<defaults>"
+    schema = config_mod.params_of(section)
+    overrides = {}
+    for key, text in cli_params(args, name).items():
+        origin = f"command line -p {key}:={text}"
+        if key == "use_sim_time":
+            continue
+        if key not in schema:
+            raise ConfigError(f"{origin}: unknown parameter of {section}")
+        p = schema[key]
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            value = text
+        value = config_mod.check_value(p, _as_schema_type(p, value), origin)
+        overrides[f"{config_mod.WILDCARD if key in config_mod.SHARED else section}.{key}"] = value
+    try:
+        return cfg.with_overrides(overrides)
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+
+
+def ros_names(args):
+    """(namespace, node name) that the command line's `-r __ns:=` and `-r __node:=` give (None
+    where it gives none), read before rclpy is initialised."""
+    ns = name = None
+    for i, a in enumerate(args[:-1]):
+        if a in ("-r", "--remap"):
+            rule = args[i + 1].rpartition(":__")  # a node-targeted rule `node:__ns:=/x` reads the same
+            target = "__" + rule[2] if rule[1] else args[i + 1]
+            if target.startswith("__ns:="):
+                ns = target[len("__ns:="):]
+            elif target.startswith("__node:=") or target.startswith("__name:="):
+                name = target.partition(":=")[2]
+    return ns, name
+
+
 class SchemaNode(Node):
     """A node whose parameters are the schema's section `section`; the whole experiment file
     (all sections) is read too, since a learner needs e.g. the simulator's dt. Every parameter is
@@ -117,37 +162,11 @@ class SchemaNode(Node):
 
     def __init__(self, name, args, context=None):
         super().__init__(name, context=context, automatically_declare_parameters_from_overrides=False)
-        paths = params_files_from_args(args)
         try:
-            cfg = config_mod.load(paths) if paths else config_mod.defaults()
+            cfg = load_node_config(args, self.section, self.get_namespace(), self.get_name())
         except ConfigError as exc:
             raise ParamError(str(exc)) from None
-        where = " + ".join(paths) or "<defaults>"
         schema = config_mod.params_of(self.section)
-        cli = cli_params(args, name)
-        values = {}
-        # The files were read and checked above; -p overrides come last and win (ROS itself would
-        # let a file's node section win over a bare -p).
-        for key, text in cli.items():
-            origin = f"command line -p {key}:={text}"
-            if key == "use_sim_time":
-                continue
-            if key not in schema:
-                raise ParamError(f"{origin}: unknown parameter of {self.section}")
-            p = schema[key]
-            try:
-                value = yaml.safe_load(text)
-            except yaml.YAMLError:
-                value = text
-            try:
-                values[key] = config_mod.check_value(p, _as_schema_type(p, value), origin)
-            except ConfigError as exc:
-                raise ParamError(str(exc)) from None
-        try:
-            cfg = cfg.with_overrides({f"{self.section}.{k}": v for k, v in values.items()
-                                      if k not in config_mod.SHARED or v != cfg[self.section][k]})
-        except ConfigError as exc:
-            raise ParamError(f"{where}: {exc}") from None
         for p in schema.values():
             if p.name != "use_sim_time":
                 # Typed, then given the checked value: an empty list has no ROS type of its own, and
@@ -310,6 +329,7 @@ def run_node(factory, args=None):
     and SIGTERM only ask the spin loop to stop (the context is never shut down under a running
     callback), then the node's save hook runs and the process exits 0."""
     args = sys.argv if args is None else args
+    prog = os.path.basename(args[0])
     stop = []
 
     def ask_stop(*_):
@@ -323,13 +343,29 @@ def run_node(factory, args=None):
     signal.signal(signal.SIGTERM, ask_stop)
     if EARLY_STOP:
         return 0
-    with rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO):
+    section = getattr(factory, "section", None)
+    if section:
+        # The files are read before rcl reads them: a missing or broken one is one line (rcl's
+        # own refusal is an RCLError traceback).
+        ns, name = ros_names(args)
+        try:
+            load_node_config(args, section, ns or "/", name or section)
+        except ConfigError as exc:
+            print(f"{prog}: error: {exc}", file=sys.stderr, flush=True)
+            return 2
+    try:
+        init = rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as exc:  # rcl refused the ROS arguments (RCLError)
+        reason = " ".join(str(exc).split())
+        print(f"{prog}: error: the ROS arguments were refused: {reason}", file=sys.stderr, flush=True)
+        return 2
+    with init:
         ctx = rclpy.get_default_context()
         try:
             executor = make_executor(ctx)
             node = factory(args)
         except ParamError as exc:
-            print(f"{os.path.basename(args[0])}: error: {exc}", file=sys.stderr, flush=True)
+            print(f"{prog}: error: {exc}", file=sys.stderr, flush=True)
             return 2
         executor.add_node(node)
         save = _once(getattr(node, "on_shutdown", lambda: None))
@@ -343,9 +379,19 @@ def run_node(factory, args=None):
             pass
         finally:
             save()
-            executor.remove_node(node)
-            node.destroy_node()
+            teardown(executor, node)
     return getattr(node, "leave_with", None) or 0
+
+
+def teardown(executor, node):
+    """The executor first, then the node (the context goes after, with rclpy.init's block).
+    The EventsExecutor's remove_node only schedules the removal of the node's callbacks for its
+    next spin, and its timers' thread keeps waiting on the node's timers: destroying the node
+    then frees what that thread and the middleware's listeners still use (a SIGSEGV seen after a
+    SIGINT at start-up). shutdown() stops the queue, waits for a running callback, and unregisters
+    every callback and timer before it returns."""
+    executor.shutdown()
+    node.destroy_node()
 
 
 def _once(fn):

@@ -13,13 +13,14 @@ from .common import LOG_QOS, STEP_QOS, SchemaNode, labelled, parse_observation, 
 class MixerNode(SchemaNode):
     section = "mixer"
 
-    def __init__(self, args):
-        super().__init__("mixer", args)
+    def __init__(self, args, context=None):
+        super().__init__("mixer", args, context)
         self.mixer = Mixer(self.cfg)
         self.need = [n for n, on in (("o_ico", self.cfg["mixer"]["use_ico"]), ("o_rl", self.cfg["mixer"]["use_rl"]))
                      if on]
         self.held = {}       # stamp -> {label: (value, active, delta) or the Observation}
         self.sent = {}       # stamp -> the command message (None: a trial's end), for re-sends
+        self.checked = False
         self.cmd_pub = self.create_publisher(JointState, "command", STEP_QOS)
         for topic in self.need:
             self.create_subscription(JointState, topic, lambda m, t=topic: self.on_output(t, m), STEP_QOS)
@@ -33,7 +34,20 @@ class MixerNode(SchemaNode):
     def retune(self):
         self.mixer.retune(self.cfg)
 
+    def check_switches(self):
+        """Once, at the first output: a learner this mixer leaves out must not be running (a -p of
+        use_ico or use_rl given to some nodes only would make the graph learn what it does not do)."""
+        self.checked = True
+        for topic, flag in (("o_ico", "use_ico"), ("o_rl", "use_rl")):
+            if not self.cfg["mixer"][flag] and self.count_publishers(self.resolve_topic_name(topic)):
+                self.get_logger().warning(
+                    f"{topic} has a publisher, but this mixer runs with {flag} false and leaves it out: every "
+                    f"node of the graph needs the same {flag} (-p {flag}:=false on each, a /** entry in a "
+                    f"--params-file given to each, or the launch argument {flag}:=false)")
+
     def on_output(self, topic, msg):
+        if not self.checked:
+            self.check_switches()
         key = stamp_key(msg.header.stamp)
         if key in self.sent:
             if self.sent[key] is not None:

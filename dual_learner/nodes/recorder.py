@@ -1,8 +1,10 @@
 """recorder: records a graph's topics into a rosbag2 bag (MCAP storage, with metadata.yaml) through
-the `rosbags` library, so that `ros2 bag info`, Foxglove and rosbags can open a run without
-`ros2 bag`. Parameters: topics (names, relative to the namespace; default: every topic of the
-graph's table), output (the bag's folder, which must not exist yet), stop_on_run_end (leave with
-the run, after its run summary)."""
+the `rosbags` library, so that `ros2 bag info`, `ros2 bag play`, Foxglove and rosbags can open a run
+without `ros2 bag`. Parameters: topics (names, relative to the namespace; default: the task's topics of
+the graph's table, the task read from the --params-file files), output (the bag's folder, which must
+not exist yet), stop_on_run_end (leave with the run, after its run summary). Each topic is written with
+the QoS profile its publisher offers (metadata.yaml's offered_qos_profiles, so that a replay keeps the
+latched and transient-local topics so)."""
 import importlib
 import os
 import sys
@@ -11,6 +13,7 @@ import time
 from rclpy.node import Node
 from std_msgs.msg import String
 
+from ..io import atomic_write_text
 from .common import LATCHED_QOS, ParamError, deep_qos, qos_for, run_node
 
 # The graph's topics and their types (README, topics table).
@@ -21,9 +24,32 @@ TYPES = {
     "rl_weights": "sensor_msgs/msg/JointState", "trial_summary": "std_msgs/msg/String",
     "run_summary": "std_msgs/msg/String", "trial_stats": "std_msgs/msg/Float64MultiArray",
     "odom": "nav_msgs/msg/Odometry", "ir": "sensor_msgs/msg/LaserScan", "/clock": "rosgraph_msgs/msg/Clock",
+    "mixer_weights": "sensor_msgs/msg/JointState",
 }
-DEFAULT_TOPICS = ["observation", "command", "o_ico", "o_rl", "joint_states", "odom", "ir", "ico_weights",
-                  "rl_weights", "trial_stats", "run_summary", "trial_summary"]
+GRAPH_TOPICS = ["observation", "command", "o_ico", "o_rl", "ico_weights", "rl_weights", "trial_stats", "run_summary",
+                "trial_summary"]
+# Each task's own state topics (a cart-pole bag has no odom).
+TASK_TOPICS = {"cartpole": ["joint_states"], "robot": ["odom", "ir"]}
+ROS_DISTRO = "kilted"  # the distribution of the rclpy wheels and of the typestore below
+
+
+def default_topics(cfg):
+    topics = GRAPH_TOPICS + TASK_TOPICS[cfg["mixer"]["task"]]
+    if cfg["mixer"]["combination"] == "adaptive":
+        topics.append("mixer_weights")
+    return topics
+
+
+def offered_qos(qos):
+    """rosbags' Qos of an rclpy QoSProfile, as rosbag2 writes a publisher's offered profile
+    (infinite durations as rmw's 2147483647 s 4294967295 ns)."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, ReliabilityPolicy
+    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+    never = QosTime(2147483647, 4294967295)
+    return Qos(QosHistory.KEEP_LAST if qos.history == HistoryPolicy.KEEP_LAST else QosHistory.KEEP_ALL, qos.depth,
+               QosReliability.RELIABLE if qos.reliability == ReliabilityPolicy.RELIABLE else QosReliability.BEST_EFFORT,
+               QosDurability.TRANSIENT_LOCAL if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL
+               else QosDurability.VOLATILE, never, never, QosLiveliness.AUTOMATIC, never, False)
 
 
 def msg_class(type_name):
@@ -39,7 +65,16 @@ class Recorder(Node):
         super().__init__("recorder")
         from rcl_interfaces.msg import ParameterDescriptor
         from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-        for name, default, text in (("topics", DEFAULT_TOPICS, "topics to record, relative to the namespace"),
+        from .. import config
+        from ..config import ConfigError
+        from .common import params_files_from_args
+        try:
+            paths = params_files_from_args(args)
+            cfg = config.load(paths, self.get_namespace()) if paths else config.defaults()
+        except ConfigError as exc:
+            raise ParamError(str(exc)) from None
+        for name, default, text in (("topics", default_topics(cfg), "topics to record, relative to the "
+                                     "namespace (default: the task's topics of the graph)"),
                                     ("output", "", "the bag's folder (created; must not exist)"),
                                     ("stop_on_run_end", True, "leave after the run summary")):
             try:
@@ -60,11 +95,13 @@ class Recorder(Node):
         store = get_typestore(Stores.ROS2_KILTED)
         self.writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
+        self.out = out
         self.count = 0
         self.subs, self.pending = {}, []
         for topic in topics:
             name = self.resolve_topic_name(topic)
-            conn = self.writer.add_connection(name, TYPES[topic], typestore=store)
+            conn = self.writer.add_connection(name, TYPES[topic], typestore=store,
+                                              offered_qos_profiles=[offered_qos(qos_for(topic))])
             sub = (msg_class(TYPES[topic]), topic, lambda raw, c=conn: self.on_message(c, raw), deep_qos(qos_for(topic)))
             if topic == "trial_summary":
                 self.pending.append(sub)
@@ -110,6 +147,11 @@ class Recorder(Node):
 
     def on_shutdown(self):
         self.writer.close()  # writes metadata.yaml
+        # rosbags names itself as the distribution; `ros2 bag` reads the ROS distribution here.
+        meta = os.path.join(self.out, "metadata.yaml")
+        with open(meta) as f:
+            text = f.read()
+        atomic_write_text(meta, text.replace("ros_distro: rosbags", f"ros_distro: {ROS_DISTRO}"))
         self.get_logger().info(f"{self.count} messages recorded")
 
 

@@ -21,6 +21,7 @@ from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, json_msg, observ
 # The numbers of a trial summary on the typed topic trial_stats (std_msgs/Float64MultiArray,
 # the labels in layout.dim[0].label), for plotting tools.
 LEAVE_ACK_S = 5  # how long leave() waits for each publisher's acknowledgements
+WAIT_NOTE_S = 10.0  # before the first step, say what the graph still lacks this often
 
 
 def _force_exit(bound):
@@ -52,6 +53,8 @@ class SimNode(SchemaNode):
         self.trace = []
         self.tick = 0
         self.n_learners = int(self.cfg["mixer"]["use_ico"]) + int(self.cfg["mixer"]["use_rl"])
+        self.outputs = [self.resolve_topic_name(t) for t, on in (("o_ico", self.cfg["mixer"]["use_ico"]),
+                                                                  ("o_rl", self.cfg["mixer"]["use_rl"])) if on]
         self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
         self.obs_pub = self.create_publisher(JointState, "observation", STEP_QOS)
         self.make_state_publishers()
@@ -70,6 +73,7 @@ class SimNode(SchemaNode):
         self.create_service(SetBool, "~/pause", self.on_pause)
         self.create_service(Trigger, "~/resume", self.on_resume)
         self.create_service(Trigger, "~/reset_run", self.on_reset_run)
+        self.waiting_since, self.notes = time.monotonic(), 0
         self.create_timer(0.02, self.on_timer, clock=self._wall_clock())
         if self.free:
             self.create_timer(c["dt"] / c["real_time_factor"], self.on_free_tick, clock=self._wall_clock())
@@ -88,17 +92,36 @@ class SimNode(SchemaNode):
         self.clock_every, self.state_every = c["clock_every"], c["state_every"]
 
     def ready(self):
-        """The graph is connected: every learner listens, the mixer publishes commands, and the
-        wait_subscribers outside subscribers of trial_summary are matched."""
+        """The graph is connected: every learner listens, its output has a publisher and the
+        mixer's subscriber, the mixer publishes commands, and the wait_subscribers outside
+        subscribers of trial_summary are matched (else step 0's outputs could go unheard and the
+        first command come only with a re-send)."""
         return (self.obs_pub.get_subscription_count() >= self.n_learners
                 and self.count_publishers(self.resolve_topic_name("command")) >= 1
+                and all(self.count_publishers(t) >= 1 and self.count_subscribers(t) >= 1 for t in self.outputs)
                 and self.trial_pub.get_subscription_count() >= self.wait_subscribers)
+
+    def say_waiting(self):
+        """What the first step waits for, every WAIT_NOTE_S: a graph that never starts says why."""
+        now = time.monotonic()
+        if now - self.waiting_since < WAIT_NOTE_S * (self.notes + 1):
+            return
+        self.notes += 1
+        m = self.cfg["mixer"]
+        self.get_logger().warning(
+            f"waiting {now - self.waiting_since:.0f} s for the graph: observation has "
+            f"{self.obs_pub.get_subscription_count()} of {self.n_learners} learners subscribed (use_ico "
+            f"{str(m['use_ico']).lower()}, use_rl {str(m['use_rl']).lower()}), command "
+            f"{self.count_publishers(self.resolve_topic_name('command'))} of 1 publisher (the mixer), the learners' "
+            f"outputs {[self.count_publishers(t) for t in self.outputs]} publishers, trial_summary "
+            f"{self.trial_pub.get_subscription_count()} of {self.wait_subscribers} outside subscribers")
 
     # -- services ----------------------------------------------------------------------------
     def on_pause(self, req, resp):
         if req.data:
             self.paused = True
-            resp.message = f"paused at step {self.sim.total} (trial {self.sim.trial})"
+            resp.message = f"paused at step {self.sim.total} (trial {self.sim.trial})" + (
+                "; holding its command" if self.held is not None else "")
         else:
             self._resume()
             resp.message = f"running from step {self.sim.total}"
@@ -236,6 +259,8 @@ class SimNode(SchemaNode):
             if self.ready():
                 self.started = True
                 self.advance()
+            else:
+                self.say_waiting()
             return
         if self.count_publishers(self.resolve_topic_name("command")) > 1:
             self.get_logger().warning("the command topic has more than one publisher: steps may be driven by a "
@@ -244,7 +269,8 @@ class SimNode(SchemaNode):
             return
         timeout = self.cfg[self.section]["command_timeout"]
         if self.pending is not None and time.monotonic() - self.sent_at > timeout:
-            self.get_logger().warning(f"no command for step {self.sim.total} after {timeout} s: re-sending")
+            self.get_logger().warning(f"no command for step {self.sim.total} after {timeout} s: re-sending",
+                                      throttle_duration_sec=10.0)
             self.tick_resend()
 
     def tick_resend(self):

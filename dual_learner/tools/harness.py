@@ -7,7 +7,7 @@ and wait for conditions; stop every process (SIGINT, then SIGKILL) even when a t
         trials = g.record("trial_summary", String)
         g.wait_for(lambda: g.run_summary() is not None, timeout=120)
 """
-import itertools
+import contextlib
 import json
 import os
 import signal
@@ -19,12 +19,43 @@ import time
 import yaml
 
 LEARNER_NODES = ("ico_learner", "actor_critic", "mixer")
-_counter = itertools.count()
+DOMAIN_IDS = range(1, 101)  # 0 is every ROS process's default; ids above 101 collide with ports
+_LOCKS = os.path.join(tempfile.gettempdir(), "dual_learner_ros_domains")
 
 
-def free_domain_id():
-    """A ROS domain per graph: distinct for graphs of one process and, by pid, across processes."""
-    return 1 + (os.getpid() * 7 + next(_counter)) % 100
+def claim_domain():
+    """A ROS domain that no other harness on this machine holds: (id, lock). The lock is an
+    flock on a file per domain, held by this process until `release_domain` or its exit (the
+    kernel drops it with the process, also after a crash or SIGKILL)."""
+    import fcntl
+    os.makedirs(_LOCKS, exist_ok=True)
+    start = os.getpid() % len(DOMAIN_IDS)
+    for i in range(len(DOMAIN_IDS)):
+        dom = DOMAIN_IDS[(start + i) % len(DOMAIN_IDS)]
+        fd = os.open(os.path.join(_LOCKS, f"{dom}.lock"), os.O_CREAT | os.O_RDWR, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)
+            continue
+        return dom, fd
+    raise RuntimeError(f"every ROS domain {DOMAIN_IDS.start}-{DOMAIN_IDS.stop - 1} is held by a harness "
+                       f"(locks in {_LOCKS})")
+
+
+def release_domain(fd):
+    if fd is not None:
+        os.close(fd)  # closing the descriptor drops the flock
+
+
+@contextlib.contextmanager
+def held_domain():
+    """A claimed ROS domain id for the block (processes started in it, a test's own context)."""
+    dom, fd = claim_domain()
+    try:
+        yield dom
+    finally:
+        release_domain(fd)
 
 
 def _die_with_parent():
@@ -46,8 +77,7 @@ class Graph:
         """params_file: a file, or a list applied in order (an overlay after its base). record: a
         folder (new) into which the `recorder` node writes the run as a rosbag2 bag."""
         from .. import config
-        doc, name = config.read_merged(params_file)
-        cfg = config.from_dict(doc, name)
+        cfg = config.load(params_file)
         self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
         self.sim = config.sim_section(cfg)
         # The simulator waits for the harness's trial_summary subscriber before its first step, and
@@ -56,22 +86,22 @@ class Graph:
         self.record_dir = record
         overrides = {f"{self.sim}.wait_subscribers": 1 + (record is not None),
                      f"{self.sim}.run_summary_file": self._summary_file, **(overrides or {})}
-        if overrides:
-            for key, value in overrides.items():
-                section, _, name = key.rpartition(".")
-                doc.setdefault(section, {"ros__parameters": {}})["ros__parameters"][name] = value
-            cfg = cfg.with_overrides(overrides)
+        cfg = cfg.with_overrides(overrides)
         self.cfg = cfg
+        # Every node reads the fully resolved experiment: nothing depends on how the files overlay.
         self.params_file = os.path.join(self.log_dir, "params.yaml")
         with open(self.params_file, "w") as f:
-            yaml.safe_dump(doc, f)
+            yaml.safe_dump(config.to_dict(cfg), f, sort_keys=False)
         # The task's simulator (cartpole_sim or robot_sim), in a namespace named after the task.
         self.namespace = namespace or "/" + cfg["mixer"]["task"]
         use = {"ico_learner": cfg["mixer"]["use_ico"], "actor_critic": cfg["mixer"]["use_rl"]}
-        self.nodes = list(nodes) if nodes else [self.sim] + [n for n in LEARNER_NODES if use.get(n, True)]
+        self.nodes = list(nodes) if nodes is not None else [self.sim] + [n for n in LEARNER_NODES if use.get(n, True)]
         if record is not None:
             self.nodes.append("recorder")
-        self.domain_id = free_domain_id() if domain_id is None else domain_id
+        self._domain_lock = None
+        if domain_id is None:
+            domain_id, self._domain_lock = claim_domain()
+        self.domain_id = domain_id
         self.installed_prefix = installed_prefix
         self.procs = {}
         self.env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
@@ -140,6 +170,8 @@ class Graph:
                     pass
                 p.wait(5)
         self._shutdown_ros()
+        release_domain(self._domain_lock)
+        self._domain_lock = None
 
     def __enter__(self):
         return self.start()
@@ -205,6 +237,18 @@ class Graph:
     def publisher(self, topic, msg_type, qos=None):
         from ..nodes.common import qos_for
         return self._node.create_publisher(msg_type, topic, qos or qos_for(topic))
+
+    def stand_in_for_learners(self):
+        """For a graph of the simulator alone: the learners' outputs as the simulator waits for them
+        before its first step (a publisher and the mixer's subscriber of o_ico / o_rl); the test
+        itself subscribes to observation and publishes command."""
+        from sensor_msgs.msg import JointState
+
+        from ..nodes.common import STEP_QOS
+        for topic, on in (("o_ico", self.cfg["mixer"]["use_ico"]), ("o_rl", self.cfg["mixer"]["use_rl"])):
+            if on:
+                self._node.create_publisher(JointState, topic, STEP_QOS)
+                self._node.create_subscription(JointState, topic, lambda _m: None, STEP_QOS)
 
     def count_publishers(self, topic):
         return self._node.count_publishers(self._node.resolve_topic_name(topic))

@@ -1,0 +1,71 @@
+"""numba's compiled kernels are cached per version of the package's sources: an edit of a function
+that a cached kernel inlines from another file compiles afresh (numba alone would load the old
+code, keyed on the kernel's own file), and an unchanged tree loads what it compiled."""
+import os
+import shutil
+import subprocess
+import sys
+
+from .conftest import ROOT
+
+CODE = ("from dual_learner import config; from dual_learner.params import pack; "
+        "from dual_learner.tasks.cartpole.kernel import initial_velocities; import os; "
+        "print(repr(initial_velocities(pack(config.defaults(), cartpole=True).P, 1, 0, 0)), "
+        "os.environ['NUMBA_CACHE_DIR'])")
+
+
+def _run(tree, cache):
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env.update(PYTHONPATH=str(tree), XDG_CACHE_HOME=str(cache))
+    r = subprocess.run([sys.executable, "-c", CODE], capture_output=True, text=True, cwd=str(tree), env=env,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    value, folder = r.stdout.rsplit(" ", 1)
+    return value, folder.strip()
+
+
+def test_an_edit_of_an_inlined_function_compiles_afresh(tmp_path):
+    tree, cache = tmp_path / "tree", tmp_path / "cache"
+    shutil.copytree(os.path.join(ROOT, "dual_learner"), tree / "dual_learner",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    before, folder = _run(tree, cache)
+    assert folder.startswith(str(cache / "dual_learner" / "numba")) and os.listdir(folder)  # cached there
+    assert _run(tree, cache) == (before, folder)  # loaded from the cache
+    noise = tree / "dual_learner" / "core" / "noise.py"
+    text = noise.read_text()
+    assert "    return square_root(-2.0 * log(u1)) * cos_wide(6.283185307179586 * u2)" in text
+    noise.write_text(text.replace("    return square_root(-2.0 * log(u1))", "    return 0.5 * square_root(-2.0 * log(u1))"))
+    after, folder2 = _run(tree, cache)
+    assert folder2 != folder and after != before  # the edited tree's own folder, the edited result
+    a, b = eval(before), eval(after)
+    assert a[0] * 0.5 == b[0] and a[1] * 0.5 == b[1]
+
+
+def test_a_compilation_is_said_while_it_lasts(monkeypatch):
+    import io
+
+    from numba import njit
+
+    from dual_learner import notice
+    monkeypatch.setattr(notice, "QUIET_S", 0.0)
+    monkeypatch.setattr(notice, "POLL_S", 0.001)
+    out = io.StringIO()
+
+    def slow_to_compile(x):
+        s = 0.0
+        for i in range(x):
+            s += (i % 7) * 0.5 - (i % 3)
+        return s
+    with notice.compile_notice(out):
+        njit(slow_to_compile)(10)
+        import time
+        deadline = time.monotonic() + 5
+        while "compiled in" not in out.getvalue() and time.monotonic() < deadline:
+            time.sleep(0.05)
+    text = out.getvalue()
+    assert "compiling the kernels" in text and "compiled in" in text, text
+    quiet = io.StringIO()
+    monkeypatch.setattr(notice, "QUIET_S", 60.0)
+    with notice.compile_notice(quiet):
+        njit(slow_to_compile)(10)  # shorter than QUIET_S: not mentioned
+    assert quiet.getvalue() == ""
