@@ -34,7 +34,7 @@ figures: $(STAMP)
 	$(VENV)/bin/dual-learner demo --out results/demo
 
 test: $(STAMP)
-	$(VENV)/bin/ruff check dual_learner test launch scripts
+	$(VENV)/bin/ruff check dual_learner test launch scripts tools
 	$(PY) -m pytest -q test
 
 $(VENV)/.bench-installed: $(STAMP)

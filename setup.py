@@ -22,8 +22,8 @@ setup(
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
         "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow", "dask[distributed]", "dask-jobqueue"],
-        # dual-learner sweep writes its table as Parquet.
-        "sweep": ["pyarrow"],
+        # dual-learner sweep writes its table as Parquet; docs/SWEEPS.md opens it with pandas.
+        "sweep": ["pyarrow", "pandas"],
         # --dask: sweeps on a LocalCluster or a running scheduler.
         "dask": ["dask[distributed]", "dask-jobqueue"],
         # make bench compares the engine with Gymnasium's CartPole-v1 env.step.

@@ -1,10 +1,9 @@
 # An overlay on config/paper.yaml (load it after that file; `--config authors_code` does so): the
 # conventions read from the authors' cart-pole program (archive/morimoto/pole_balancing_2d/
-# rl_rbf_ico/cart_pole.c in the group's public repository gorobots_edu; docs/REPORT.md). Every
-# value not named here is paper.yaml's. Departures, each named: the program adds critic bases at
-# run time (up to 500; here the grid is fixed); its unit draw is a sum of 12 uniforms minus 6
-# (here Box-Muller); its ICO learner updates with the inputs of the step after the reflex change
-# (here those of the step before).
+# rl_rbf_ico/cart_pole.c and NGnet.c in the group's public repository gorobots_edu; docs/REPORT.md
+# compares the two run by run). Every value not named here is paper.yaml's. The one departure left:
+# its unit draw is a sum of 12 uniforms minus 6 and its random numbers are rand()'s (here Box-Muller
+# on the package's counter-based noise), so runs agree in distribution, not one by one.
 cartpole_sim:
   ros__parameters:
     friction: false          # the program has no friction terms
@@ -12,8 +11,16 @@ cartpole_sim:
     init_noise_xdot: 0.0001
     init_noise_thetadot: 0.0001
     init_noise_per_trial: true   # drawn anew at every trial
+    reflex_theta_deg: 11.499262948   # the program's reflex at |theta| > 0.2007 rad
+    input_range: [2.4, 3.5, 0.2094384, 2.0]   # its ICO scaling: theta over +-0.2094384 rad
     success_rule: second_success  # after the first 50,000-step trial exploration and ICO learning
                                   # are off for good; the next 50,000-step trial ends the run
+
+ico_learner:
+  ros__parameters:
+    reflex_timing: before_step   # output_icolearning sees the reflex of the state before each step,
+                                 # against the one before it (a failing step that jumps past the
+                                 # reflex band teaches nothing), and learns with that state's inputs
 
 actor_critic:
   ros__parameters:
@@ -29,6 +36,9 @@ actor_critic:
                     0.049365366, 0.049365366, 0.049365366, 0.049365366, 0.049365366, 0.049365366,
                     0.942809042, 0.942809042, 0.942809042]
     prune: 0.001             # normalized activations below 0.001 set to 0
+    add_bases: true          # NGnet.c's incsbox_update: a new basis at x' (width the grid's, weight 0)
+                             # where |delta| > 0.1 and no basis's activation there exceeds 0.6, up to
+                             # 500 bases (add_td, add_activation and max_bases keep the program's values)
     td_clip: 1.0
     td_timing: program       # learn after the plant step at x'; the pre-update V(x') is kept
     w_reset: 51.0            # the program's (int)|k| > 50 reset (measured: +5 points for the combined learner)

@@ -166,18 +166,30 @@ def build_parser():
 ROBOT_CMDS = ("fig13", "fig14", "fig15")
 
 
+def _t(v, fmt=".1f"):
+    return "-" if v is None else format(v, fmt)
+
+
+def _w(v):
+    return "(" + ", ".join(f"{x:.3g}" for x in v) + ")"
+
+
 def _print_summary(name, summary):
     print(f"== {name}")
     if name == "fig14":
         for ln, s in summary["learners"].items():
-            mt, r = s["mean_trials_to_success"], s.get("weight_ratio")
-            trials = "-" if mt is None else f"{mt:.1f}"
+            r, q = s.get("weight_ratio"), s.get("trials_to_success_quartiles")
             ratio = ("-" if r is None or r["n"] == 0 else
-                     f"{r['mean']:.2f} +- {r['sd']:.2f} (median {r['median']:.2f}, {r['n']} runs; "
-                     f"w_G, w_B > 0 in {r['w_positive']['n']})")
-            print(f"  {ln:13s} success {100 * s['success_rate']:5.1f} %  mean trials {trials}  ratio {ratio}  "
-                  f"ends {s['trial_ends']}  {s['core_s']} core-s")
-        print(f"  wall time {summary['wall_time_s']} s")
+                     f"median {r['median']:.2f}, mean {r['mean']:.2f} +- {r['sd']:.2f} over {r['n']} runs "
+                     f"(w_G, w_B > 0 in {r['w_positive']['n']})")
+            trials = "-" if q is None else f"{q[1]:.0f} (IQR {q[0]:.0f}-{q[2]:.0f})"
+            print(f"  {ln:13s} success {100 * s['success_rate']:5.1f} +- {100 * s['success_rate_se']:.1f} %  "
+                  f"trials to success {trials}  ratio {ratio}  ends {s['trial_ends']}  {s['core_s']:.0f} core-s")
+        for pair, o in summary.get("orderings", {}).items():
+            print(f"  {pair}: success {100 * o['share_difference']:+.1f} +- {100 * o['share_difference_se']:.1f} points "
+                  f"(p {o['p_share']:.3f}{', significant' if o['share_significant'] else ''}), trials p "
+                  f"{_t(o['p_trials'], '.3f')}{' (significant)' if o['trials_significant'] else ''}")
+        print(f"  wall time {summary['wall_time_s']:.0f} s")
         return
     if name == "fig17_20":
         for key, st in summary["states"].items():
@@ -189,17 +201,37 @@ def _print_summary(name, summary):
             a = s["areas_percent"]
             print(f"  {ln:13s} mean rate {a['mean_rate']:5.1f} %  any success {a['any_success']:5.1f} %  "
                   f">=50 % {a['majority']:5.1f} %  (paper {summary['paper_areas_percent'][ln]:.0f} %)  "
-                  f"mean trials {s['mean_trials_to_success']}  {s['core_s']} core-s")
-        print(f"  wall time {summary['wall_time_s']} s")
+                  f"mean trials {_t(s['mean_trials_to_success'])}  {s['core_s']:.0f} core-s")
+        print(f"  wall time {summary['wall_time_s']:.0f} s")
     elif name in ("fig7", "demo-fig7"):
         for key, p in summary["points"].items():
             print(f"  {key} (x = {p['x_m']} m, theta = {p['theta_deg']} deg)")
             for ln, s in p["learners"].items():
-                mt = s["mean_trials_to_success"]
                 print(f"    {ln:13s} success {100 * s['success_rate']:5.1f} %  mean trials "
-                      f"{'-' if mt is None else f'{mt:.1f}'}")
+                      f"{_t(s['mean_trials_to_success'])}")
+    elif name in ("fig8", "fig12", "fig15"):
+        for ln, s in summary.get("learners", summary.get("orders", {})).items():
+            conv = s.get("converged_after")
+            extra = f"  weights settle after trial {conv['trial']}" if conv else ""
+            if "final_rho" in s:
+                weights = f"rho {_w(s['final_rho'])}  w {_w(s['final_w'])}"
+            else:
+                weights = "final " + ", ".join(f"{k} {v:.3g}" for k, v in s["final"].items())
+            first = s.get("first_success_trial")
+            when = f" (success test first passed after {first})" if first else ""
+            print(f"  {ln:18s} {s['status']:11s} {s['trials']:5d} trials{when}  {weights}{extra}")
+    elif name == "fig9":
+        for key, c in summary["cases"].items():
+            end = ("balanced for the whole run" if c["balanced"] else
+                   f"fails at t = {c['fail_time_s']:.2f} s (theta {c['fail_theta_deg']:.1f} deg, x {c['fail_x_m']:.2f} m)")
+            print(f"  {key:15s} F(0) = {c['initial_force_N']:7.2f} N  {end}")
+    elif name == "fig13":
+        g = summary["geometry"]
+        print(f"  arena {g['arena_size_m']} m, start {g['start_m']}, goal {g['goal_m']} (bearing "
+              f"{g['goal_bearing_from_start_deg']:.0f} deg), blue {g['blue_m']} (bearing "
+              f"{g['blue_bearing_from_start_deg']:.0f} deg), reward radius {g['reward_radius_m']:.2f} m")
     else:
-        print(json.dumps(summary, indent=1)[:3000])
+        print(json.dumps({k: v for k, v in summary.items() if k != "provenance"}, indent=1)[:3000])
 
 
 def _connect(args):

@@ -164,6 +164,12 @@ SCHEMA = {
            "goal every time.", lo=-180.0, hi=180.0),
         _p("check_after", "str", "goal", "When the success test runs: after a learning trial that reached the "
            "goal, after every trial, or never.", choices=("goal", "every", "never"), slot="W_CHECK_AFTER"),
+        _p("success_test", "str", "check_trials", "How success is judged: check_trials (from the fixed "
+           "check_headings_deg with exploration and learning off, by check_after) or learning_trials "
+           "(success_streak learning trials in a row, from their random headings with exploration on, reach "
+           "the goal; no check trials run).", choices=("check_trials", "learning_trials"), slot="W_SUCCESS_TEST"),
+        _p("success_streak", "int", 5, "learning_trials: the goal arrivals in a row that pass.", lo=1, hi=10000,
+           slot="W_STREAK"),
         _p("stop_on_success", "bool", True, "The run ends when the success test passes (false: it goes on to "
            "max_trials and records the first pass).", slot="W_STOP"),
     ],
@@ -177,6 +183,12 @@ SCHEMA = {
         _p("threshold", "float", 0.0, "The reflex change must exceed this for an update.", lo=0.0, hi=1e3, slot="THRESH"),
         _p("train_mask", "int_array", [], "Row-major n_reflexes x n_inputs 0/1 mask of the inputs each "
            "reflex trains; empty: every reflex trains every input.", lo=0, hi=1),
+        _p("reflex_timing", "str", "after_step", "When Eq. 2 sees the reflex: after_step (from each step's "
+           "transition, the reflex of x to that of x', with the inputs of x; a trial's failed state included) or "
+           "before_step (the authors' program: at each state before its step, against the reflex seen at the state "
+           "before, with this state's inputs; a trial's last state is never seen, so a failing step that jumps "
+           "past the reflex band teaches nothing, and the reflex seen last carries over into the next trial).",
+           choices=("after_step", "before_step"), slot="ICO_TIMING"),
         _p("start_trial", "int", 0, "The learner is switched on from this trial (0-based) on (Fig. 12).", lo=0, slot="ICO_START"),
         _p("weights_file", "str", "", "Weights saved here (atomically) at every trial end and on shutdown, "
            "and loaded at start if the file exists; empty: none."),
@@ -209,6 +221,16 @@ SCHEMA = {
         _p("critic_widths", "float_array", [], "Widths sigma of exp(-((u-c)/sigma)^2), like the centres; "
            "empty: twice the distance to the nearest neighbouring centre.", lo=0.0, lo_open=True),
         _p("prune", "float", 0.0, "Normalized activations below this are set to 0.", lo=0.0, hi=1.0, slot="PRUNE"),
+        _p("add_bases", "bool", False, "The critic adds a Gaussian basis at the state where it learns when |delta| > "
+           "add_td and no basis is active above add_activation there (the authors' NGnet.c; the cart-pole's "
+           "one-run kernel, with td_timing program and prune > 0).", slot="ADD_BASES"),
+        _p("add_activation", "float", 0.6, "A basis is added only where every basis's activation (not normalized, "
+           "exp(-sum((u - c) / sigma)^2)) is below this.", lo=0.0, hi=1.0, slot="ADD_ACT"),
+        _p("add_td", "float", 0.1, "A basis is added only where |delta| exceeds this.", lo=0.0, hi=1e6, slot="ADD_TD"),
+        _p("add_width_scale", "float", 1.0, "An added basis's width in each dimension: this times the grid's width "
+           "there (the program: the grid's).", lo=0.0, hi=1e3, lo_open=True, slot="ADD_WIDTH"),
+        _p("max_bases", "int", 500, "The critic's bases at most, the grid's included (the program: 500).", lo=1,
+           hi=100000, slot="MAX_BASES"),
         _p("td_terminal", "str", "terminal", "TD error at a terminal step: terminal (R - V), bootstrap (Eq. 9), "
            "absorbing (the state keeps its reward forever: R / (1 - gamma) - V), or none (delta = 0: nothing "
            "learns at a trial's last step, the group's robot controller).",
@@ -249,6 +271,19 @@ LIVE = {
                      "exploration_cap", "td_clip", "w_reset"},
     "mixer": {"zeta", "zeta_alone", "adapt_rate"},
 }
+
+
+def live_table():
+    """docs/INTERFACE.md's table of the live parameters, made from LIVE (a test checks the doc)."""
+    rows = [("`cartpole_sim`, `robot_sim`", LIVE["cartpole_sim"])] if LIVE["cartpole_sim"] == LIVE["robot_sim"] else [
+        (f"`{s}`", LIVE[s]) for s in ("cartpole_sim", "robot_sim")]
+    rows += [(f"`{s}`", LIVE[s]) for s in SECTIONS if s not in ("cartpole_sim", "robot_sim")]
+    order = {s: [p.name for p in SCHEMA[s]] for s in SCHEMA}
+    lines = ["| node | live parameters |", "|---|---|"]
+    for label, names in rows:
+        sec = label.strip("`").split("`")[0]
+        lines.append(f"| {label} | " + ", ".join(f"`{n}`" for n in sorted(names, key=order[sec].index)) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def params_of(section):
@@ -529,6 +564,12 @@ def cross_check(cfg):
     if ico["combination"] != "parallel" and not (ico["use_ico"] and ico["use_rl"]):
         raise ConfigError(f"{src}: {WILDCARD}.combination: {ico['combination']} combines two learners; "
                           f"use_ico and use_rl must both be true")
+    if ac["add_bases"]:
+        if ac["td_timing"] != "program" or not ac["prune"] > 0.0:
+            raise ConfigError(f"{src}: actor_critic.add_bases: needs td_timing program and prune > 0 (the authors' "
+                              "program's critic, whose activations are formed whole)")
+        if ico["task"] != "cartpole":
+            raise ConfigError(f"{src}: actor_critic.add_bases: the cart-pole's kernel only")
     if ico["task"] == "robot":
         robot_check(cfg)
     if sim["reflex_x"] > sim["x_limit"] or sim["reflex_theta_deg"] > sim["theta_limit_deg"]:

@@ -6,7 +6,7 @@ import threading
 import time
 
 QUIET_S = 2.0    # a compilation shorter than this is not mentioned
-EVERY_S = 15.0   # while it lasts, a line this often
+EVERY_S = 30.0   # while it lasts, a line this often
 POLL_S = 0.5
 
 

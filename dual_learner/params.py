@@ -7,11 +7,11 @@ from numba import njit
 
 from .config import SCHEMA, critic_grid, sim_section
 from .core.actor import EXPLORATIONS
-from .core.ico import RULES
+from .core.ico import REFLEX_TIMINGS, RULES
 from .core.learners import AcParams, ExplParams
 from .core.mixer import COMBINATIONS, SIGNALS
 from .core.td import TERMINALS, TIMINGS, gamma_of
-from .tasks.robot.world import CHECK_AFTER, REWARD_MODES
+from .tasks.robot.world import CHECK_AFTER, REWARD_MODES, SUCCESS_TESTS
 
 # The kernels' packed vectors: P (the cart-pole, the learners and the mixer) and the robot's
 # world vector W. Their slots are the schema's (config.Param.slot, in schema order), then the
@@ -45,10 +45,10 @@ RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
 SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
 # The codes the kernels read for a string parameter are its index among the schema's choices;
 # the named tables of the core and the tasks list them in that order (test_config checks).
-CODE_TABLES = {("ico_learner", "rule"): RULES, ("actor_critic", "exploration"): EXPLORATIONS,
+CODE_TABLES = {("ico_learner", "rule"): RULES, ("ico_learner", "reflex_timing"): REFLEX_TIMINGS, ("actor_critic", "exploration"): EXPLORATIONS,
                ("actor_critic", "td_terminal"): TERMINALS, ("actor_critic", "td_timing"): TIMINGS,
                ("cartpole_sim", "success_rule"): SUCCESS_RULES, ("robot_sim", "check_after"): CHECK_AFTER,
-               ("robot_sim", "reward_mode"): REWARD_MODES, ("mixer", "adapt_signal"): SIGNALS,
+               ("robot_sim", "reward_mode"): REWARD_MODES, ("robot_sim", "success_test"): SUCCESS_TESTS, ("mixer", "adapt_signal"): SIGNALS,
                ("mixer", "combination"): COMBINATIONS}
 
 

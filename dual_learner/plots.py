@@ -11,6 +11,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 TITLES = {"combined": "combinatorial", "actor_critic": "actor-critic alone", "ico": "ICO alone"}
 
 
+def footer(fig, text):
+    """The figure's provenance (preset, grid, runs, seed, version) in small grey type below it."""
+    if text:
+        fig.text(0.01, 0.0, text, fontsize=6.5, color="0.35", ha="left", va="top", transform=fig.transFigure)
+
+
 def save(fig, path, dpi=110):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     tmp = path + ".tmp.png"

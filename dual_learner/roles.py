@@ -8,8 +8,9 @@ import numpy as np
 from numba import njit
 
 from . import params as L
-from .core.ico import ico_output
-from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn
+from .core.critic import Extras
+from .core.ico import BEFORE_STEP, ico_output
+from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn, ico_learn_seen
 from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, mix_weighted
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
@@ -46,6 +47,8 @@ class IcoLearner:
         if self.rho.shape != (n,):
             raise ValueError(f"ico_learner: {self.rho.size} saved weights for n_inputs = {n}")
         self.prev = None
+        self.before = int(P[L.ICO_TIMING]) == BEFORE_STEP
+        self.seen = np.zeros(len(cfg["ico_learner"]["rho0"]))  # the reflex seen last (before_step)
 
     def retune(self, cfg):
         """Live parameters (config.LIVE) from the next step on."""
@@ -59,6 +62,16 @@ class IcoLearner:
         """Returns O_ICO(t), or None for the last observation of a trial."""
         self.handover.see(obs)
         z = obs.raw if self.use_raw else obs.scaled
+        if self.before:
+            # The authors' program: Eq. 2 at each state before its step, after O_ICO; a trial's last
+            # state is not seen.
+            if obs.last:
+                return None
+            act = self.active(obs)
+            o = ico_output(self.pk.rho0, obs.reflex, self.rho, z) if act else 0.0
+            ico_learn_seen(self.rho, z, self.seen, obs.reflex, self.pk.mask, self.mu, self.rule, self.thresh,
+                           act and not obs.check)
+            return o
         if not obs.first and self.prev is not None:
             z_prev, x0_prev, check, act = self.prev
             if act and not check:
@@ -74,7 +87,7 @@ class IcoLearner:
 class ActorCritic:
     """O_RL (Eq. 3-4) and the actor and critic updates (Eq. 5-9) from successive observations."""
 
-    def __init__(self, cfg, w=None, v=None, s=0.0, arrivals=0):
+    def __init__(self, cfg, w=None, v=None, s=0.0, arrivals=0, added=None):
         pk = self.pk = pack(cfg, cartpole=False)
         n = cfg["actor_critic"]["n_inputs"]
         if len(cfg["actor_critic"]["critic_counts"]) != n:
@@ -86,18 +99,35 @@ class ActorCritic:
         self.start = P[L.AC_START]
         self.handover = Handover(cfg)
         Mb = pk.M
+        # The bases the critic adds while learning (add_bases): room for K beyond the grid's M,
+        # as the kernel has (tasks.cartpole.kernel.run_one); added: the centres added so far.
+        K = max(0, cfg["actor_critic"]["max_bases"] - Mb) if cfg["actor_critic"]["add_bases"] else 0
+        D = len(pk.counts)
+        inv_w = np.array([pk.inv_widths[pk.offsets[d]] / P[L.ADD_WIDTH] for d in range(D)])
+        self.ext = Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), P[L.ADD_ACT], P[L.ADD_TD])
+        if added is not None and len(added):
+            added = np.asarray(added, dtype=float).reshape(-1, D)
+            if len(added) > K:
+                raise ValueError(f"actor_critic: {len(added)} saved added bases, room for {K}")
+            self.ext.c[:len(added)] = added
+            self.ext.n[0] = len(added)
         self.w = np.zeros(n) if w is None else np.array(w, dtype=float)
-        self.v = np.zeros(Mb) if v is None else np.array(v, dtype=float)
-        if self.w.shape != (n,) or self.v.shape != (Mb,):
-            raise ValueError(f"actor_critic: saved weights do not fit {n} inputs and {Mb} critic bases")
+        self.v = np.zeros(Mb + K) if v is None else np.array(v, dtype=float)
+        if self.w.shape != (n,) or self.v.shape != (Mb + K,):
+            raise ValueError(f"actor_critic: saved weights do not fit {n} inputs and {Mb + K} critic bases")
         self.S = np.zeros(10)
         self.S[S_SIG] = float(s)
         self.S[S_ARR] = float(arrivals)
         self.ua_prev = np.zeros(n)
         self.e_old = np.empty(pk.centres.shape[0])
         self.e_new = np.empty(pk.centres.shape[0])
-        self.y_old = np.empty(3 * Mb + 1)
-        self.y_new = np.empty(3 * Mb + 1)
+        self.y_old = np.empty(max(3 * Mb + 1, Mb + K))
+        self.y_new = np.empty(max(3 * Mb + 1, Mb + K))
+
+    @property
+    def added(self):
+        """The centres of the bases the critic added while learning (n x dimensions)."""
+        return self.ext.c[:self.ext.n[0]].copy()
 
     def active(self, obs):
         return obs.trial >= self.start and self.handover.on_for_rl()
@@ -129,7 +159,7 @@ class ActorCritic:
         # One compiled call per observation: a numba call from Python costs per argument.
         o = ac_observation_step(self.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, self.key, self.v, self.w,
                                 self.e_old, self.e_new, self.y_old, self.y_new, self.S, uc, ua, self.ua_prev,
-                                obs.first, obs.last, obs.terminal, obs.reward, obs.check, obs.step)
+                                obs.first, obs.last, obs.terminal, obs.reward, obs.check, obs.step, self.ext)
         return None if obs.last else o
 
     def retune(self, cfg):
@@ -152,19 +182,19 @@ S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV, S_ARR, S_DELTA = range(
 
 @njit(cache=True)
 def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_old, e_new, y_old, y_new, S,
-                        uc, ua, ua_prev, first, last, terminal, reward, check, step):
+                        uc, ua, ua_prev, first, last, terminal, reward, check, step, ext):
     """ActorCritic.on_observation's arithmetic: the kernel's calls, in the kernel's order."""
     hp = ac_params(P)
     if first or S[S_PREV] == 0.0:
         S[S_INVZ], S[S_V] = ac_begin(v, uc, centres, inv_widths, offsets, counts, P[L.PRUNE], e_old, y_old,
-                                     hp.timing)
+                                     hp.timing, ext)
         S[S_FILT] = 0.0
     else:
         ua_learn = ua if hp.timing == TIMING_PROGRAM else ua_prev
         learn = (not check) or P[L.LEARN_CHECK] != 0.0
         S[S_DELTA], S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
             v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
-            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, True, hp)
+            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, True, hp, ext)
     S[S_PREV] = 0.0
     if last:
         if terminal and reward > 0.0 and not check:
@@ -244,10 +274,13 @@ class Mixer:
         self.last = None
 
 
-def run_in_process(cfg):
+def run_in_process(cfg, roles=None):
     """One learning run through the four roles in turn, as the lockstep graph performs it.
-    Returns the simulator's per-trial log, the final weights (rho, w) and the run summary."""
+    Returns the simulator's per-trial log, the final weights (rho, w) and the run summary; a
+    dict `roles` receives the roles (sim, ico, ac, mixer)."""
     sim, ico, ac, mx = make_sim(cfg), IcoLearner(cfg), ActorCritic(cfg), Mixer(cfg)
+    if roles is not None:
+        roles.update(sim=sim, ico=ico, ac=ac, mixer=mx)
     use_ico, use_rl = cfg["mixer"]["use_ico"], cfg["mixer"]["use_rl"]
     weights = []
     while True:

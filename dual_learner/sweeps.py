@@ -184,10 +184,12 @@ def run(sw, out, threads=None):
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    from .provenance import now, provenance, write_params
+    from .stats import share
     from .tasks.cartpole.experiments import areas
     from .tasks.robot.experiments import ratio_stats
     os.makedirs(out, exist_ok=True)
-    t0 = time.monotonic()
+    started, t0 = now(), time.monotonic()
     done = run_jobs(_jobs(sw, out), threads, label="sweep")
     core_s, resumed = LAST_SWEEP["job_busy_s"], LAST_SWEEP["resumed_runs"]
     weights = WEIGHTS[sw.task]
@@ -233,6 +235,7 @@ def run(sw, out, threads=None):
             cols["success_trial"] += res["success_trial"].tolist()
             cols["arrivals"] += res["arrivals"].tolist()
             entry["success_rate"] = float(ok.mean())
+            entry["success_rate_se"] = share(int(ok.sum()), len(ok))["se"]
             entry["mean_trials_to_success"] = float(res["success_trial"][ok].mean()) if ok.any() else None
             if ok.any():
                 entry["weight_ratio"] = ratio_stats(res["weights"][ok])
@@ -248,8 +251,12 @@ def run(sw, out, threads=None):
         summary["results"].append(entry)
     summary["wall_time_s"] = round(time.monotonic() - t0, 1)
     summary["resumed_runs"] = resumed  # read from kept chunks, not run: the wall time leaves them out
+    summary["provenance"] = provenance(sw.base, started, sweep_file=os.path.abspath(sw.source),
+                                       core_s=round(sum(core_s), 1))
+    write_params(sw.base, out)
     tmp = os.path.join(out, "runs.parquet.tmp")
-    pq.write_table(pa.table(cols), tmp)
+    tab = pa.table(cols)
+    pq.write_table(tab.replace_schema_metadata({"dual_learner.provenance": json.dumps(summary["provenance"])}), tmp)
     os.replace(tmp, os.path.join(out, "runs.parquet"))
     if sw.grid is not None:
         # Fig. 6-style success-rate maps (theta rows, x columns), rate_K for summary["results"][K].
@@ -277,7 +284,7 @@ def table(sw, summary):
     elif sw.task == "cartpole":
         head = [h for ln in sw.learners for h in (f"{TITLES[ln]}: mean / any / ≥ 50 %", "mean trials to success")]
     else:
-        head = [f"{TITLES[ln]}: success, trials" for ln in sw.learners]
+        head = [f"{TITLES[ln]}: success ± se, mean trials" for ln in sw.learners]
         if "combined" in sw.learners:
             head += ["combined ratio (ρ_G + w_G)/(ρ_B + w_B)", "combined runs with w_G, w_B > 0"]
     adaptive = any(over.get("/**.combination") == "adaptive" for _, over, _ in sw.variants)
@@ -295,7 +302,8 @@ def table(sw, summary):
                           _trials(r["mean_trials_to_success"])]
             else:
                 mt = r["mean_trials_to_success"]
-                cells.append(f"{100 * r['success_rate']:.0f} %, {'-' if mt is None else f'{mt:.0f}'}")
+                cells.append(f"{100 * r['success_rate']:.0f} ± {100 * r['success_rate_se']:.0f} %, "
+                             f"{'-' if mt is None else f'{mt:.0f}'}")
         if sw.task == "robot" and "combined" in sw.learners:
             q = row[sw.learners.index("combined")].get("weight_ratio")
             if q is None or q["n"] == 0:

@@ -49,3 +49,9 @@ def test_no_document_points_outside_the_repository():
 
 def test_readme_is_short():
     assert len(open(os.path.join(ROOT, "README.md"), encoding="utf-8").read().splitlines()) <= 160
+
+
+def test_the_live_parameters_table_is_the_schemas():
+    from dual_learner import config
+    text = open(os.path.join(ROOT, "docs", "INTERFACE.md")).read()
+    assert config.live_table() in text

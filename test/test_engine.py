@@ -96,9 +96,9 @@ def test_divergence_reason(paper_cfg):
     rho = np.full(4, 1e308)
     w = np.zeros(4)
     v = np.zeros(162)
-    st, tr, steps = run_one(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, 1, 0,
-                            0.0, 0.1, rho, w, v, np.zeros((0, REC_COLS)), 0)
-    assert st == DIVERGED and tr == 1
+    st, tr, steps, bases = run_one(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, 1, 0,
+                                   0.0, 0.1, rho, w, v, np.zeros((0, REC_COLS)), 0)
+    assert st == DIVERGED and tr == 1 and bases == 162
 
 
 def test_learners_differ_and_areas_rules():
@@ -169,7 +169,7 @@ def test_static_grid_shape_equals_runtime_shape(paper_cfg):
     out = []
     for code in (shape_code(pk.counts), 0):
         res = [np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros((3, 8)),
-               np.zeros((3, 30, REC_COLS)), np.zeros((3, 2))]
+               np.zeros((3, 30, REC_COLS)), np.zeros((3, 2)), np.zeros(3, np.int64)]
         run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
                  np.arange(3, dtype=np.int64), inits, *res, code)
         out.append(res)

@@ -318,3 +318,94 @@ def test_exploration_decay_factor():
     assert exploration_decay(0, 200.0) == 1.0
     assert exploration_decay(200, 200.0) == pytest.approx(math.exp(-1.0))
     assert exploration_decay(500, 0.0) == 1.0  # no decay
+
+
+def test_reflex_seen_before_the_step_as_the_authors_program():
+    """reflex_timing before_step: Eq. 2 at each state before its step, from the reflex seen at the
+    state before, with this state's inputs; the reflex seen last carries over. A failing step that
+    jumps past the reflex band in one step (0 at the last state seen, the failed state never seen)
+    teaches nothing."""
+    mask = np.ones((1, 2), np.int64)
+    rho, seen = np.zeros(2), np.zeros(1)
+    # States seen before their steps: 0, 0, then -1 (into the band) with inputs (0.5, -0.8).
+    for x0, z in ((0.0, (0.1, 0.1)), (0.0, (0.2, 0.2)), (-1.0, (0.5, -0.8))):
+        learners.ico_learn_seen(rho, np.array(z), seen, np.array([x0]), mask, 0.1, ico.RULE_AUTHORS, 0.0, True)
+    assert rho == pytest.approx([0.05, 0.08]) and seen[0] == -1.0  # |dx0| |z| of the state in the band
+    # The next trial's first state (outside the band): -1 -> 0, no onset; a second onset counts again.
+    learners.ico_learn_seen(rho, np.array([0.3, 0.3]), seen, np.array([0.0]), mask, 0.1, ico.RULE_AUTHORS, 0.0, True)
+    assert rho == pytest.approx([0.05, 0.08])
+    learners.ico_learn_seen(rho, np.array([1.0, 1.0]), seen, np.array([1.0]), mask, 0.1, ico.RULE_AUTHORS, 0.0, False)
+    assert rho == pytest.approx([0.05, 0.08]) and seen[0] == 1.0  # learning off (a check trial): only seen
+
+
+def test_a_failing_step_past_the_reflex_band_teaches_before_step_nothing(paper_cfg):
+    """The ICO role on a trial whose last step jumps from outside the reflex band to the failed
+    state: after_step learns from that transition, before_step (the program) never sees it."""
+    from dual_learner.roles import IcoLearner, Observation
+
+    def obs(reflex, first=False, last=False, step=0):
+        z = np.array([0.5, -0.2, 0.9, 0.4])
+        return Observation(z, z, np.array([reflex]), -1.0 if last else 0.0, first, last, last, False, 0, step)
+    trial = [obs(0.0, first=True), obs(0.0, step=1), obs(0.0, step=2), obs(1.0, last=True, step=3)]
+    got = {}
+    for timing in ("after_step", "before_step"):
+        ico_role = IcoLearner(paper_cfg.with_overrides({"ico_learner.reflex_timing": timing}))
+        for o in trial:
+            ico_role.on_observation(o)
+        got[timing] = ico_role.rho.copy()
+    assert got["after_step"] == pytest.approx(0.1 * np.array([0.5, 0.2, 0.9, 0.4]))  # mu |dx0| |z of x|
+    assert not got["before_step"].any()
+    # Entering the band at a state that is then stepped from: before_step learns with its inputs.
+    ico_role = IcoLearner(paper_cfg.with_overrides({"ico_learner.reflex_timing": "before_step"}))
+    for o in [obs(0.0, first=True), obs(1.0, step=1), obs(1.0, last=True, step=2)]:
+        ico_role.on_observation(o)
+    assert ico_role.rho == pytest.approx(0.1 * np.array([0.5, 0.2, 0.9, 0.4]))
+
+
+def test_the_critic_adds_a_basis_where_none_is_active_and_the_error_is_large(authors_cfg):
+    """add_bases (NGnet.c): at a state where every basis's activation is below 0.6 and |delta| > 0.1,
+    a basis (weight 0) is centred there; it joins Z and its weight learns from then on."""
+    from numba import njit
+
+    from dual_learner.config import critic_grid
+    with_extras = njit(lambda ext, u, iz, e, y, o, c, p: critic.with_extras(ext, u, iz, e, y, o, c, p))
+    add_basis = njit(lambda ext, u, d, c: critic.add_basis(ext, u, d, c))
+    g = critic_grid(authors_cfg)  # the program's narrow bases
+    K, D = 3, 4
+    inv_w = np.array([g.inv_widths[g.offsets[d]] for d in range(D)])
+    ext = critic.Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), 0.6, 0.1)
+    M = g.M
+    e, y = np.empty(g.centres.size), np.zeros(M + K)
+    u = np.array([0.8, 1.2, 0.07, 0.7])  # between the grid's centres
+    inv_z0 = critic.exponentials(u, g.centres, g.inv_widths, g.offsets, g.counts, e)
+    C, S = g.dense()
+    a = np.exp(-np.sum(((u - C) / S) ** 2, axis=1))
+    assert with_extras(ext, u, inv_z0, e, y, g.offsets, g.counts, 0.001) == inv_z0  # none added yet
+    assert ext.amax[0] == pytest.approx(a.max(), rel=1e-12) and a.max() < 0.6
+    add_basis(ext, u, 0.05, g.counts)  # |delta| too small
+    assert ext.n[0] == 0
+    add_basis(ext, u, -0.5, g.counts)
+    assert ext.n[0] == 1 and ext.c[0] == pytest.approx(u)
+    inv_z = with_extras(ext, u, inv_z0, e, y, g.offsets, g.counts, 0.001)
+    assert inv_z == pytest.approx(1.0 / (a.sum() + 1.0), rel=1e-12)  # the new basis's activation there is 1
+    assert y[M] == pytest.approx(inv_z) and ext.amax[0] == 1.0
+    add_basis(ext, u, -0.5, g.counts)  # active enough now: nothing more
+    assert ext.n[0] == 1
+
+
+def test_the_summaries_statistics_against_scipy():
+    from scipy import stats as sps
+
+    from dual_learner import stats
+    s = stats.share(36, 50)
+    lo, hi = sps.binomtest(36, 50).proportion_ci(method="wilson")
+    assert s["ci95"] == pytest.approx([lo, hi], rel=1e-9) and s["se"] == pytest.approx((0.72 * 0.28 / 50) ** 0.5)
+    rng = np.random.default_rng(5)
+    a, b = rng.integers(1, 40, 30), rng.integers(5, 60, 45)  # with ties
+    u, p = stats.mann_whitney(a, b)
+    ref = sps.mannwhitneyu(a, b, alternative="two-sided", method="asymptotic", use_continuity=False)
+    assert u == pytest.approx(ref.statistic) and p == pytest.approx(ref.pvalue, rel=1e-9)
+    d, se, p = stats.two_shares(99, 200, 95, 200)
+    z = (99 / 200 - 95 / 200) / ((194 / 400) * (206 / 400) * (2 / 200)) ** 0.5
+    assert d == pytest.approx(0.02) and p == pytest.approx(2 * sps.norm.sf(abs(z)))
+    assert stats.quartiles([None, 1, 2, 3, 4]) == [1.75, 2.5, 3.25]

@@ -37,6 +37,8 @@ CASES = {
                                           "actor_critic.noise_filter": 0.2, "actor_critic.td_terminal": "none"},
     "weight_reset_second_success": {"actor_critic.w_reset": 2.0, "cartpole_sim.success_rule": "second_success",
                                     "cartpole_sim.max_trial_steps": 800},
+    # The authors' program's timing of ICO: the reflex seen at each state before its step.
+    "reflex_before_step": {"ico_learner.reflex_timing": "before_step", "cartpole_sim.max_trial_steps": 800},
 }
 
 
@@ -78,10 +80,15 @@ def test_lanes_equal_for_each_learner_alone(paper_cfg, learner):
 @pytest.mark.parametrize("learner", ["combined", "actor_critic", "ico"])
 def test_lanes_equal_for_the_authors_program(authors_cfg, learner):
     """The authors' program's conventions (learned sigma, pruned critic, its update timing, the
-    weight reset, the second_success rule, velocities drawn per trial) in four lanes."""
-    cfg = _cfg(authors_cfg, {"cartpole_sim.max_trial_steps": 1500}, learner)
+    weight reset, the second_success rule, velocities drawn per trial, ICO's reflex before the
+    step) in four lanes; only the bases added while learning run one run at a time."""
+    assert authors_cfg["actor_critic"]["add_bases"]
+    assert not eligible(pack(authors_cfg).P, pack(authors_cfg).counts, shape_code(pack(authors_cfg).counts),
+                        pack(authors_cfg).rho0)
+    cfg = _cfg(authors_cfg, {"cartpole_sim.max_trial_steps": 1500, "actor_critic.add_bases": False}, learner)
     pk = pack(cfg)
     assert pk.P[L.PRUNE] > 0.0 and int(pk.P[L.EXPL]) == actor.EXPLORATION_LEARNED
+    assert int(pk.P[L.ICO_TIMING]) == ico.BEFORE_STEP
     assert eligible(pk.P, pk.counts, shape_code(pk.counts), pk.rho0)
     inits = INITS + INITS[:3]
     kw = dict(record_trials=True, threads=1, progress=False)

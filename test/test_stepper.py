@@ -15,7 +15,7 @@ from dual_learner.tasks.common import STATUS_NAMES
     ("paper_cfg", {"/**.use_rl": False}),
     ("paper_cfg", {"ico_learner.start_trial": 3}),
     ("authors_cfg", {"cartpole_sim.max_trial_steps": 300}),
-    ("authors_cfg", {"cartpole_sim.max_trial_steps": 300, "actor_critic.w_reset": 2.0,
+    ("authors_cfg", {"cartpole_sim.max_trial_steps": 300, "actor_critic.w_reset": 2.0, "actor_critic.add_bases": False,
                      "actor_critic.td_timing": "paper", "cartpole_sim.success_rule": "two_trial"}),
     ("authors_cfg", {"/**.use_ico": False}),
     # The two other combinations (docs/DESIGN.md, "Combinations"), a check trial among them.
@@ -42,6 +42,19 @@ def test_roles_in_process_equal_engine(request, preset, overrides):
     assert any(not t["success"] for t in log)
 
 
+def test_bases_added_while_learning_equal_the_engines(authors_cfg):
+    """The authors' critic adds bases (NGnet.c): the role adds the same ones as the engine's kernel,
+    and the engine records the count."""
+    cfg = authors_cfg.with_overrides({"cartpole_sim.max_trial_steps": 400, "cartpole_sim.max_trials": 30,
+                                      "cartpole_sim.init_x": 2.1, "cartpole_sim.init_theta_deg": 11.0})
+    roles = {}
+    run_in_process(cfg, roles)
+    r = run_batch(cfg, [(2.1, 11.0)], [0], progress=False)
+    added = roles["ac"].added
+    assert len(added) > 0 and r["bases"][0] == 162 + len(added)
+    assert np.array_equal(roles["ac"].w, r["weights"][0, 4:])
+
+
 def test_invalid_command_ends_trial_without_integrating(paper_cfg):
     sim = CartPoleSim(paper_cfg)
     before = sim.state
@@ -58,7 +71,7 @@ def test_second_success_rule_keeps_exploration_off_for_good(authors_cfg):
     """The authors' program: after the first balanced trial, exploration and ICO learning stay off
     (every later trial is a check trial, failed or not) and the next balanced trial ends the run."""
     seen_failed_check = seen_second_success = False
-    for x, th, max_trials in ((2.1, 11.0, 40), (0.5, 2.0, 200)):
+    for x, th, max_trials in ((0.5, 2.0, 40), (0.5, -4.0, 200)):
         cfg = authors_cfg.with_overrides({"cartpole_sim.max_trial_steps": 120, "cartpole_sim.max_trials": max_trials,
                                           "cartpole_sim.init_x": x, "cartpole_sim.init_theta_deg": th})
         log, _, summary = run_in_process(cfg)

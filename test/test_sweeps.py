@@ -230,7 +230,8 @@ def test_a_robot_sweep_of_named_variants_holds_the_engines_runs(tmp_path, capsys
           if v.startswith("the preset") and ln == "combined" and st == "success"]
     assert ok  # some runs succeeded: the table's cell is their share and mean trials
     trials = np.mean([t["success_trial"][i] for i in ok])
-    assert f"| the preset, robot_sim.max_trials = 40 | {100 * len(ok) / 4:.0f} %, {trials:.0f} |" in md
+    se = 100 * (len(ok) / 4 * (1 - len(ok) / 4) / 4) ** 0.5
+    assert f"| the preset, robot_sim.max_trials = 40 | {100 * len(ok) / 4:.0f} ± {se:.0f} %, {trials:.0f} |" in md
     assert (out / "sweep.png").stat().st_size > 0
 
 
@@ -243,7 +244,7 @@ def test_fig14_on_a_local_cluster_gives_the_threads_summary(tmp_path, capsys):
             doc = json.load(f)
         for s in doc["learners"].values():
             s.pop("core_s")
-        return {k: v for k, v in doc.items() if k != "wall_time_s"}
+        return {k: v for k, v in doc.items() if k not in ("wall_time_s", "provenance")}
     args = ["fig14", "--runs", "4", "--max-trials", "12", "--learners", "combined", "actor_critic"]
     assert cli.main(args + ["--out", str(tmp_path / "threads")]) == 0
     assert cli.main(args + ["--out", str(tmp_path / "dask"), "--dask", "local:1"]) == 0

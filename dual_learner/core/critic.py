@@ -9,6 +9,8 @@ SIMD lanes (arrays of shape (n, WIDTH), one row per entry and one lane per run, 
 with the same operations in each lane (`simd.generic`).
 """
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit, types, uint64
 from numba.extending import overload
@@ -368,3 +370,86 @@ def value(v, y):
         s0 = s0 + weight(v, j) * weight(y, j)
         j += 1
     return (s0 + s1) + (s2 + s3)
+
+
+# -- Bases added while learning (actor_critic.add_bases; the authors' NGnet.c) -------------------
+# Beyond the grid's M bases, up to K more, each centred where it was added, with one width per
+# dimension; they share the grid's normalisation Z and its pruning. Their weights are v[M:M+K] and
+# their normalized activations y[M:M+K] (0 for the slots not used yet), so the value and the update
+# over all of v and y take them in. Only the formed-activations path (prune > 0) carries them.
+# Extras: c (K, D) the added centres; inv_w (D,) their 1/sigma; n (1,) how many are used; amax (1,)
+# the largest activation (not normalized) of the state observed last; act, td: the thresholds.
+Extras = namedtuple("Extras", "c inv_w n amax act td")
+
+
+def with_extras(ext, u, inv_z, e, y, offsets, counts, prune):
+    """1/Z of the state u with the added bases' activations in Z, their normalized (and pruned)
+    activations written into y[M:M+K], and ext.amax[0] the state's largest activation; None: no
+    added bases, 1/Z as it was."""
+
+
+@overload(with_extras)
+def _ov_with_extras(ext, u, inv_z, e, y, offsets, counts, prune):
+    if isinstance(ext, (types.NoneType, types.Omitted)):
+        return lambda ext, u, inv_z, e, y, offsets, counts, prune: inv_z
+
+    def impl(ext, u, inv_z, e, y, offsets, counts, prune):
+        K = ext.c.shape[0]
+        if K == 0:
+            return inv_z
+        M = n_bases(counts)
+        amax = 1.0  # the grid's largest activation: the product of each dimension's largest factor
+        for d in range(counts.shape[0]):
+            m = 0.0
+            for i in range(counts[d]):
+                m = max(m, e[offsets[d] + i])
+            amax *= m
+        S = 0.0
+        n = ext.n[0]
+        for k in range(K):
+            a = 0.0
+            if k < n:
+                q = 0.0
+                for d in range(u.shape[0]):
+                    t = (u[d] - ext.c[k, d]) * ext.inv_w[d]
+                    q += t * t
+                a = np.exp(-q)
+                S += a
+                amax = max(amax, a)
+            y[M + k] = a
+        ext.amax[0] = amax
+        Z = (1.0 / inv_z if inv_z > 0.0 else 0.0) + S
+        inv_zt = 1.0 / Z if Z > Z_MIN else 0.0
+        for k in range(n):
+            yk = y[M + k] * inv_zt
+            y[M + k] = 0.0 if yk < prune else yk
+        return inv_zt
+    return impl
+
+
+def add_basis(ext, u, delta, counts):
+    """A new basis at u (weight 0) where |delta| > ext.td, the state's largest activation is below
+    ext.act and a slot is free (NGnet.c's incsbox_update); None: nothing."""
+
+
+@overload(add_basis)
+def _ov_add_basis(ext, u, delta, counts):
+    if isinstance(ext, (types.NoneType, types.Omitted)):
+        return lambda ext, u, delta, counts: None
+
+    def impl(ext, u, delta, counts):
+        n = ext.n[0]
+        if n < ext.c.shape[0] and abs(delta) > ext.td and ext.amax[0] < ext.act:
+            for d in range(u.shape[0]):
+                ext.c[n, d] = u[d]
+            ext.n[0] = n + 1
+    return impl
+
+
+def extras_for(P_add, counts, offsets, inv_widths, max_bases, width_scale, act, td):
+    """Empty Extras for a run: room for max_bases - M added bases (none without add_bases), each
+    dimension's width the grid's (at its first centre) times width_scale."""
+    M = int(np.prod(counts))
+    K = max(0, int(max_bases) - M) if P_add else 0
+    inv_w = np.array([inv_widths[offsets[d]] / width_scale for d in range(len(counts))])
+    return Extras(np.zeros((K, len(counts))), inv_w, np.zeros(1, np.int64), np.zeros(1), float(act), float(td))

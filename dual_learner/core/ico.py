@@ -11,6 +11,10 @@ RULE_LITERAL = 0  # only where dx0 > threshold (the paper's text read literally)
 RULE_ONSET = 1    # where |x0| rises by more than threshold, signed: mu * x_k * dx0
 RULE_AUTHORS = 2  # where |x0| rises by more than threshold: mu * |dx0| * |x_k| (the authors' code)
 RULES = {"literal": RULE_LITERAL, "onset": RULE_ONSET, "authors": RULE_AUTHORS}
+# When Eq. 2 sees the reflex (ico_learner.reflex_timing): from each step's transition, or at each
+# state before its step against the reflex seen before (the authors' program).
+AFTER_STEP, BEFORE_STEP = 0, 1
+REFLEX_TIMINGS = {"after_step": AFTER_STEP, "before_step": BEFORE_STEP}
 
 
 @njit(cache=True, inline="always")

@@ -7,7 +7,7 @@ from numba import njit
 
 from ..simd.generic import any_of, both, select, zero_like
 from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma, learned_sigma_update, lowpass, reset_large
-from .critic import exponentials, keep_next, update_value_kept, value_after_update, value_of
+from .critic import add_basis, exponentials, keep_next, update_value_kept, value_after_update, value_of, with_extras
 from .ico import ico_output, ico_update
 from .mixer import mix
 from .noise import normal
@@ -62,17 +62,19 @@ def act(rho0, x0, rho, z, ico_act, key, counter, V, w, ua, e_filt, s, scale, ac_
 
 
 @njit(cache=True, inline="always")
-def ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y):
-    """Critic factors of a state into e; returns (1/Z, V)."""
-    inv_z = exponentials(uc, centres, inv_widths, offsets, counts, e)
+def ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y, ext=None):
+    """Critic factors of a state into e; returns (1/Z, V). ext: the bases added while learning
+    (critic.Extras), or None."""
+    inv_z = with_extras(ext, uc, exponentials(uc, centres, inv_widths, offsets, counts, e), e, y, offsets, counts,
+                        prune)
     return inv_z, value_of(v, e, inv_z, offsets, counts, prune, y)
 
 
 @njit(cache=True, inline="always")
-def ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e, y, timing):
+def ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e, y, timing, ext=None):
     """A trial's first state: `ac_observe`, and the V(x) its first TD error uses, which the
     program's timing sets to 0 at every trial's start."""
-    inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y)
+    inv_z, V = ac_observe(v, uc, centres, inv_widths, offsets, counts, prune, e, y, ext)
     return inv_z, select(timing == TIMING_PROGRAM, zero_like(V), V)
 
 
@@ -82,7 +84,7 @@ AcParams = namedtuple("AcParams", "exploration alpha lam gamma terminal_rule td_
 
 @njit(cache=True, inline="always")
 def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_widths, offsets,
-             counts, prune, ua, R, terminal, V, eps, sigma, s, learn, on, hp):
+             counts, prune, ua, R, terminal, V, eps, sigma, s, learn, on, hp, ext=None):
     """Critic factors of x' (into e_new), TD error (Eq. 9), actor (Eq. 5) and critic (Eq. 8)
     updates. e_old, inv_z_old hold the factors of x, and y_old what `ac_observe` (or the previous
     call) wrote for x; on return e_old and y_old hold those of x', the next call's x. ua: the
@@ -93,15 +95,17 @@ def ac_learn(v, w, e_old, inv_z_old, e_new, y_old, y_new, uc_next, centres, inv_
     TIMING_PROGRAM (the authors' program): it learns at x' and the next step keeps V(x') as it
     was before the update. learn: whether the learners learn at this step; on: where the actor
     does (True, or a lane mask). hp: the learner's AcParams. Floats, or Lanes with (n, WIDTH)
-    arrays (the critic's and the actor's) and tuples of Lanes (uc_next, ua)."""
+    arrays (the critic's and the actor's) and tuples of Lanes (uc_next, ua). ext: the bases added
+    while learning (critic.Extras, the program's timing: a new one at x' after the update), or None."""
     lam, timing = hp.lam, hp.timing
-    inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new)
+    inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, prune, e_new, y_new, ext)
     delta = td_error(R, V, V_next, hp.gamma, terminal, hp.terminal_rule, hp.td_clip)
     if learn:
         s = actor_learn(w, ua, delta, eps, sigma, s, on, hp)
         if timing == TIMING_PROGRAM:
             update_value_kept(v, e_new, inv_z_new, lam * delta, e_new, inv_z_new, V_next, offsets,
                               counts, prune, y_new, y_new)
+            add_basis(ext, uc_next, delta, counts)
         else:
             V_next = update_value_kept(v, e_old, inv_z_old, lam * delta, e_new, inv_z_new, V_next, offsets,
                                        counts, prune, y_old, y_new)
@@ -139,6 +143,17 @@ def ac_learn_deferred(v, w, e_old, inv_z_old, e_new, y_new, uc_next, centres, in
 @njit(cache=True, inline="always")
 def ico_learn(rho, z, x0, x0_next, mask, mu, rule, threshold):
     ico_update(rho, z, x0, x0_next, mask, mu, rule, threshold, True)
+
+
+@njit(cache=True, inline="always")
+def ico_learn_seen(rho, z, seen, x0, mask, mu, rule, threshold, learn):
+    """reflex_timing before_step (the authors' program): at a state before its step, Eq. 2 from
+    the reflex seen at the state before (seen) to this state's (x0), with this state's inputs z,
+    where `learn`; then x0 is the reflex seen."""
+    if learn:
+        ico_update(rho, z, seen, x0, mask, mu, rule, threshold, True)
+    for r in range(x0.shape[0]):
+        seen[r] = x0[r]
 
 
 @njit(cache=True, inline="always")

@@ -73,6 +73,7 @@ def _kernel_call(pk, fn, code, runs, inits, n_rec):
     weights = np.zeros((n, 8))
     recs = np.zeros((n, n_rec, REC_COLS))
     zetas = np.zeros((n, 2))
+    bases = np.full(n, pk.M, np.int64)  # the critic's bases at each run's end (more where it adds them)
     args = (pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
             np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
             status, trials, steps, weights, recs)
@@ -84,9 +85,9 @@ def _kernel_call(pk, fn, code, runs, inits, n_rec):
             LANES_BUSY[:] += busy
         zetas[:] = pk.P[ZETA]  # lanes run the parallel sum only
     else:
-        args = args + (zetas, code)
+        args = args + (zetas, bases, code)
         _entry(fn, args)(*args)
-    return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs, zetas=zetas)
+    return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs, zetas=zetas, bases=bases)
 
 
 # The four-lane kernel's lane steps that stepped a run and those there were, summed over every

@@ -59,7 +59,7 @@ class ActorCriticNode(LearnerNode):
         if saved is None:
             return ActorCritic(self.cfg)
         return ActorCritic(self.cfg, w=saved["w"], v=saved["v"], s=float(saved["s"]),
-                           arrivals=int(saved["arrivals"]) if "arrivals" in saved else 0)
+                           arrivals=int(saved["arrivals"]) if "arrivals" in saved else 0, added=saved.get("added"))
 
     def active(self, obs):
         return self.learner.active(obs)
@@ -68,7 +68,8 @@ class ActorCriticNode(LearnerNode):
         return self.learner.w
 
     def state(self):
-        return {"w": self.learner.w, "v": self.learner.v, "s": self.learner.s, "arrivals": self.learner.arrivals}
+        return {"w": self.learner.w, "v": self.learner.v, "s": self.learner.s, "arrivals": self.learner.arrivals,
+                "added": self.learner.added}
 
 
 def main(args=None):

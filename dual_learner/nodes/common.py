@@ -379,17 +379,32 @@ def run_node(factory, args=None):
             pass
         finally:
             save()
+            if stop:
+                leave_now()
             teardown(executor, node)
     return getattr(node, "leave_with", None) or 0
 
 
+def leave_now():
+    """After a signal, with everything written: exit without tearing the middleware down.
+    The EventsExecutor hands the middleware a listener callback per subscription; unregistering
+    or destroying those while messages still arrive (a signal comes mid-run, the other nodes
+    still publish) runs into rmw_fastrtps' unsynchronised listener teardown: a lock-order
+    inversion between its on_new_message mutex and Fast DDS's reader lock (a hang in C++ that
+    holds the GIL, seen here in 1 of 20 SIGINT cases under load; rmw_fastrtps#646 and #890), or
+    a callback into a freed subscription (a SIGSEGV in destroy_node). The process's exit frees
+    everything at once; the other nodes see this one's endpoints go with its lease."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
+
+
 def teardown(executor, node):
-    """The executor first, then the node (the context goes after, with rclpy.init's block).
-    The EventsExecutor's remove_node only schedules the removal of the node's callbacks for its
-    next spin, and its timers' thread keeps waiting on the node's timers: destroying the node
-    then frees what that thread and the middleware's listeners still use (a SIGSEGV seen after a
-    SIGINT at start-up). shutdown() stops the queue, waits for a running callback, and unregisters
-    every callback and timer before it returns."""
+    """At the run's end (no message in flight): the executor first, then the node (the context goes
+    after, with rclpy.init's block). The EventsExecutor's remove_node only schedules the removal
+    of the node's callbacks for its next spin: destroying the node before its shutdown() would
+    free what the middleware's listeners still point to. shutdown() stops the queue, waits for a
+    running callback, and unregisters every callback and timer before it returns."""
     executor.shutdown()
     node.destroy_node()
 

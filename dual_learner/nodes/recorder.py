@@ -65,6 +65,7 @@ class Recorder(Node):
         super().__init__("recorder")
         from rcl_interfaces.msg import ParameterDescriptor
         from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+
         from .. import config
         from ..config import ConfigError
         from .common import params_files_from_args

@@ -14,6 +14,8 @@ from std_msgs.msg import String
 
 from .harness import Graph
 
+HEARTBEAT_S = 15.0
+
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="dual-learner-graph-demo", description=__doc__)
@@ -29,7 +31,6 @@ def main(argv=None):
     from ..config import ConfigError
     try:
         path = preset_paths(args.config)
-        os.makedirs(args.out, exist_ok=True)
         trace_file = os.path.abspath(os.path.join(args.out, "last_trial.npz"))
         from .. import config
         sim = config.sim_section(config.load(path))
@@ -38,11 +39,14 @@ def main(argv=None):
             ov[f"{sim}.max_trials"] = args.max_trials
         if args.run is not None:
             ov["/**.run"] = args.run
-        g = Graph(path, overrides=ov, record=args.record)
+        from ..cli import check_out
+        check_out(args.out)
+        g = Graph(path, overrides=ov, record=args.record, log_dir=os.path.join(args.out, "logs"))
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner-graph-demo: error: {exc}", file=sys.stderr)
         return 2
-    t0 = time.monotonic()
+    from ..provenance import now
+    t0, started = time.monotonic(), now()
     trials, weights = [], {}
 
     printed = [0]
@@ -60,6 +64,7 @@ def main(argv=None):
 
     def on_trial(m):
         trials.append(json.loads(m.data))
+        beat["steps"], beat["at"] = round(clock[0] / g.cfg[sim]["dt"]), time.monotonic()
         flush()
 
     def on_weights(kind):
@@ -70,34 +75,63 @@ def main(argv=None):
         return f
 
 
+    clock, beat = [0], {"at": time.monotonic(), "steps": 0}
+
+    def heartbeat():
+        # A line every HEARTBEAT_S while a long trial runs (a 50,000-step trial takes minutes).
+        now = time.monotonic()
+        if now - beat["at"] < HEARTBEAT_S:
+            return False
+        beat["at"] = now
+        steps = round(clock[0] / g.cfg[sim]["dt"]) - beat["steps"]
+        if steps > 0:
+            print(f"  ... trial {len(trials)}: about {steps} steps so far ({now - t0:.0f} s)", flush=True)
+        elif not trials:
+            print(f"  ... waiting for the graph to start ({now - t0:.0f} s: the nodes load or compile their "
+                  "kernels, up to a few minutes the first time)", flush=True)
+        return False
+
+    def on_clock(m):
+        clock[0] = m.clock.sec + 1e-9 * m.clock.nanosec
+
     with g:
+        from rosgraph_msgs.msg import Clock
+
         from ..nodes.common import qos_for
         g.node.create_subscription(String, "trial_summary", on_trial, qos_for("trial_summary"))
         g.node.create_subscription(JointState, "ico_weights", on_weights("rho"), qos_for("ico_weights"))
         g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))
+        g.node.create_subscription(Clock, "/clock", on_clock, 10)
         print(f"graph: {', '.join(g.nodes)} (domain {g.domain_id}, logs in {g.log_dir})", flush=True)
-        g.wait_for(lambda: g.run_summary() is not None, args.timeout, "the end of the run")
+        g.wait_for(lambda: g.run_summary() is not None or heartbeat(), args.timeout, "the end of the run")
         n_all = g.run_summary().get("all_trials", g.run_summary()["trials"])
         g.wait_for(lambda: len(trials) == n_all, 30, "every trial summary")
         g.wait_for(lambda: all(counts[k] >= len(trials) for k in kinds), 30, "every trial's weights")
         summary = g.run_summary()
     wall = time.monotonic() - t0
-    print(f"run: {summary['status']} after {summary['trials']} trials, {summary['total_steps']} steps, "
-          f"{wall:.0f} s ({summary['total_steps'] / wall:.0f} steps/s)")
+    n_checks = summary.get("all_trials", summary["trials"]) - summary["trials"]
+    checks = (f" (and {n_checks} check trials of the success test, from its fixed headings with learning and "
+              "exploration off)" if n_checks else "")
+    print(f"run: {summary['status']} after {summary['trials']} learning trials{checks}, {summary['total_steps']} "
+          f"steps, {wall:.0f} s ({summary['total_steps'] / wall:.0f} steps/s)")
     # The simulator kept the last trial's states and forces (no per-step traffic to this process).
     with np.load(trace_file) as z:
         tr = z["trace"]
     flush()
     rho = np.array([weights[k]["rho"] for k in sorted(weights) if "rho" in weights[k]])
     w = np.array([weights[k]["w"] for k in sorted(weights) if "w" in weights[k]])
+    from ..provenance import footer, provenance, write_params
+    note = footer(g.cfg, f"the node graph, run {g.cfg['mixer']['run']}")
     if sim == "robot_sim":
         from ..tasks.robot.plots import plot_robot_demo
-        plot_robot_demo(g.cfg, rho, w, trials, tr, os.path.join(args.out, "robot_demo.png"))
+        plot_robot_demo(g.cfg, rho, w, trials, tr, os.path.join(args.out, "robot_demo.png"), note)
     else:
         from ..tasks.cartpole.plots import plot_graph_demo
-        plot_graph_demo(rho, w, np.cumsum([s["steps"] for s in trials]), tr, os.path.join(args.out, "graph_demo.png"))
+        plot_graph_demo(rho, w, tr, os.path.join(args.out, "graph_demo.png"), note)
     from ..engine.sweep import atomic_json
-    atomic_json(os.path.join(args.out, "summary.json"), {"run": summary, "trials": trials, "wall_time_s": wall})
+    write_params(g.cfg, args.out)
+    atomic_json(os.path.join(args.out, "summary.json"), {"run": summary, "trials": trials, "wall_time_s": wall,
+                                                         "provenance": provenance(g.cfg, started)})
     print(f"wrote {args.out}")
     return 0 if summary["status"] == "success" else 1
 

@@ -79,6 +79,7 @@ class Graph:
         from .. import config
         cfg = config.load(params_file)
         self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
+        os.makedirs(self.log_dir, exist_ok=True)
         self.sim = config.sim_section(cfg)
         # The simulator waits for the harness's trial_summary subscriber before its first step, and
         # writes its run summary to a file too: a run never starts or ends unseen by the harness.
@@ -277,11 +278,13 @@ def _fixture():
     import pytest
 
     @pytest.fixture
-    def ros_graph():
-        """Factory of started graphs; every one is stopped when the test ends, pass or fail."""
+    def ros_graph(tmp_path):
+        """Factory of started graphs; every one is stopped when the test ends, pass or fail. Their
+        logs go to the test's own temporary folder."""
         graphs = []
 
         def make(*args, **kwargs):
+            kwargs.setdefault("log_dir", str(tmp_path / f"graph_{len(graphs)}"))
             g = Graph(*args, **kwargs)
             graphs.append(g)
             return g.start()

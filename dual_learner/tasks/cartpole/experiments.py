@@ -8,6 +8,7 @@ import numpy as np
 
 from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, batch_job, run_batch, run_jobs
 from ...params import pack
+from ...provenance import footer, now, provenance, write_params
 from ..common import STATUS_NAMES, SUCCESS
 from .kernel import REC_RHO, REC_STEPS, REC_W, rollout
 
@@ -20,6 +21,14 @@ LEARNERS = {
     "ico": {"/**.use_ico": True, "/**.use_rl": False, "/**.combination": "parallel"},
 }
 PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}
+
+
+def finish(cfg, out, summary, started, **extra):
+    """Every results folder: params.yaml and the summary with its provenance (dual_learner.provenance)."""
+    summary["provenance"] = provenance(cfg, started, **extra)
+    write_params(cfg, out)
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary
 
 
 def learner_cfg(cfg, learner):
@@ -57,7 +66,7 @@ def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEA
     summary = {"grid": {"theta_deg": thetas.tolist(), "x_m": xs.tolist(), "runs": runs},
                "paper_areas_percent": PAPER_AREAS, "learners": {}}
     maps = {}
-    t0 = time.monotonic()
+    started, t0 = now(), time.monotonic()
     # The learners' runs on one pool: no core waits at the end of one learner for the next.
     jobs = [batch_job(learner_cfg(cfg, name), inits, run_ids, label=f"fig6 {name}", chunk=FIG6_CHUNK,
                       chunk_dir=os.path.join(out, "chunks")) for name in learners]
@@ -78,9 +87,9 @@ def fig6(cfg, out, n_theta=25, n_x=49, runs=25, threads=None, learners=tuple(LEA
             n_theta, n_x, runs), theta_deg=thetas, x_m=xs)
     summary["wall_time_s"] = round(time.monotonic() - t0, 1)
     from .plots import plot_fig6
-    plot_fig6(maps, thetas, xs, summary, os.path.join(out, "fig6.png"))
-    atomic_json(os.path.join(out, "summary.json"), summary)
-    return summary
+    plot_fig6(maps, thetas, xs, summary, os.path.join(out, "fig6.png"),
+              footer(cfg, f"grid {n_theta} theta x {n_x} x, {runs} runs a point"))
+    return finish(cfg, out, summary, started, core_s=round(sum(LAST_SWEEP["job_busy_s"]), 1))
 
 
 FIG7_POINTS = {"a_noncritical": (1.0, -1.0), "b_critical": (-1.8, -5.0)}
@@ -89,12 +98,14 @@ FIG7_POINTS = {"a_noncritical": (1.0, -1.0), "b_critical": (-1.8, -5.0)}
 def fig7(cfg, out, runs=25, threads=None):
     summary = {"runs": runs, "points": {}}
     curves = {}
+    started, core_s = now(), 0.0
     for key, (x, th) in FIG7_POINTS.items():
         summary["points"][key] = {"x_m": x, "theta_deg": th, "learners": {}}
         for name in LEARNERS:
             res = run_batch(learner_cfg(cfg, name), [(x, th)] * runs, np.arange(runs), threads=threads,
                             chunk=max(1, runs // (2 * (threads or os.cpu_count() or 1))),
                             label=f"fig7 {key} {name}")
+            core_s += sum(LAST_SWEEP["job_busy_s"])
             ok = res["status"] == SUCCESS
             curves[(key, name)] = np.where(ok, res["trials"], np.inf)
             summary["points"][key]["learners"][name] = {
@@ -104,9 +115,8 @@ def fig7(cfg, out, runs=25, threads=None):
             }
     max_trials = cfg["cartpole_sim"]["max_trials"]
     from .plots import plot_fig7
-    plot_fig7(curves, summary, max_trials, os.path.join(out, "fig7.png"))
-    atomic_json(os.path.join(out, "summary.json"), summary)
-    return summary
+    plot_fig7(curves, summary, max_trials, os.path.join(out, "fig7.png"), footer(cfg, f"{runs} runs a point"))
+    return finish(cfg, out, summary, started, core_s=round(core_s, 1))
 
 
 def _record(cfg, init, run=0):
@@ -129,6 +139,7 @@ def _convergence(r, tol=1e-3):
 
 
 def fig8(cfg, out, init=(2.1, 11.0), run=0):
+    started = now()
     runs = {name: _record(learner_cfg(cfg, name), init, run) for name in LEARNERS}
     summary = {"init": {"x_m": init[0], "theta_deg": init[1]}, "run": run, "learners": {}}
     for name, r in runs.items():
@@ -139,11 +150,11 @@ def fig8(cfg, out, init=(2.1, 11.0), run=0):
             s["converged_after"] = _convergence(r)
         summary["learners"][name] = s
     from .plots import plot_weights
-    plot_weights(runs, os.path.join(out, "fig8.png"), f"Weights at x = {init[0]} m, theta = {init[1]} deg")
+    plot_weights(runs, os.path.join(out, "fig8.png"), f"Weights after each trial, from x = {init[0]} m, "
+                 f"theta = {init[1]} deg (Fig. 8)", footer(cfg, f"run {run}"))
     atomic_save(os.path.join(out, "fig8.npz"), **{f"{n}_{k}": v for n, r in runs.items()
                                                   for k, v in r.items() if isinstance(v, np.ndarray)})
-    atomic_json(os.path.join(out, "summary.json"), summary)
-    return summary
+    return finish(cfg, out, summary, started)
 
 
 FIG9_RHO = (8.0774, 1.8395, 4.2815, 3.0069)
@@ -161,6 +172,7 @@ def fixed_weight_run(cfg, rho, w, init=(2.1, 11.0), steps=50000, use_ico=True, u
 
 
 def fig9_11(cfg, out, init=(2.1, 11.0), steps=50000):
+    started = now()
     cases = {"fig9_both": (FIG9_RHO, FIG9_W, True, True),
              "fig10_rho_only": (FIG9_RHO, (0, 0, 0, 0), True, True),
              "fig11_w_only": ((0, 0, 0, 0), FIG9_W, True, True)}
@@ -185,12 +197,13 @@ def fig9_11(cfg, out, init=(2.1, 11.0), steps=50000):
         if not failed:
             summary["cases"][key]["theta_limit_deg"] = th_lim
     from .plots import plot_traces
-    plot_traces(traces, os.path.join(out, "fig9_11.png"))
-    atomic_json(os.path.join(out, "summary.json"), summary)
-    return summary
+    plot_traces(traces, summary, th_lim, os.path.join(out, "fig9_11.png"),
+                footer(cfg, f"fixed weights from x = {init[0]} m, theta = {init[1]} deg, no exploration"))
+    return finish(cfg, out, summary, started)
 
 
 def fig12(cfg, out, init=(2.1, 11.0), delay=100, run=0):
+    started = now()
     orders = {"rl_first_ico_after": {"ico_learner.start_trial": delay},
               "ico_first_rl_after": {"actor_critic.start_trial": delay}}
     runs, summary = {}, {"init": {"x_m": init[0], "theta_deg": init[1]}, "delay_trials": delay, "orders": {}}
@@ -203,7 +216,6 @@ def fig12(cfg, out, init=(2.1, 11.0), delay=100, run=0):
             s["converged_after"] = _convergence(r)
         summary["orders"][key] = s
     from .plots import plot_weights
-    plot_weights(runs, os.path.join(out, "fig12.png"), f"One learner switched on after {delay} trials",
-                 mark_trial=delay)
-    atomic_json(os.path.join(out, "summary.json"), summary)
-    return summary
+    plot_weights(runs, os.path.join(out, "fig12.png"), f"One learner switched on after {delay} trials (Fig. 12)",
+                 footer(cfg, f"run {run}, from x = {init[0]} m, theta = {init[1]} deg"), mark_trial=delay)
+    return finish(cfg, out, summary, started)

@@ -7,9 +7,9 @@ from numba import literally, njit
 
 from ... import params as L
 from ...core.actor import actor_output
-from ...core.critic import n_bases
-from ...core.ico import ico_output
-from ...core.learners import ac_begin, ac_learn, act, ico_learn
+from ...core.critic import Extras, n_bases
+from ...core.ico import BEFORE_STEP, ico_output
+from ...core.learners import ac_begin, ac_learn, act, ico_learn, ico_learn_seen
 from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, mix_weighted
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
@@ -51,21 +51,39 @@ def initial_velocities(P, seed, run, trial):
 def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
             rho, w, v, rec, code, zeta=None):
     """One learning run from (x_init [m], th_init [rad]); rho, w, v are the starting weights and
-    receive the final ones; zeta (2) receives the final (zeta_ICO, zeta_RL). rec (n_trials x
-    REC_COLS, or 0 rows) receives the per-trial record. Returns (status, trials, total_steps).
-    code: the grid's shape_code (simd.borrow), or 0."""
+    receive the final ones (v: the grid's M bases, then room for the bases added while learning,
+    `n_added(P, counts)`); zeta (2) receives the final (zeta_ICO, zeta_RL). rec (n_trials x
+    REC_COLS, or 0 rows) receives the per-trial record. Returns (status, trials, total_steps,
+    the critic's bases at the end). code: the grid's shape_code (simd.borrow), or 0."""
     if zeta is None:
         zeta = np.empty(2)
     literally(code)
-    Mb = v.shape[0]
-    # Scratch for the critic's factors (outer and inner blocks), old and new state; the inputs
-    # (raw, scaled, ICO, actor, critic); the reflex now and next. Allocated here and kept alive
-    # here, so that _run may use views of them without an owner.
+    Mb = n_bases(counts)
+    K = v.shape[0] - Mb
     n_e = centres.shape[0]
-    return _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-                rho, w, v, rec, np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_e),
-                np.empty(n_e), np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4),
-                np.zeros(1), np.zeros(1), zeta, code)
+    D = counts.shape[0]
+    # The added bases' record (critic.Extras): their widths are the grid's at each dimension's
+    # first centre, times add_width_scale.
+    inv_w = np.empty(D)
+    for d in range(D):
+        inv_w[d] = inv_widths[offsets[d]] / P[L.ADD_WIDTH]
+    ext = Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), P[L.ADD_ACT], P[L.ADD_TD])
+    # Scratch for the critic's factors (outer and inner blocks, and the added bases' activations),
+    # old and new state; the inputs (raw, scaled, ICO, actor, critic); the reflex now, next and
+    # last seen. Allocated here and kept alive here, so that _run may use views of them without
+    # an owner.
+    n_f = max(3 * Mb + 1, Mb + K)
+    scratch = (np.empty(n_f), np.empty(n_f), np.empty(n_e), np.empty(n_e), np.empty(4), np.empty(4), np.empty(4),
+               np.empty(4), np.empty(4), np.zeros(1), np.zeros(1), np.zeros(1))
+    status, trials, total = _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
+                                 rho, w, v, rec, scratch, ext, zeta, code)
+    return status, trials, total, Mb + ext.n[0]
+
+
+@njit(cache=True, inline="always")
+def n_added(P, counts):
+    """Room for the bases the critic adds while learning (actor_critic.add_bases): max_bases - M."""
+    return max(0, int(P[L.MAX_BASES]) - n_bases(counts)) if P[L.ADD_BASES] != 0.0 else 0
 
 
 @njit(cache=True, inline="always")
@@ -76,7 +94,7 @@ def input_scales(P, raw, out):
 
 @njit(cache=True, nogil=True)
 def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-         rho, w, v, rec, y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, zeta, code):
+         rho, w, v, rec, scratch, ext, zeta, code):
     # Every array as a view without an owner (simd.borrow): no atomic reference counting in
     # the step loop. The caller keeps each array alive. With a shape code, the grid's counts
     # and offsets are constants.
@@ -85,9 +103,11 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
     rho0, mask, rho, w, v, rec = (borrowed(rho0), borrowed(mask), borrowed(rho), borrowed(w),
                                   borrowed(v), borrowed(rec))
+    y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, seen = scratch
     y_old, y_new, e_old, e_new = borrowed(y_old), borrowed(y_new), borrowed(e_old), borrowed(e_new)
     raw, sc, z, ua, uc = borrowed(raw), borrowed(sc), borrowed(z), borrowed(ua), borrowed(uc)
-    x0, x0_n = borrowed(x0), borrowed(x0_n)
+    x0, x0_n, seen = borrowed(x0), borrowed(x0_n), borrowed(seen)
+    ext = Extras(borrowed(ext.c), borrowed(ext.inv_w), borrowed(ext.n), borrowed(ext.amax), ext.act, ext.td)
     inv_z = 0.0
     key = stream_key(seed, run, STREAM_EXPLORATION)
     dt, g, Mc, m, l, mu_c, mu_p = P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P]
@@ -97,6 +117,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
     ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
     mu, rule, thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
+    before = int(P[L.ICO_TIMING]) == BEFORE_STEP
     prune = P[L.PRUNE]
     xp, mx = explore_params(P), mixer_params(P)
     two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
@@ -133,7 +154,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
         if ac_active:
             pick(raw, sc, critic_raw, uc)
             inv_z, V = ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e_old, y_old,
-                                hp.timing)
+                                hp.timing, ext)
         e_filt = 0.0
         steps = 0
         ok = True
@@ -147,6 +168,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
                                                             s_sig, explore, ac_active, xp, mx)
             if weighted:
                 o_com = mix_weighted(o_ico, o_rl, zeta[0], zeta[1])
+            if before:  # the authors' program: Eq. 2 at this state, before its step, after O_ICO
+                ico_learn_seen(rho, z, seen, x0, mask, mu, rule, thresh, ico_act and not checking)
             F = gain * o_com
             if not math.isfinite(F):
                 diverged = True
@@ -164,9 +187,9 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
                     pick(raw, sc, actor_raw, ua)
                 delta, V, s_sig, inv_z = ac_learn(
                     v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets,
-                    counts, prune, ua, R, fail, V, eps, sigma, s_sig, True, True, hp)
+                    counts, prune, ua, R, fail, V, eps, sigma, s_sig, True, True, hp, ext)
             x0_n[0] = reflex(x, th, ref_x, ref_th)
-            if ico_act and not checking:
+            if ico_act and not checking and not before:
                 ico_learn(rho, z, x0, x0_n, mask, mu, rule, thresh)
             if weighted and not checking:
                 zeta[0], zeta[1] = adapt_zeta(zeta[0], zeta[1], o_ico, o_rl, adapt_signal(signal, R, x0_n, delta),
@@ -199,18 +222,19 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
 
 @njit(cache=True, nogil=True)
 def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
-             status, trials, steps, weights, recs, zetas, code):
+             status, trials, steps, weights, recs, zetas, bases, code):
     """Runs i = 0..n-1 from inits[i] = (x, theta [rad]) with run index runs[i]; weights[i] receives
-    (rho, w), zetas[i] (zeta_ICO, zeta_RL); recs is (n, n_trials, REC_COLS) or (n, 0, REC_COLS).
-    code: shape_code(counts)."""
+    (rho, w), zetas[i] (zeta_ICO, zeta_RL), bases[i] the critic's bases at the end; recs is
+    (n, n_trials, REC_COLS) or (n, 0, REC_COLS). code: shape_code(counts)."""
     literally(code)
-    Mb = n_bases(counts)
+    Mb = n_bases(counts) + n_added(P, counts)
     for i in range(runs.shape[0]):
         rho = np.zeros(4)
         w = np.zeros(4)
         v = np.zeros(Mb)
-        status[i], trials[i], steps[i] = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i],
-                                                 inits[i, 0], inits[i, 1], rho, w, v, recs[i], code, zetas[i])
+        status[i], trials[i], steps[i], bases[i] = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed,
+                                                           runs[i], inits[i, 0], inits[i, 1], rho, w, v, recs[i], code,
+                                                           zetas[i])
         weights[i, :4] = rho
         weights[i, 4:] = w
 

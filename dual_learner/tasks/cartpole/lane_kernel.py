@@ -26,7 +26,7 @@ from numba import literally, njit
 from ... import params as L
 from ...core.actor import actor_output
 from ...core.critic import critic_update, n_bases
-from ...core.ico import ico_output, ico_update
+from ...core.ico import BEFORE_STEP, ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, ac_learn_deferred, exploration_noise
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, box_muller, stream_key, uniform_pair
@@ -45,7 +45,8 @@ W = lanes.WIDTH
 def eligible(P, counts, code, rho0):
     """Whether run_lanes covers this configuration (else use kernel.run_many)."""
     return (code != 0 and len(counts) == 4 and P[L.ICO_START] == 0.0 and P[L.AC_START] == 0.0
-            and len(rho0) == 1 and P[L.COMB] == 0.0)  # the parallel combination only
+            and len(rho0) == 1 and P[L.COMB] == 0.0  # the parallel combination only
+            and P[L.ADD_BASES] == 0.0)  # per-run basis counts: one run at a time
 
 
 @njit(cache=True, nogil=True)
@@ -105,6 +106,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
     ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
     mu, rule, thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
+    before = int(P[L.ICO_TIMING]) == BEFORE_STEP
     hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
     two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
     program = hp.timing == TIMING_PROGRAM
@@ -125,6 +127,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     s0, s1, s2, s3 = zero, zero, zero, zero
     x0, V, inv_z, e_filt, explore, notcheck, active = zero, zero, zero, zero, zero, zero, zero
     s_sig = zero  # the learned sigma's parameter s, per run
+    seen = zero  # the reflex ICO saw last (reflex_timing before_step), per run
     nxt = 0
     n_active = 0
     lane_steps = loops = 0
@@ -155,6 +158,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                     for j in range(Mb):
                         vL[j, k] = 0.0
                     s_sig = lanes.with_lane(s_sig, k, 0.0)
+                    seen = lanes.with_lane(seen, k, 0.0)
                     active = lanes.with_lane(active, k, 1.0)
                 if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
                     i = ist[I_RUN, k]
@@ -198,6 +202,10 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         o_ico = zero
         if ico_on:
             o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
+            if before:  # Eq. 2 at this state, before its step, after O_ICO (learners.ico_learn_seen)
+                ico_update(rhoA, (z0, z1, z2, z3), (seen,), (x0,), mask, mu, rule, thresh,
+                           lanes.where(notcheck, active, 0.0))
+                seen = x0
         o_rl = zero
         eps = sigma = zero
         if ac_on:
@@ -242,7 +250,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
                                               offsets, counts, prune, ua, R, fail, V, eps, sigma, s_sig, True,
                                               stepping, hp)
         x0n = reflex(x, th, ref_x, ref_th)
-        if ico_on:
+        if ico_on and not before:
             # Eq. 2 where the rule lets it learn, outside two-trial checks.
             ico_update(rhoA, (z0, z1, z2, z3), (x0,), (x0n,), mask, mu, rule, thresh,
                        lanes.where(notcheck, stepping, 0.0))

@@ -8,7 +8,9 @@ import numpy as np
 
 from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, robot_job, run_jobs, run_robot_batch
 from ...params import W_MAX_STEPS, pack, pack_world
-from ..cartpole.experiments import LEARNERS, learner_cfg
+from ...provenance import footer, now, provenance, write_params
+from ...stats import orderings, quartiles, share
+from ..cartpole.experiments import LEARNERS, finish, learner_cfg
 from ..common import STATUS_NAMES, SUCCESS
 from .kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
 from .world import END_GOAL, END_NAMES
@@ -36,7 +38,7 @@ def ratio_stats(wts):
     def stats(r):
         r = r[np.isfinite(r)]
         return ({"mean": float(r.mean()), "sd": float(r.std()), "median": float(np.median(r))} if r.size
-                else {"mean": None, "sd": None, "median": None}) | {"n": int(r.size)}
+                else {"mean": None, "sd": None, "median": None}) | {"n": int(r.size), "quartiles": quartiles(r)}
     return stats(q) | {"runs": int(len(wts)), "w_positive": stats(q[pos])}
 
 
@@ -61,10 +63,10 @@ def _bearing_deg(p, q, heading_deg):
 def fig13(cfg, out):
     """The arena, drawn like Fig. 13c, with straight-line paths from the start headings."""
     from .plots import plot_arena
+    started = now()
     g = geometry(cfg)
-    plot_arena(cfg, os.path.join(out, "fig13_arena.png"), title="Arena (Fig. 13c)")
-    atomic_json(os.path.join(out, "summary.json"), {"geometry": g})
-    return {"geometry": g}
+    plot_arena(cfg, os.path.join(out, "fig13_arena.png"), title="Arena (Fig. 13c)", note=footer(cfg, "the arena"))
+    return finish(cfg, out, {"geometry": g}, started)
 
 
 def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
@@ -74,18 +76,21 @@ def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
                "success_test": {"headings_deg": cfg["robot_sim"]["check_headings_deg"],
                                 "after": cfg["robot_sim"]["check_after"]},
                "paper_ratio": PAPER_RATIO, "learners": {}}
-    t0 = time.monotonic()
+    started, t0 = now(), time.monotonic()
     chunk = max(1, runs // (4 * (threads or os.cpu_count() or 1)))
     jobs = [robot_job(learner_cfg(cfg, name), np.arange(runs), record_trials=True, label=f"fig14 {name}",
                       chunk=chunk, chunk_dir=os.path.join(out, "chunks")) for name in learners]
     done = run_jobs(jobs, threads, label="fig14")
+    shares, trials = {}, {}
     for name, res, core_s in zip(learners, done, LAST_SWEEP["job_busy_s"]):
         ok = res["status"] == SUCCESS
         st = res["success_trial"]
         ends = res["recs"][:, :, R_END][res["recs"][:, :, R_STEPS] > 0].astype(int)
-        s = {"success_rate": float(ok.mean()),
+        sh = share(int(ok.sum()), len(ok))
+        s = {"success_rate": float(ok.mean()), "success_rate_se": sh["se"], "success_rate_ci95": sh["ci95"],
              "mean_trials_to_success": float(st[ok].mean()) if ok.any() else None,
              "sd_trials_to_success": float(st[ok].std()) if ok.any() else None,
+             "trials_to_success_quartiles": quartiles(st[ok]),
              "trials_to_success": [int(t) if o else None for t, o in zip(st, ok)],
              "diverged_runs": int((res["status"] == 2).sum()),
              "goal_arrivals_mean": float(res["arrivals"].mean()),
@@ -97,12 +102,15 @@ def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
             s["mean_weights_at_success"] = dict(zip(("rho_G", "rho_B", "w_G", "w_B"),
                                                     res["weights"][ok].mean(axis=0).tolist()))
         summary["learners"][name] = s
+        shares[name], trials[name] = (int(ok.sum()), len(ok)), st[ok].tolist()
         atomic_save(os.path.join(out, f"fig14_{name}.npz"), **{k: v for k, v in res.items()})
+    # Which differences between the learners are significant (two-sided, 0.05): success shares by the
+    # pooled z test, trials to success by the Mann-Whitney U test.
+    summary["orderings"] = orderings(shares, trials, list(learners))
     summary["wall_time_s"] = round(time.monotonic() - t0, 1)
     from .plots import plot_fig14
-    plot_fig14(summary, os.path.join(out, "fig14.png"))
-    atomic_json(os.path.join(out, "summary.json"), summary)
-    return summary
+    plot_fig14(summary, os.path.join(out, "fig14.png"), footer(cfg, f"{runs} runs a learner"))
+    return finish(cfg, out, summary, started, core_s=round(sum(LAST_SWEEP["job_busy_s"]), 1))
 
 
 def record_run(cfg, run=0):
@@ -126,6 +134,7 @@ def first_successful_run(cfg, candidates=50):
 
 def fig15(cfg, out, run=0):
     """Weights against time of one combined run and of each learner alone."""
+    started = now()
     runs = {name: record_run(learner_cfg(cfg, name), run) for name in LEARNERS}
     summary = {"run": run, "learners": {}}
     for name, r in runs.items():
@@ -135,10 +144,10 @@ def fig15(cfg, out, run=0):
             "final_ratio": float(weight_ratio(r["final"])[0]),
             "goal_trials": int((r["ends"] == END_GOAL).sum())}
     from .plots import plot_robot_weights
-    plot_robot_weights(runs, os.path.join(out, "fig15.png"))
+    plot_robot_weights(runs, os.path.join(out, "fig15.png"), footer(cfg, f"run {run}"))
     atomic_save(os.path.join(out, "fig15.npz"), **{f"{n}_{k}": np.asarray(v) for n, r in runs.items()
                                                    for k, v in r.items() if isinstance(v, np.ndarray)})
-    _merge_summary(out, "fig15", summary)
+    _merge_summary(cfg, out, "fig15", summary, started)
     return summary, runs
 
 
@@ -165,6 +174,7 @@ CONTROLLERS = {"all weights": (True, True), "ICO zeroed (actor alone)": (False, 
 def fig17_20(cfg, out, run=0, n_headings=11, recorded=None):
     """Trajectories with the weights of one combined run at several times (Figs. 17-19) and at its
     end (Fig. 20), with all weights, the ICO part off and the actor part off."""
+    started = now()
     r = recorded or record_run(cfg, run)
     headings = np.linspace(-cfg["robot_sim"]["heading_range_deg"], cfg["robot_sim"]["heading_range_deg"], n_headings)
     marks = {"fig17_3e4_steps": 3e4, "fig19_state_I_7.5e4_steps": 7.5e4, "fig18_2e5_steps": 2e5}
@@ -200,13 +210,14 @@ def fig17_20(cfg, out, run=0, n_headings=11, recorded=None):
                                     "mean_path_s_to_goal": _mean_time(paths)}
     summary["states"]["paper_fig20_weights"] = st
     from .plots import plot_trajectories
-    plot_trajectories(cfg, panels, summary, os.path.join(out, "fig17_20.png"))
-    _merge_summary(out, "fig17_20", summary)
+    plot_trajectories(cfg, panels, summary, os.path.join(out, "fig17_20.png"),
+                      footer(cfg, f"run {run}, {n_headings} start headings"))
+    _merge_summary(cfg, out, "fig17_20", summary, started)
     return summary
 
 
-def _merge_summary(out, key, summary):
-    """Figs. 15 and 17-20 share one folder and one summary.json, a section each."""
+def _merge_summary(cfg, out, key, summary, started):
+    """Figs. 15 and 17-20 share one folder and one summary.json, a section each (and one provenance)."""
     import json
     path = os.path.join(out, "summary.json")
     doc = {}
@@ -214,6 +225,8 @@ def _merge_summary(out, key, summary):
         with open(path) as f:
             doc = json.load(f)
     doc[key] = summary
+    doc["provenance"] = provenance(cfg, doc.get("provenance", {}).get("started", started))
+    write_params(cfg, out)
     atomic_json(path, doc)
 
 

@@ -8,7 +8,8 @@ from numba import njit
 
 from ... import params as L
 from ...core.critic import n_bases
-from ...core.learners import ac_begin, ac_learn, act, decay_scale, ico_learn
+from ...core.ico import BEFORE_STEP
+from ...core.learners import ac_begin, ac_learn, act, decay_scale, ico_learn, ico_learn_seen
 from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix_weighted
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
@@ -23,11 +24,11 @@ from .world import (
     advance,
     bearing,
     drive,
+    learning_trial_done,
     proximity,
     reflex_of,
     reward_step,
     run_status,
-    starts_success_test,
     touches_wall,
     trial_end,
 )
@@ -84,7 +85,8 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
     Returns (end, steps, total, s_sig, arrived): arrived if the trial ended at a terminal step with
     positive reward (a goal arrival, which lowers the exploration). zeta: (zeta_ICO, zeta_RL) of the
     adaptive combination, learned in place outside check trials."""
-    y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n = scratch
+    y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, seen = scratch
+    before = int(P[L.ICO_TIMING]) == BEFORE_STEP
     dt = P[L.DT]
     ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
     prune = P[L.PRUNE]
@@ -115,6 +117,8 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
                                                     scale, ac_active, xp, mx)
         if weighted:
             u = mix_weighted(o_ico, o_rl, zeta[0], zeta[1])
+        if before:  # Eq. 2 at this state, before its step (ico_learner.reflex_timing)
+            ico_learn_seen(rho, z, seen, x0, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH], ico_act and not check)
         trace_row(trace, steps, dt, x, y, a, raw, u)
         if not math.isfinite(u):
             end = END_INVALID
@@ -137,7 +141,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
             delta, V, s_sig, inv_z = ac_learn(
                 v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
                 R, terminal, V, eps, sigma, s_sig, learn_ac, True, hp)
-        if ico_act and not check:
+        if ico_act and not check and not before:
             ico_learn(rho, z, x0, x0_n, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH])
         if weighted and not check:
             zeta[0], zeta[1] = adapt_zeta(zeta[0], zeta[1], o_ico, o_rl, adapt_signal(signal, R, x0_n, delta), eta,
@@ -158,7 +162,7 @@ def input_scales(raw):
 @njit(cache=True)
 def make_scratch(n_centres, Mb):
     return (np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_centres), np.empty(n_centres),
-            np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.zeros(2), np.zeros(2))
+            np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.zeros(2), np.zeros(2), np.zeros(2))
 
 
 @njit(cache=True, nogil=True)
@@ -173,7 +177,8 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
     no_trace = np.empty((0, 7))
     key = stream_key(seed, run, STREAM_EXPLORATION)
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
-    check_after = int(W[L.W_CHECK_AFTER])
+    check_after, test, need = int(W[L.W_CHECK_AFTER]), int(W[L.W_SUCCESS_TEST]), int(W[L.W_STREAK])
+    streak = 0
     max_trials = int(W[L.W_MAX_TRIALS])
     n_rec = rec.shape[0]
     total = 0
@@ -206,7 +211,8 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
         for k in range(rho.shape[0]):
             bad = bad or not (math.isfinite(rho[k]) and math.isfinite(w[k]))
         passed = -1
-        if not bad and starts_success_test(end, first_pass, check_after):
+        checks_next, streak, first_pass = learning_trial_done(end, first_pass, streak, trial, check_after, test, need)
+        if not bad and checks_next:
             passed = 0
             for j in range(checks.shape[0]):
                 ico_act = ico_on and n_all >= P[L.ICO_START] and not (comb == SEQUENTIAL and switched)

@@ -51,6 +51,7 @@ class RobotSim(SimRole):
         self.queue = []      # check headings still to run
         self.checking = False
         self.first_pass = 0
+        self.streak = 0  # learning trials in a row that reached the goal (success_test learning_trials)
         self.done = False
         self.status = None
         self.trial_log = []
@@ -158,8 +159,14 @@ class RobotSim(SimRole):
                 summary["success_test_passed"] = True
         else:
             self.learning += 1
-            if R.starts_success_test(end, self.first_pass, int(self.W[L.W_CHECK_AFTER])):
+            passed = self.first_pass
+            checks, self.streak, self.first_pass = R.learning_trial_done(
+                end, self.first_pass, self.streak, self.learning, int(self.W[L.W_CHECK_AFTER]),
+                int(self.W[L.W_SUCCESS_TEST]), int(self.W[L.W_STREAK]))
+            if checks:
                 self.queue = list(self.checks)
+            if self.first_pass and not passed:
+                summary["success_test_passed"] = True
         self.trial_log.append(summary)
         self.settle(RUNNING if self.queue else R.run_status(self.first_pass, self.stop, self.learning, self.max_trials))
         return summary

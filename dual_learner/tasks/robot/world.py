@@ -130,6 +130,26 @@ def starts_success_test(end, first_pass, check_after):
         check_after == CHECK_EVERY or (check_after == CHECK_GOAL and end == END_GOAL))
 
 
+# How the run's success is judged (robot_sim.success_test): check trials from fixed headings with
+# exploration and learning off, or a streak of learning trials (exploration on) that reach the goal.
+SUCCESS_CHECK_TRIALS, SUCCESS_LEARNING_TRIALS = 0, 1
+SUCCESS_TESTS = {"check_trials": SUCCESS_CHECK_TRIALS, "learning_trials": SUCCESS_LEARNING_TRIALS}
+
+
+@njit(cache=True, inline="always")
+def learning_trial_done(end, first_pass, streak, learning_trials, check_after, test, need):
+    """After a learning trial that ended with `end` (learning_trials: those run so far, this one
+    included): (whether the check trials follow, the streak of goal arrivals, first_pass). With the
+    learning-trial test the run has passed at the end of `need` learning trials in a row that reach
+    the goal; first_pass is then the learning trials run."""
+    if test == SUCCESS_LEARNING_TRIALS:
+        streak = streak + 1 if end == END_GOAL else 0
+        if first_pass == 0 and streak >= need:
+            first_pass = learning_trials
+        return False, streak, first_pass
+    return starts_success_test(end, first_pass, check_after), streak, first_pass
+
+
 @njit(cache=True, inline="always")
 def run_status(first_pass, stop_on_success, learning_trials, max_trials):
     """The run's status once no check trial is pending (RUNNING while it goes on); first_pass:
