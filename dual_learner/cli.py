@@ -64,7 +64,7 @@ def check_dask(spec):
 
 # Presets that hold only what they change, and the preset each one overlays.
 OVERLAYS = {"paper_range15": "paper", "authors_code": "paper", "robot_eq5_draw": "robot",
-            "robot_group_code": "robot"}
+            "robot_group_code": "robot", "robot_base": "robot"}
 # The robot subcommands' default: the preset that comes closest to Fig. 14 (docs/REPORT.md).
 ROBOT_DEFAULT = "robot_eq5_draw"
 

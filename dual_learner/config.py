@@ -172,6 +172,40 @@ SCHEMA = {
            slot="W_STREAK"),
         _p("stop_on_success", "bool", True, "The run ends when the success test passes (false: it goes on to "
            "max_trials and records the first pass).", slot="W_STOP"),
+        _p("interface", "str", "protocol", "protocol: the simulator of the learners' step protocol (observation, "
+           "command, trials); base: a differential-drive base only, as a Gazebo diff-drive robot is (cmd_vel in; odom, "
+           "scan and /clock out on a timer at real_time_factor; a reset service), which base_bridge drives.",
+           choices=("protocol", "base")),
+    ],
+    # base_bridge: the learners on a base's standard topics (odom, scan, cmd_vel); the world (goal,
+    # blue, start, sensing, drive) is robot_sim's section.
+    "base_bridge": [
+        _p("rate", "float", 0.0, "Observations a second, each from the latest odom [Hz]; 0: 1 / robot_sim.dt.",
+           lo=0.0, hi=1e4),
+        _p("max_linear", "float", 1.0, "cmd_vel's linear.x is clipped to +-this [m/s].", lo=0.0, hi=100.0, lo_open=True),
+        _p("max_angular", "float", 4.0, "cmd_vel's angular.z is clipped to +-this [rad/s].", lo=0.0, hi=100.0,
+           lo_open=True),
+        _p("odom_timeout", "float", 0.5, "No odom for this long [s, wall time]: a zero Twist, a warning, and the "
+           "trial paused until odom returns.", lo=0.0, hi=3600.0, lo_open=True),
+        _p("reset_service", "str", "robot_sim/reset", "The service that puts the base back at robot_sim.start after a "
+           "trial (relative to the namespace; Gazebo: /reset_world).",),
+        _p("reset_type", "str", "trigger", "Its type: std_srvs/srv/Trigger or std_srvs/srv/Empty.",
+           choices=("trigger", "empty")),
+        _p("reset_tolerance", "float", 0.05, "The base is back at the start when its odom is within this of "
+           "robot_sim.start [m].", lo=0.0, hi=100.0, lo_open=True),
+        _p("start_heading", "str", "reset", "A learning trial starts at the heading the reset gave (reset) or turns "
+           "in place to one drawn as robot_sim draws it (draw; for a reset that always gives one heading). Check "
+           "trials always turn to their fixed headings.", choices=("reset", "draw")),
+        _p("heading_tolerance_deg", "float", 2.0, "A turn to the start heading ends within this [deg].", lo=0.0,
+           hi=180.0, lo_open=True),
+        _p("turn_gain", "float", 3.0, "The turn's angular velocity per radian of heading error [1/s].", lo=0.0,
+           hi=1e3, lo_open=True),
+        _p("wall_source", "str", "arena", "A trial ends at a wall: from robot_sim's arena and the odom pose (arena), "
+           "from scan's nearest range (scan), or never (none).", choices=("arena", "scan", "none")),
+        _p("scan_margin", "float", 0.02, "wall_source scan: a wall is touched when a range is below robot_radius + this "
+           "[m].", lo=0.0, hi=100.0),
+        _p("latency_file", "str", "", "The time from each odom used to the cmd_vel of its command [s] is written here "
+           "(npz) on shutdown; empty: not kept."),
     ],
     "ico_learner": [
         _p("n_inputs", "int", 4, "Number of predictive inputs x_k.", lo=1, hi=64),
@@ -266,6 +300,7 @@ SECTIONS = tuple(SCHEMA)
 LIVE = {
     "cartpole_sim": {"command_timeout", "state_every", "clock_every"},
     "robot_sim": {"command_timeout", "state_every", "clock_every"},
+    "base_bridge": {"max_linear", "max_angular", "odom_timeout", "turn_gain"},
     "ico_learner": {"mu", "threshold"},
     "actor_critic": {"alpha", "lam", "tau", "xi", "v_max", "v_min", "sigma_rate", "noise_filter", "noise_decay",
                      "exploration_cap", "td_clip", "w_reset"},
@@ -277,7 +312,7 @@ def live_table():
     """docs/INTERFACE.md's table of the live parameters, made from LIVE (a test checks the doc)."""
     rows = [("`cartpole_sim`, `robot_sim`", LIVE["cartpole_sim"])] if LIVE["cartpole_sim"] == LIVE["robot_sim"] else [
         (f"`{s}`", LIVE[s]) for s in ("cartpole_sim", "robot_sim")]
-    rows += [(f"`{s}`", LIVE[s]) for s in SECTIONS if s not in ("cartpole_sim", "robot_sim")]
+    rows += [(f"`{s}`", LIVE[s]) for s in SECTIONS if s not in ("cartpole_sim", "robot_sim") and LIVE.get(s)]
     order = {s: [p.name for p in SCHEMA[s]] for s in SCHEMA}
     lines = ["| node | live parameters |", "|---|---|"]
     for label, names in rows:
@@ -527,9 +562,12 @@ def from_dict(doc, source="<dict>", cross=True, namespace=None, node=None, merge
 def to_dict(cfg):
     """Every parameter of every node as a parameter document (the graph-wide ones under /**),
     which `from_dict` reads back to the same Config: what a results folder or the harness keeps."""
-    doc = {WILDCARD: {PARAMS_KEY: {k: cfg[SECTIONS[0]][k] for k in SHARED}}}
+    # The parameters every node has (COMMON) under /** where all agree: rcl reads use_sim_time
+    # there for every node (a bare node name reaches only the root namespace in rcl's reading).
+    common = {p.name for p in COMMON if len({repr(cfg[s][p.name]) for s in SCHEMA}) == 1}
+    doc = {WILDCARD: {PARAMS_KEY: {p.name: cfg[SECTIONS[0]][p.name] for p in COMMON if p.name in common}}}
     for s in SCHEMA:
-        doc[s] = {PARAMS_KEY: {p.name: cfg[s][p.name] for p in COMMON + SCHEMA[s] if p.name not in SHARED}}
+        doc[s] = {PARAMS_KEY: {p.name: cfg[s][p.name] for p in COMMON + SCHEMA[s] if p.name not in common}}
     return doc
 
 

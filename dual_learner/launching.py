@@ -25,13 +25,15 @@ ARGUMENTS = (
 NODE_PARAMETERS = ("params_file", "overlay_file", {"use_ico": "use_ico", "use_rl": "use_rl"})
 
 
-def nodes(simulator):
-    """(executable, the launch argument that must be true for it to start, or None) of a graph."""
-    return [(exe, SWITCHES.get(exe)) for exe in (simulator,) + LEARNERS]
+def nodes(simulator, extra=()):
+    """(executable, the launch argument that must be true for it to start, or None) of a graph:
+    the simulator, any extra node (robot_base's base_bridge), the learners and the mixer."""
+    return [(exe, SWITCHES.get(exe)) for exe in (simulator,) + tuple(extra) + LEARNERS]
 
 
-def graph(simulator, default_params, default_namespace):
-    """A LaunchDescription with the arguments of ARGUMENTS."""
+def graph(simulator, default_params, default_namespace, default_overlay=None, extra=()):
+    """A LaunchDescription with the arguments of ARGUMENTS (default_overlay: overlay_file's default,
+    an installed preset, instead of none)."""
     from ament_index_python.packages import get_package_share_directory
     from launch.actions import DeclareLaunchArgument
     from launch.conditions import IfCondition
@@ -42,13 +44,15 @@ def graph(simulator, default_params, default_namespace):
 
     share = get_package_share_directory("dual_learner")
     own = {"params_file": os.path.join(share, "config", default_params), "namespace": default_namespace}
+    if default_overlay:
+        own["overlay_file"] = os.path.join(share, "config", default_overlay)
     arg = {name: LaunchConfiguration(name) for name, _, _ in ARGUMENTS}
     ld = LaunchDescription([
-        DeclareLaunchArgument(name, default_value=own[name] if default is None else arg.get(default, default),
+        DeclareLaunchArgument(name, default_value=own[name] if name in own else arg.get(default, default),
                               description=text)
         for name, default, text in ARGUMENTS])
     params = [arg[p] if isinstance(p, str) else {k: arg[v] for k, v in p.items()} for p in NODE_PARAMETERS]
-    for exe, switch in nodes(simulator):
+    for exe, switch in nodes(simulator, extra):
         ld.add_action(Node(package="dual_learner", executable=exe, name=exe, namespace=arg["namespace"],
                            output="screen", parameters=params,
                            condition=IfCondition(arg[switch]) if switch else None))

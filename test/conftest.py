@@ -27,7 +27,7 @@ def ros_domain():
         yield dom
 
 
-ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py"}
+ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py", "test_bridge_graph.py"}
 
 
 def pytest_collection_modifyitems(items):

@@ -18,8 +18,8 @@ LAUNCH_FILES = sorted(glob.glob(os.path.join(ROOT, "launch", "*.launch.py")))
 
 def _constants(path):
     tree = ast.parse(open(path).read())
-    return {t.id: node.value.value for node in tree.body if isinstance(node, ast.Assign)
-            for t in node.targets if isinstance(t, ast.Name) and isinstance(node.value, ast.Constant)}
+    return {t.id: ast.literal_eval(node.value) for node in tree.body if isinstance(node, ast.Assign)
+            for t in node.targets if isinstance(t, ast.Name) and isinstance(node.value, (ast.Constant, ast.Tuple))}
 
 
 def _console_scripts():
@@ -39,7 +39,8 @@ def test_each_node_script_installs_the_signal_handlers_before_anything_else():
 
 
 def test_launch_files_name_installed_executables_and_configs():
-    assert {os.path.basename(p) for p in LAUNCH_FILES} == {"cartpole.launch.py", "robot.launch.py"}
+    assert {os.path.basename(p) for p in LAUNCH_FILES} == {"cartpole.launch.py", "robot.launch.py",
+                                                          "robot_base.launch.py"}
     scripts = _console_scripts()
     assert set(launching.LEARNERS) <= scripts
     assert set(launching.SWITCHES) <= set(launching.LEARNERS)
@@ -48,6 +49,7 @@ def test_launch_files_name_installed_executables_and_configs():
         c = _constants(path)
         assert c["SIMULATOR"] in scripts, path
         assert os.path.exists(os.path.join(CONFIG, c["PARAMS"])), path
+        assert "OVERLAY" not in c or os.path.exists(os.path.join(CONFIG, c["OVERLAY"])), path
         sims.add(c["SIMULATOR"])
     assert sims == {"cartpole_sim", "robot_sim"}
     # setup.py installs them where `ros2 launch dual_learner <file>` looks.
@@ -63,4 +65,4 @@ def test_launch_descriptions_build(monkeypatch):
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
         ld = mod.generate_launch_description()
-        assert len(ld.entities) == 5 + 1 + len(launching.LEARNERS)
+        assert len(ld.entities) == 5 + 1 + len(launching.LEARNERS) + ("robot_base" in path)

@@ -14,7 +14,7 @@ from dual_learner.tools.harness import Graph  # noqa: E402
 
 from .conftest import ROOT  # noqa: E402
 
-EXECUTABLES = ("cartpole_sim", "robot_sim", "ico_learner", "actor_critic", "mixer", "recorder")
+from dual_learner.nodes import EXECUTABLES  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -66,8 +66,8 @@ def test_installed_executable_runs(install_prefix):
 def _launch_constants(path):
     import ast
     tree = ast.parse(open(path).read())
-    return {t.id: node.value.value for node in tree.body if isinstance(node, ast.Assign)
-            for t in node.targets if isinstance(t, ast.Name) and isinstance(node.value, ast.Constant)}
+    return {t.id: ast.literal_eval(node.value) for node in tree.body if isinstance(node, ast.Assign)
+            for t in node.targets if isinstance(t, ast.Name) and isinstance(node.value, (ast.Constant, ast.Tuple))}
 
 
 def launch_ros_commands(prefix, launch_file, arguments, tmp):
@@ -82,11 +82,13 @@ def launch_ros_commands(prefix, launch_file, arguments, tmp):
     c = _launch_constants(launch_file)
     share = os.path.join(prefix, "share", "dual_learner")
     own = {"params_file": os.path.join(share, "config", c["PARAMS"]), "namespace": c["NAMESPACE"]}
+    if "OVERLAY" in c:
+        own["overlay_file"] = os.path.join(share, "config", c["OVERLAY"])
     values = {}
     for name, default, _ in launching.ARGUMENTS:
-        values[name] = arguments.get(name, own[name] if default is None else values.get(default, default))
+        values[name] = arguments.get(name, own[name] if name in own else values.get(default, default))
     commands = {}
-    for exe, switch in launching.nodes(c["SIMULATOR"]):
+    for exe, switch in launching.nodes(c["SIMULATOR"], c.get("EXTRA", ())):
         if switch and values[switch].lower() not in ("true", "1"):  # IfCondition
             continue
         ns = values["namespace"]

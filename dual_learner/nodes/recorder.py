@@ -24,17 +24,21 @@ TYPES = {
     "rl_weights": "sensor_msgs/msg/JointState", "trial_summary": "std_msgs/msg/String",
     "run_summary": "std_msgs/msg/String", "trial_stats": "std_msgs/msg/Float64MultiArray",
     "odom": "nav_msgs/msg/Odometry", "ir": "sensor_msgs/msg/LaserScan", "/clock": "rosgraph_msgs/msg/Clock",
-    "mixer_weights": "sensor_msgs/msg/JointState",
+    "mixer_weights": "sensor_msgs/msg/JointState", "scan": "sensor_msgs/msg/LaserScan",
+    "cmd_vel": "geometry_msgs/msg/Twist",
 }
 GRAPH_TOPICS = ["observation", "command", "o_ico", "o_rl", "ico_weights", "rl_weights", "trial_stats", "run_summary",
                 "trial_summary"]
 # Each task's own state topics (a cart-pole bag has no odom).
 TASK_TOPICS = {"cartpole": ["joint_states"], "robot": ["odom", "ir"]}
+BASE_TOPICS = ["odom", "scan", "cmd_vel"]  # a base's standard topics (robot_sim.interface base)
 ROS_DISTRO = "kilted"  # the distribution of the rclpy wheels and of the typestore below
 
 
 def default_topics(cfg):
-    topics = GRAPH_TOPICS + TASK_TOPICS[cfg["mixer"]["task"]]
+    task = cfg["mixer"]["task"]
+    base = task == "robot" and cfg["robot_sim"]["interface"] == "base"
+    topics = GRAPH_TOPICS + (BASE_TOPICS if base else TASK_TOPICS[task])
     if cfg["mixer"]["combination"] == "adaptive":
         topics.append("mixer_weights")
     return topics

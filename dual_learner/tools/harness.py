@@ -96,7 +96,9 @@ class Graph:
         # The task's simulator (cartpole_sim or robot_sim), in a namespace named after the task.
         self.namespace = namespace or "/" + cfg["mixer"]["task"]
         use = {"ico_learner": cfg["mixer"]["use_ico"], "actor_critic": cfg["mixer"]["use_rl"]}
-        self.nodes = list(nodes) if nodes is not None else [self.sim] + [n for n in LEARNER_NODES if use.get(n, True)]
+        bridge = ["base_bridge"] if self.sim == "robot_sim" and cfg["robot_sim"]["interface"] == "base" else []
+        self.nodes = (list(nodes) if nodes is not None
+                      else [self.sim] + bridge + [n for n in LEARNER_NODES if use.get(n, True)])
         if record is not None:
             self.nodes.append("recorder")
         self._domain_lock = None

@@ -25,7 +25,9 @@ done
 (cd "$out" && patch --batch -s -p1 < "$here/learner.patch")
 for learner in combination acrl ico; do
   # -w: the 2010 program's implicit declarations (time, glut_loop) are warnings in C99.
-  gcc -std=gnu99 -O2 -w -D"$learner" -o "$out/cart_pole_$learner" "$out/cart_pole.c" "$out/NGnet.c" \
-      "$here/headless.c" -lm
+  # quiet.h compiles printf out (a dozen console lines a step; the learning is the same, bit for
+  # bit); the per-step data files go to /dev/null (compare.py sees to that).
+  gcc -std=gnu99 -O2 -w -D"$learner" -include "$here/quiet.h" -o "$out/cart_pole_$learner" "$out/cart_pole.c" \
+      "$out/NGnet.c" "$here/headless.c" -lm
 done
 echo "built $out/cart_pole_combination, cart_pole_acrl, cart_pole_ico"

@@ -6,10 +6,10 @@ import numpy as np
 from ... import params as L
 from ...params import pack
 from ...roles import Observation
-from ..common import RUNNING, SimRole
+from .trials import RobotTrials
 
 
-class RobotSim(SimRole):
+class RobotSim:
     """The mobile robot of Sec. 5.2 in pymunk: a kinematic disc driven by the differential drive,
     the arena's walls as static segments (contact by pymunk's shape query), the IR sensors as
     pymunk ray queries. The pose is integrated by pymunk; the sensors and rules are the core's, so
@@ -28,12 +28,9 @@ class RobotSim(SimRole):
         self.pk = pack(cfg, cartpole=False)
         self.P = self.pk.P
         self.W, self.checks = pack_world(cfg)
-        self.seed, self.run = c["seed"], c["run"]
         self.dt = c["dt"]
         self.ir_range = c["ir_range"]
         self.max_steps = int(self.W[L.W_MAX_STEPS])
-        self.max_trials = c["max_trials"]
-        self.stop = c["stop_on_success"]
         self.space = pymunk.Space()
         half = 0.5 * c["arena_size"]
         corners = [(-half, -half), (half, -half), (half, half), (-half, half)]
@@ -46,28 +43,26 @@ class RobotSim(SimRole):
         self.space.add(self.body, self.shape, *self.walls)
         self.ray_filter = pymunk.ShapeFilter(mask=self.WALLS)
         self.total = 0
-        self.trial = 0       # learning and check trials
-        self.learning = 0    # learning trials
-        self.queue = []      # check headings still to run
-        self.checking = False
-        self.first_pass = 0
-        self.streak = 0  # learning trials in a row that reached the goal (success_test learning_trials)
-        self.done = False
-        self.status = None
-        self.trial_log = []
+        self.trials = RobotTrials(cfg, self.W, self.checks)
         self.u = 0.0
         self._start_trial()
 
+    # The run's bookkeeping (trials.RobotTrials), as the node and the tests read it.
+    trial = property(lambda self: self.trials.trial)
+    learning = property(lambda self: self.trials.learning)
+    checking = property(lambda self: self.trials.checking)
+    first_pass = property(lambda self: self.trials.first_pass)
+    done = property(lambda self: self.trials.done)
+    status = property(lambda self: self.trials.status)
+    trial_log = property(lambda self: self.trials.log)
+
+    def next_trial(self):
+        if not self.done:
+            self._start_trial()
+
     def _start_trial(self):
-        from .kernel import start_heading
-        self.checking = bool(self.queue)
-        heading = (self.W[L.W_HEAD] + self.queue[0] if self.checking
-                   else start_heading(self.W, self.seed, self.run, self.learning))
-        self.body.position = (self.W[L.W_SX], self.W[L.W_SY])
-        self.body.angle = heading
-        self.body.velocity = (0.0, 0.0)
-        self.body.angular_velocity = 0.0
-        self.space.reindex_shapes_for_body(self.body)
+        heading = self.trials.next_heading()
+        self.place(self.W[L.W_SX], self.W[L.W_SY], heading)
         self.heading0 = heading
         self.obs_trial = self.trial
         self.steps = 0
@@ -96,6 +91,21 @@ class RobotSim(SimRole):
         """(forward speed, yaw rate) for the command u."""
         W = self.W
         return self.R.drive(u, W[L.W_SPEED], W[L.W_BASE], W[L.W_UCLIP])
+
+    def move(self, v, om):
+        """One step of dt at forward speed v and yaw rate om (pymunk integrates the pose)."""
+        a = self.body.angle
+        self.body.velocity = (v * math.cos(a), v * math.sin(a))
+        self.body.angular_velocity = om
+        self.space.step(self.dt)
+
+    def place(self, x, y, heading):
+        """The body at (x, y) with `heading`, at rest (a reset of the base)."""
+        self.body.position = (x, y)
+        self.body.angle = heading
+        self.body.velocity = (0.0, 0.0)
+        self.body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(self.body)
 
     def touching_wall(self):
         return bool(self.space.shape_query(self.shape))
@@ -128,11 +138,7 @@ class RobotSim(SimRole):
             self.terminal = self.last = True
             self.reward = 0.0
             return self._end(R.END_INVALID)
-        v, om = self.velocity(u)
-        a = self.body.angle
-        self.body.velocity = (v * math.cos(a), v * math.sin(a))
-        self.body.angular_velocity = om
-        self.space.step(self.dt)
+        self.move(*self.velocity(u))
         self.total += 1
         self.steps += 1
         dg_prev, db_prev = self.D
@@ -147,30 +153,7 @@ class RobotSim(SimRole):
         return self._end(end)
 
     def _end(self, end):
-        R = self.R
-        summary = {"trial": self.trial, "learning_trial": self.learning, "check_trial": self.checking,
-                   "steps": self.steps, "end": R.END_NAMES[end], "success": end == R.END_GOAL,
-                   "heading_deg": math.degrees(self.heading0), "total_steps": self.total}
-        self.trial += 1
-        if self.checking:
-            self.queue = self.queue[1:] if end == R.END_GOAL else []
-            if end == R.END_GOAL and not self.queue:
-                self.first_pass = self.learning
-                summary["success_test_passed"] = True
-        else:
-            self.learning += 1
-            passed = self.first_pass
-            checks, self.streak, self.first_pass = R.learning_trial_done(
-                end, self.first_pass, self.streak, self.learning, int(self.W[L.W_CHECK_AFTER]),
-                int(self.W[L.W_SUCCESS_TEST]), int(self.W[L.W_STREAK]))
-            if checks:
-                self.queue = list(self.checks)
-            if self.first_pass and not passed:
-                summary["success_test_passed"] = True
-        self.trial_log.append(summary)
-        self.settle(RUNNING if self.queue else R.run_status(self.first_pass, self.stop, self.learning, self.max_trials))
-        return summary
+        return self.trials.end(end, self.steps, self.heading0, self.total)
 
     def run_summary(self):
-        return {"status": self.status, "trials": self.learning, "success_trial": self.first_pass,
-                "all_trials": self.trial, "total_steps": self.total}
+        return self.trials.run_summary(self.total)

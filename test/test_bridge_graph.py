@@ -1,0 +1,111 @@
+"""The learners on a base's standard topics through base_bridge, as separate processes: a run on
+robot_sim's base face recorded as a bag; the bridge alone against a stand-in base, for its safety
+(zero Twist on shutdown, on a NaN command, without odom; cmd_vel within its limits) and its warnings."""
+import json
+import math
+import os
+import signal
+
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from geometry_msgs.msg import Twist  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+
+from dual_learner.cli import preset_paths  # noqa: E402
+from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
+
+
+def test_a_run_through_the_bridge_is_recorded_as_a_bag(ros_graph, tmp_path):
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+    bag = tmp_path / "bag"
+    g = ros_graph(preset_paths("robot_base"), overrides={"robot_sim.max_trials": 3, "robot_sim.real_time_factor": 4.0},
+                  record=str(bag))
+    assert g.nodes[:2] == ["robot_sim", "base_bridge"]
+    g.wait_for(lambda: g.run_summary() is not None, 600, "the run's end")
+    summary = g.run_summary()
+    g.wait_for(lambda: len(g.trials) == summary["all_trials"], 30, "every trial summary")
+    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 60, "the graph shut down")
+    assert all(p.returncode == 0 for p in g.procs.values()), {n: g.log(n)[-1500:] for n in g.procs}
+    assert summary["trials"] == 3 or summary["status"] == "success"
+    # Every trial began after a reset of the base.
+    assert g.log("robot_sim").count("reset to") >= len(g.trials)
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
+        topics = {c.topic: c.msgtype for c in reader.connections}
+        assert topics["/robot/cmd_vel"] == "geometry_msgs/msg/Twist" and topics["/robot/odom"] == "nav_msgs/msg/Odometry"
+        got = {}
+        for conn, _t, raw in reader.messages():
+            got.setdefault(conn.topic, []).append(reader.deserialize(raw, conn.msgtype))
+    assert len(got["/robot/odom"]) > 100 and len(got["/robot/cmd_vel"]) > 100
+    assert [m.data for m in got["/robot/trial_summary"]] == [m.data for m in g.trials]
+    turning = [m.angular.z for m in got["/robot/cmd_vel"]]
+    assert max(abs(w) for w in turning) <= g.cfg["base_bridge"]["max_angular"] and any(w != 0.0 for w in turning)
+
+
+def _odom(x, y, yaw):
+    m = Odometry()
+    m.header.frame_id = "odom"
+    m.pose.pose.position.x, m.pose.pose.position.y = float(x), float(y)
+    m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return m
+
+
+def test_the_bridge_never_drives_blind(ros_graph):
+    cfg_over = {"base_bridge.max_angular": 1.0, "base_bridge.odom_timeout": 0.3, "/**.use_sim_time": False,
+                "robot_sim.check_after": "never", "/**.use_rl": False}
+    g = ros_graph(preset_paths("robot_base"), overrides=cfg_over, nodes=["base_bridge"])
+    g.stand_in_for_learners()
+    cmd = g.record("cmd_vel", Twist)
+    obs = g.record("observation", JointState)
+    command = g.publisher("command", JointState)
+    odom = g.publisher("odom", Odometry)
+    # No odom publisher and no reset service yet: it warns, naming them, and stops the base.
+    g.wait_for(lambda: "no odom on /robot/odom" in g.log("base_bridge"), 60, "the odom warning")
+    g.wait_for(lambda: len(cmd) > 0, 30, "a cmd_vel")
+    assert all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in cmd)
+    sx, sy = g.cfg["robot_sim"]["start"]
+    g.wait_for(lambda: (odom.publish(_odom(sx, sy, 1.0)), "the reset service /robot/robot_sim/reset (trigger) is "
+                        "not there" in g.log("base_bridge"))[1], 60, "the reset warning")
+    assert not obs and all(m.angular.z == 0.0 for m in cmd)  # it waits, without driving
+    resets = []
+
+    def on_reset(_req, resp):
+        resets.append(1)
+        resp.success = True
+        return resp
+    g.node.create_service(Trigger, "robot_sim/reset", on_reset)
+    g.wait_for(lambda: (odom.publish(_odom(sx, sy, 1.0)), len(obs) >= 1)[1], 60, "the first observation")
+    assert resets and dict(zip(obs[0].name, obs[0].position))["first"] == 1.0
+    # A command becomes cmd_vel within the limits (u = 1: yaw rate -4 speed / wheel_base, clipped to -1).
+    n = len(cmd)
+    m = JointState(name=["o_com"], position=[1.0])
+    m.header = obs[-1].header
+    g.wait_for(lambda: (command.publish(m), odom.publish(_odom(sx, sy, 1.0)),
+                        any(c.angular.z != 0.0 for c in cmd[n:]))[2], 30, "a driving cmd_vel")
+    driving = next(c for c in cmd[n:] if c.angular.z != 0.0)
+    assert driving.angular.z == -1.0 and driving.linear.x == pytest.approx(g.cfg["robot_sim"]["speed"])
+    # A NaN command: a zero Twist at once, and the trial ends as invalid.
+    n = len(cmd)
+    nan = JointState(name=["o_com"], position=[float("nan")])
+    nan.header = obs[-1].header
+    g.wait_for(lambda: (command.publish(nan), odom.publish(_odom(sx, sy, 1.0)),
+                        any(json.loads(t.data)["end"] == "invalid command" for t in g.trials))[2], 30,
+               "the trial's end")
+    g.wait_for(lambda: any(c.linear.x == 0.0 and c.angular.z == 0.0 for c in cmd[n:]), 10, "the zero Twist")
+    g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 10, "the base stopped")
+    assert "is not finite" in g.log("base_bridge")
+    # Odom stops: a zero Twist, a warning, and no observation until it comes back.
+    g.wait_for(lambda: g.log("base_bridge").count("no odom on") >= 2, 30, "the second odom warning")
+    k = len(obs)
+    assert cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0
+    g.wait_for(lambda: (odom.publish(_odom(sx, sy, 1.0)), "odom is back" in g.log("base_bridge"))[1], 30, "odom back")
+    assert len(obs) >= k
+    # Shutdown: the last cmd_vel is a zero Twist.
+    n = len(cmd)
+    g.wait_for(lambda: (command.publish(m), odom.publish(_odom(sx, sy, 1.0)), len(cmd) > n + 2)[2], 30, "commands")
+    os.killpg(g.procs["base_bridge"].pid, signal.SIGINT)
+    assert g.procs["base_bridge"].wait(30) == 0
+    g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 10, "the stop")
