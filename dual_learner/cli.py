@@ -30,21 +30,21 @@ def preset_names():
 
 def check_out(out):
     """--out must be a folder this user can create or write into: refused before any work (a
-    results folder that fails at the end loses the whole run)."""
+    results folder that fails at the end loses the whole run). Tried with a temporary file in the
+    folder or its nearest existing parent (permissions alone say nothing for root or a read-only
+    mount); nothing stays behind."""
+    import tempfile
     path = os.path.abspath(out)
-    if os.path.exists(path):
-        if not os.path.isdir(path):
-            raise ConfigError(f"--out {out}: exists and is not a folder")
-        if not os.access(path, os.W_OK | os.X_OK):
-            raise ConfigError(f"--out {out}: the folder is not writable")
-        return
-    parent = os.path.dirname(path)
-    while not os.path.exists(parent):
-        parent = os.path.dirname(parent)
-    if not os.path.isdir(parent):
-        raise ConfigError(f"--out {out}: {parent} is a file, not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise ConfigError(f"--out {out}: cannot create it ({parent} is not writable)")
+    base = path
+    while not os.path.exists(base):
+        base = os.path.dirname(base)
+    if not os.path.isdir(base):
+        raise ConfigError(f"--out {out}: {base} is a file, not a folder")
+    try:
+        with tempfile.TemporaryFile(dir=base):
+            pass
+    except OSError as exc:
+        raise ConfigError(f"--out {out}: cannot write into {base} ({exc.strerror})") from None
 
 
 def check_dask(spec):

@@ -10,11 +10,10 @@ import pytest
 pytest.importorskip("rclpy")
 from sensor_msgs.msg import JointState  # noqa: E402
 
+from dual_learner.nodes import EXECUTABLES  # noqa: E402
 from dual_learner.tools.harness import Graph  # noqa: E402
 
 from .conftest import ROOT  # noqa: E402
-
-from dual_learner.nodes import EXECUTABLES  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -138,3 +137,27 @@ def test_the_launch_files_command_lines_run_the_graph(install_prefix, tmp_path, 
         assert all(c == 0 for c in codes.values()), (codes, logs)
         summary = __import__("json").loads(runs[-1].data)
         assert summary["trials"] == 3 and summary["status"] == "trial_limit"
+
+
+@pytest.mark.parametrize("delay", [0.4, 0.6, 0.8, 1.0, 1.3, 1.7, 2.2, 3.0])
+def test_ctrl_c_in_an_installed_nodes_first_seconds_is_clean(install_prefix, delay):
+    """`ros2 run`'s executable (lib/dual_learner/<name>, from bin/) imports the package's signal
+    handlers before anything else: a Ctrl-C while it still imports numpy, rclpy and numba, or while
+    its node starts, exits with status 0 and no traceback (the setuptools wrapper spent its first
+    ~0.15 s in importlib.metadata, where it was a KeyboardInterrupt)."""
+    import signal
+    import time
+
+    from dual_learner.tools.harness import held_domain
+    exe = os.path.join(install_prefix, "lib", "dual_learner", "mixer")
+    params = os.path.join(install_prefix, "share", "dual_learner", "config", "paper.yaml")
+    site = os.path.join(install_prefix, "lib", f"python{sys.version_info[0]}.{sys.version_info[1]}", "site-packages")
+    with held_domain() as dom:
+        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                   PYTHONPATH=site, AMENT_PREFIX_PATH=install_prefix)
+        p = subprocess.Popen([exe, "--ros-args", "--params-file", params], env=env, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    assert p.returncode == 0 and "Traceback" not in err, (p.returncode, err[-2000:])

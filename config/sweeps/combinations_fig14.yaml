@@ -1,9 +1,9 @@
 # The three combinations on the robot, with the recommended robot preset `robot_eq5_draw`:
-# Fig. 14's success rate, trials to success and weight ratio of the combined learner, 50 runs each
+# Fig. 14's success rate, trials to success and weight ratio of the combined learner, 200 runs each
 # (docs/REPORT.md, "Beyond the paper"). The switch counts check trials, as start_trial does.
 base: robot_eq5_draw
 learners: [combined]
-runs: 50
+runs: 200
 variants:
   - {label: "parallel (Eq. 10, the paper's)"}
   - {label: "sequential, switch at trial 20", set: {/**.combination: sequential, /**.switch_trial: 20}}

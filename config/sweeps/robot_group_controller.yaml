@@ -1,8 +1,8 @@
 # The group's robot controller (docs/OPEN_CHOICES.md), where this world's parameters can
-# express it, one change at a time and together, against the `robot` preset; 50 runs each.
+# express it, one change at a time and together, against the `robot` preset; 200 runs each.
 base: robot
 learners: [combined, actor_critic, ico]
-runs: 50
+runs: 200
 variants:
   - label: "`robot` (config/robot.yaml)"
   - label: "white exploration noise (noise_filter 1)"

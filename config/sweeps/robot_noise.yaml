@@ -1,8 +1,8 @@
 # The low-pass exploration noise's two effects apart: its small amplitude and its correlation
-# with phi (the filter's output sd per unit draw is (0.01 / 1.99)^0.5 = 0.071); 50 runs each.
+# with phi (the filter's output sd per unit draw is (0.01 / 1.99)^0.5 = 0.071); 200 runs each.
 base: robot
 learners: [combined, actor_critic, ico]
-runs: 50
+runs: 200
 variants:
   - label: "low-pass (the preset)"
   - label: "white"

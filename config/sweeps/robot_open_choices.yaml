@@ -1,9 +1,9 @@
 # The robot task's open choices, one at a time against the `robot` preset (docs/REPORT.md):
-# Fig. 14's success rates, trials to success and the combined learner's weight ratio, 50 runs
+# Fig. 14's success rates, trials to success and the combined learner's weight ratio, 200 runs
 # per learner and variant.
 base: robot
 learners: [combined, actor_critic, ico]
-runs: 50
+runs: 200
 variants:
   - label: "`robot` (config/robot.yaml)"
   - label: "success test only after a goal arrival"

@@ -1,8 +1,8 @@
 # Remedies for the orbiting actor of the `robot` preset (docs/REPORT.md, "Remedies scanned"):
-# readings of open choices first, then departures from the text; 50 runs per learner and variant.
+# readings of open choices first, then departures from the text; 200 runs per learner and variant.
 base: robot
 learners: [combined, actor_critic, ico]
-runs: 50
+runs: 200
 variants:
   - label: "`robot`"
   - label: "reading: filter constant 0.05"

@@ -307,16 +307,18 @@ def run_jobs(jobs, threads=None, progress=True, label=None):
             res = jobs[ji].call(a, b)
             return item, res, time.perf_counter() - t
 
-        with ThreadPoolExecutor(max_workers=threads) as ex:
-            futs = [ex.submit(work, it) for it in todo]
-            try:
-                for fut in as_completed(futs):
-                    (ji, ci, _, _, path), res, dt = fut.result()
-                    keep(ji, ci, path, res, dt)
-            except BaseException:
-                for f in futs:
-                    f.cancel()
-                raise
+        ex = ThreadPoolExecutor(max_workers=threads)
+        futs = [ex.submit(work, it) for it in todo]
+        try:
+            for fut in as_completed(futs):
+                (ji, ci, _, _, path), res, dt = fut.result()
+                keep(ji, ci, path, res, dt)
+        except BaseException:
+            # Ctrl-C: the waiting chunks are dropped and the running ones not waited for (the
+            # caller leaves; every kept chunk was written whole).
+            ex.shutdown(wait=False, cancel_futures=True)
+            raise
+        ex.shutdown()
     LAST_SWEEP.update(threads=threads, elapsed_s=time.perf_counter() - t0,
                       busy_s=sum(busy) if threads else None, chunks=len(todo), job_busy_s=busy,
                       resumed_runs=total - sum(b - a for _, _, a, b, _ in todo))

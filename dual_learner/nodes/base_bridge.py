@@ -53,6 +53,7 @@ class BaseBridgeNode(SchemaNode):
         self.reset_asked = 0.0
         self.pending = None      # stamp of the observation awaiting its command
         self.latency = []        # odom in -> cmd_vel out [s], per command (bench_bridge.py)
+        self.ticks = self.late = 0  # observations that wanted a command, and those whose command came late
         self.obs_odom_at = None
         self.last_ns = 0
         self.n_learners = int(self.cfg["mixer"]["use_ico"]) + int(self.cfg["mixer"]["use_rl"])
@@ -190,8 +191,11 @@ class BaseBridgeNode(SchemaNode):
         st = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
         self.obs_pub.publish(observation_msg(st, obs))
         if not obs.last:
+            self.ticks += 1
+            self.late += self.pending is not None  # the last observation's command has not come yet
             self.pending, self.obs_odom_at = stamp_key(st), self.odom_at
             return
+        self.pending = None
         self.drive()
         self.publish_trial(summary)
         if self.bridge.phase == DONE:
@@ -236,7 +240,7 @@ class BaseBridgeNode(SchemaNode):
             import numpy as np
 
             from ..io import atomic_save
-            atomic_save(b["latency_file"], latency_s=np.array(self.latency))
+            atomic_save(b["latency_file"], latency_s=np.array(self.latency), ticks=self.ticks, late=self.late)
 
 
 def main(args=None):

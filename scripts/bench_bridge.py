@@ -1,0 +1,153 @@
+"""The base bridge measured (not a test): its latency, odom in to cmd_vel out, and how fast a graph
+through it keeps up; then learning runs through it beside the batch engine's runs of the same preset.
+
+    python scripts/bench_bridge.py latency [--factors 1 2 4 8 16] [--seconds 40]
+    python scripts/bench_bridge.py learning --factor 1 --runs 20 [--parallel 3] [--preset robot_base]
+        [--out docs/results/robot/bridge]
+
+latency: the robot_base graph (robot_sim's base face, base_bridge at 100 Hz of sim time, the learners
+and the mixer) runs `seconds` of wall time at each real-time factor. The bridge records, for every
+command, the wall time from the odom its observation came from to the cmd_vel it sent
+(base_bridge.latency_file), and the ticks whose command had not come by the next tick (late). A
+factor keeps up while nearly every command comes within its tick (late below 5 %).
+
+learning: `runs` learning runs (run indices 0..runs-1) through the bridge at one factor, `parallel` graphs
+at a time, each in its own ROS domain; the success share with its binomial error and the learning
+trials to success, beside the engine's Fig. 14 runs of the same preset (the lockstep engine: robot_sim's
+protocol, no latency). Writes OUT/bridge_factor<F>.json."""
+import argparse
+import json
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+
+def _graph_run(preset, overrides, timeout, log_dir, stop_after=None):
+    """One graph through the bridge: its run summary and trial summaries (and the latency file's
+    contents), stopped by SIGINT after stop_after seconds if given."""
+    from dual_learner.cli import preset_paths
+    from dual_learner.tools.harness import Graph
+    lat = os.path.join(log_dir, "latency.npz")
+    g = Graph(preset_paths(preset), overrides={**overrides, "base_bridge.latency_file": lat}, log_dir=log_dir)
+    t0 = time.monotonic()
+    with g:
+        if stop_after:
+            g.wait_for(lambda: time.monotonic() - t0 > stop_after or g.run_summary() is not None, stop_after + 60,
+                       "the measuring window")
+        else:
+            g.wait_for(lambda: g.run_summary() is not None, timeout, "the run's end")
+            summary = g.run_summary()
+            g.wait_for(lambda: len(g.trials) >= summary["all_trials"], 30, "every trial summary")
+        trials = [json.loads(m.data) for m in g.trials]
+        summary = g.run_summary()
+    wall = time.monotonic() - t0
+    out = {"summary": summary, "trials": trials, "wall_s": wall}
+    if os.path.exists(lat):
+        with np.load(lat) as z:
+            out["latency_s"] = z["latency_s"].tolist()
+            out["late"] = int(z["late"]) if "late" in z.files else None
+            out["ticks"] = int(z["ticks"]) if "ticks" in z.files else None
+    return out
+
+
+def latency(args):
+    import tempfile
+    print("| real-time factor | commands | latency median [ms] | 99th percentile [ms] | late ticks |")
+    print("|---|---|---|---|---|")
+    rows = []
+    for f in args.factors:
+        d = tempfile.mkdtemp(prefix="bench_bridge_")
+        r = _graph_run(args.preset, {"robot_sim.real_time_factor": float(f), "robot_sim.max_trials": 1000},
+                       None, d, stop_after=args.seconds)
+        lat = np.array(r.get("latency_s", [])) * 1e3
+        late = r["late"] / r["ticks"] if r.get("ticks") else float("nan")
+        rows.append({"factor": f, "commands": len(lat), "median_ms": float(np.median(lat)) if lat.size else None,
+                     "p99_ms": float(np.percentile(lat, 99)) if lat.size else None, "late_share": late})
+        print(f"| {f} | {len(lat)} | {np.median(lat):.2f} | {np.percentile(lat, 99):.2f} | {100 * late:.1f} % |",
+              flush=True)
+    return rows
+
+
+def _one(job):
+    preset, factor, run, timeout, log_root = job
+    return run, _graph_run(preset, {"robot_sim.real_time_factor": float(factor), "/**.run": run}, timeout,
+                           os.path.join(log_root, f"run{run}"))
+
+
+def learning(args):
+    import tempfile
+
+    from dual_learner import config
+    from dual_learner.cli import preset_paths
+    from dual_learner.engine.sweep import run_robot_batch
+    from dual_learner.stats import quartiles, share, two_shares
+    from dual_learner.tasks.cartpole.experiments import learner_cfg
+    from dual_learner.tasks.common import SUCCESS
+    log_root = tempfile.mkdtemp(prefix="bridge_runs_")
+    jobs = [(args.preset, args.factor, k, args.timeout, log_root) for k in range(args.runs)]
+    t0 = time.monotonic()
+    done = {}
+    with ProcessPoolExecutor(args.parallel) as ex:
+        for run, res in ex.map(_one, jobs):
+            done[run] = res
+            s = res["summary"]
+            print(f"run {run}: {s['status']} after {s['trials']} learning trials ({s['all_trials']} in all), "
+                  f"{res['wall_s']:.0f} s", flush=True)
+    ok = [done[k]["summary"]["status"] == "success" for k in range(args.runs)]
+    tr = [done[k]["summary"]["success_trial"] for k in range(args.runs) if ok[k]]
+    cfg = learner_cfg(config.load(preset_paths(args.preset)), "combined")
+    eng = run_robot_batch(cfg, np.arange(args.runs), progress=False)
+    e_ok = eng["status"] == SUCCESS
+    e_tr = eng["success_trial"][e_ok].tolist()
+    same = [bool(done[k]["summary"]["status"] == "success") == bool(e_ok[k]) and
+            (not e_ok[k] or done[k]["summary"]["success_trial"] == int(eng["success_trial"][k]))
+            for k in range(args.runs)]
+    d, se, p = two_shares(sum(ok), len(ok), int(e_ok.sum()), len(e_ok))
+    out = {"preset": args.preset, "real_time_factor": args.factor, "runs": args.runs,
+           "bridge": {"success": share(sum(ok), len(ok)), "trials_to_success_quartiles": quartiles(tr),
+                      "trials_to_success": tr},
+           "engine": {"success": share(int(e_ok.sum()), len(e_ok)), "trials_to_success_quartiles": quartiles(e_tr),
+                      "trials_to_success": e_tr},
+           "share_difference": d, "share_difference_se": se, "p_share": p,
+           "runs_alike": sum(same), "wall_s": round(time.monotonic() - t0, 1),
+           "per_run": {k: {"status": done[k]["summary"]["status"], "success_trial": done[k]["summary"]["success_trial"],
+                           "engine_status": int(eng["status"][k]), "engine_success_trial": int(eng["success_trial"][k]),
+                           "wall_s": round(done[k]["wall_s"], 1)} for k in range(args.runs)}}
+    os.makedirs(args.out, exist_ok=True)
+    path = os.path.join(args.out, f"bridge_factor{args.factor:g}.json")
+    with open(path, "w") as f:
+        json.dump(out, f, indent=1)
+    b, e = out["bridge"], out["engine"]
+    print(f"bridge at x{args.factor:g}: success {100 * b['success']['share']:.0f} +- {100 * b['success']['se']:.0f} % "
+          f"of {args.runs}, trials {b['trials_to_success_quartiles']}; engine: {100 * e['success']['share']:.0f} +- "
+          f"{100 * e['success']['se']:.0f} %, trials {e['trials_to_success_quartiles']}; runs that end alike: "
+          f"{out['runs_alike']}; p = {p:.2f}; wrote {path}")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    a = sub.add_parser("latency")
+    a.add_argument("--factors", type=float, nargs="+", default=[1, 2, 4, 8, 16])
+    a.add_argument("--seconds", type=float, default=40.0)
+    a.add_argument("--preset", default="robot_base")
+    b = sub.add_parser("learning")
+    b.add_argument("--factor", type=float, default=1.0)
+    b.add_argument("--runs", type=int, default=20)
+    b.add_argument("--parallel", type=int, default=3)
+    b.add_argument("--timeout", type=float, default=7200.0)
+    b.add_argument("--preset", default="robot_base")
+    b.add_argument("--out", default=os.path.join(ROOT, "docs", "results", "robot", "bridge"))
+    args = ap.parse_args()
+    (latency if args.cmd == "latency" else learning)(args)
+
+
+if __name__ == "__main__":
+    main()
