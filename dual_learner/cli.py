@@ -156,6 +156,21 @@ def build_parser():
     s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
     _dask_option(s)
 
+    s = sub.add_parser("paper", help="every experiment of the paper, then DIR/report.md and report.html "
+                                     "(dual_learner/paper.py)")
+    s.add_argument("--out", default="results/paper", help="output folder (default: results/paper)")
+    s.add_argument("--scale", choices=("quick", "paper"), default="quick",
+                   help="the paper's grids and run counts, or a few minutes' worth (default: quick)")
+    s.add_argument("--only", default=None, metavar="NAME,NAME",
+                   help="these experiments only (fig6, fig7, fig7_paper_range15, fig7_authors_code, fig8, fig9, "
+                        "fig12, fig13, fig14, fig14_robot, fig15)")
+    s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
+    _dask_option(s)
+    s = sub.add_parser("rerun", help="recompute a results folder from its params.yaml and command; equal, or "
+                                     "every difference")
+    s.add_argument("folder", help="a results folder (with summary.json and params.yaml)")
+    s.set_defaults(out=None)
+
     s = sub.add_parser("demo", help="a reduced Fig. 6 map and the Fig. 7 comparison (a few minutes)")
     common(s, "results/demo")
     s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(9, 13))
@@ -267,8 +282,13 @@ def _sweep(args):
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        check_out(args.out)
+        if args.out is not None:
+            check_out(args.out)
         check_dask(getattr(args, "dask", None))
+        only = None
+        if args.cmd == "paper" and args.only is not None:
+            from .paper import parse_only
+            only = parse_only(args.only)
     except ConfigError as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
@@ -276,11 +296,45 @@ def main(argv=None):
     from .notice import compile_notice
     try:
         with compile_notice():
+            if args.cmd == "paper":
+                return _paper(args, only)
+            if args.cmd == "rerun":
+                return _rerun(args)
             return _sweep(args) if args.cmd == "sweep" else _figure(args)
     except KeyboardInterrupt:
         _interrupted(args.out, close_dask)
     finally:
         close_dask()
+
+
+def _paper(args, only):
+    from . import paper
+    t0 = time.monotonic()
+    rows, times = paper.run(args.out, args.scale, only, args.threads, args.dask)
+    ran = {k: v for k, v in times.items() if v is not None}
+    print(f"== paper ({args.scale}): " + ", ".join(f"{k} {v:.0f} s" for k, v in ran.items()))
+    verdicts = [r[5] for r in rows]
+    print(f"  {verdicts.count('reproduced')} reproduced, {verdicts.count('not reproduced')} not reproduced, "
+          f"{verdicts.count('not comparable')} not comparable; the experiments {sum(ran.values()):.0f} s, in all "
+          f"{time.monotonic() - t0:.0f} s")
+    print(f"wrote {args.out}/report.md and report.html")
+    return 0
+
+
+def _rerun(args):
+    from . import paper
+    try:
+        diffs = paper.rerun(args.folder)
+    except ConfigError as exc:
+        print(f"dual-learner: error: {exc}", file=sys.stderr)
+        return 2
+    if not diffs:
+        print(f"equal: {args.folder} is what its params.yaml and its command give")
+        return 0
+    print(f"different: {len(diffs)} entries of {args.folder}/summary.json")
+    for where, a, b in diffs[:50]:
+        print(f"  {where}: {a!r} there, {b!r} now")
+    return 1
 
 
 def _interrupted(out, close_dask):
@@ -295,7 +349,7 @@ def _interrupted(out, close_dask):
     closing = threading.Thread(target=close_dask, daemon=True)
     closing.start()
     closing.join(10.0)
-    chunks = os.path.join(out, "chunks")
+    chunks = os.path.join(out or ".", "chunks")
     kept = 0
     for path in glob.glob(os.path.join(chunks, "*", "*.npz")):
         try:

@@ -54,9 +54,16 @@ class _Compiling:
                     self.said += 1
 
 
+_ACTIVE = []
+
+
 @contextlib.contextmanager
 def compile_notice(stream=None, who=""):
-    """Within the block, numba's compilations are said on `stream` (stderr) as they last."""
+    """Within the block, numba's compilations are said on `stream` (stderr) as they last (once:
+    a block within another says nothing more)."""
+    if _ACTIVE:
+        yield _ACTIVE[0]
+        return
     from numba.core import event
     c = _Compiling(stream or sys.stderr, who)
 
@@ -70,8 +77,10 @@ def compile_notice(stream=None, who=""):
     event.register("numba:compile", listener)
     t = threading.Thread(target=c.watch, daemon=True, name="compile-notice")
     t.start()
+    _ACTIVE.append(c)
     try:
         yield c
     finally:
+        _ACTIVE.clear()
         c.stop.set()
         event.unregister("numba:compile", listener)

@@ -1,0 +1,152 @@
+# The paper's numbers and statements that a rerun is checked against (dual_learner/report.py), each
+# with where in the paper it stands (Manoonpong, Kolodziejski, Woergoetter, Morimoto 2013, Adv.
+# Complex Systems 16) and the tolerance of its verdict. `path` is read from the experiment's
+# summary.json; `kind`: number (|ours - paper| <= tolerance), order (the values in the order given,
+# each larger than the next), holds (the statement holds), below (ours < paper), above (ours > paper).
+- id: fig6_combined_any
+  experiment: fig6
+  where: "Sec. 5.1, Fig. 6a: the combined learner balances for about 96 % of the initial conditions"
+  path: learners.combined.areas_percent.any_success
+  paper: 96
+  tolerance: 5
+  unit: "% (points with any success; docs/OPEN_CHOICES.md §7)"
+- id: fig6_actor_critic_any
+  experiment: fig6
+  where: "Sec. 5.1, Fig. 6b: the actor-critic alone, about 91 %"
+  path: learners.actor_critic.areas_percent.any_success
+  paper: 91
+  tolerance: 5
+  unit: "% (points with any success)"
+- id: fig6_ico_any
+  experiment: fig6
+  where: "Sec. 5.1, Fig. 6c: ICO alone, about 75 %"
+  path: learners.ico.areas_percent.any_success
+  paper: 75
+  tolerance: 5
+  unit: "% (points with any success)"
+- id: fig6_combined_mean
+  experiment: fig6
+  where: "Sec. 5.1, Fig. 6a, under the mean success rate"
+  path: learners.combined.areas_percent.mean_rate
+  paper: 96
+  tolerance: 5
+  unit: "% (mean success rate over the grid)"
+- id: fig6_actor_critic_mean
+  experiment: fig6
+  where: "Sec. 5.1, Fig. 6b, under the mean success rate"
+  path: learners.actor_critic.areas_percent.mean_rate
+  paper: 91
+  tolerance: 5
+  unit: "% (mean success rate)"
+- id: fig6_ico_mean
+  experiment: fig6
+  where: "Sec. 5.1, Fig. 6c, under the mean success rate"
+  path: learners.ico.areas_percent.mean_rate
+  paper: 75
+  tolerance: 5
+  unit: "% (mean success rate)"
+- id: fig6_order
+  experiment: fig6
+  where: "Sec. 5.1: combinatorial learning was the best, then the actor-critic, then ICO"
+  kind: order
+  paths: [learners.combined.areas_percent.any_success, learners.actor_critic.areas_percent.any_success,
+          learners.ico.areas_percent.any_success]
+- id: fig7a_all_succeed
+  experiment: fig7
+  where: "Sec. 5.1, Fig. 7a: at (1.0 m, -1 deg) all three learners succeed"
+  kind: holds
+  paths: [points.a_noncritical.learners.combined.success_rate, points.a_noncritical.learners.actor_critic.success_rate,
+          points.a_noncritical.learners.ico.success_rate]
+  at_least: 0.9
+- id: fig7a_order
+  experiment: fig7
+  where: "Sec. 5.1, Fig. 7a: ICO is fastest, the combined learner second, the actor-critic slowest (mean trials)"
+  kind: order
+  paths: [points.a_noncritical.learners.actor_critic.mean_trials_to_success,
+          points.a_noncritical.learners.combined.mean_trials_to_success,
+          points.a_noncritical.learners.ico.mean_trials_to_success]
+- id: fig7b_ico_fails
+  experiment: fig7
+  where: "Sec. 5.1, Fig. 7b: at (-1.8 m, -5 deg) ICO alone fails"
+  kind: below
+  path: points.b_critical.learners.ico.success_rate
+  paper: 0.5
+  unit: "success share"
+- id: fig7b_combined_faster
+  experiment: fig7
+  where: "Sec. 5.1, Fig. 7b: the combined learner needs fewer trials than the actor-critic"
+  kind: order
+  paths: [points.b_critical.learners.actor_critic.mean_trials_to_success,
+          points.b_critical.learners.combined.mean_trials_to_success]
+- id: fig8_converges
+  experiment: fig8
+  where: "Sec. 5.1, Fig. 8: at (2.1 m, 11 deg) the combined learner's weights converge after about 70 trials"
+  path: learners.combined.converged_after.trial
+  paper: 70
+  tolerance: 35
+  unit: trials
+- id: fig8_ico_diverges
+  experiment: fig8
+  where: "Sec. 5.1, Fig. 8a: ICO alone never succeeds there, its weights grow"
+  kind: holds
+  expect: {learners.ico.status: trial_limit}
+- id: fig9_balanced
+  experiment: fig9
+  where: "Sec. 5.1, Fig. 9: with both parts of the converged weights the pole is balanced"
+  kind: holds
+  expect: {cases.fig9_both.balanced: true}
+- id: fig10_falls_negative
+  experiment: fig9
+  where: "Sec. 5.1, Fig. 10: the ICO part alone: a strong positive force, the pole falls to -12 deg"
+  kind: below
+  path: cases.fig10_rho_only.fail_theta_deg
+  paper: -12
+  unit: deg
+- id: fig10_force_positive
+  experiment: fig9
+  where: "Sec. 5.1, Fig. 10: the ICO part alone pushes with a strong positive force"
+  kind: above
+  path: cases.fig10_rho_only.initial_force_N
+  paper: 0
+  unit: N (the first force)
+- id: fig11_falls_positive
+  experiment: fig9
+  where: "Sec. 5.1, Fig. 11: the actor part alone: the pole falls to +12 deg"
+  kind: above
+  path: cases.fig11_w_only.fail_theta_deg
+  paper: 12
+  unit: deg
+- id: fig11_force_negative
+  experiment: fig9
+  where: "Sec. 5.1, Fig. 11: the actor part alone pushes with a strong negative force"
+  kind: below
+  path: cases.fig11_w_only.initial_force_N
+  paper: 0
+  unit: N (the first force)
+- id: fig12_both_converge
+  experiment: fig12
+  where: "Sec. 5.1, Fig. 12: one learner started 100 trials after the other still ends in convergence"
+  kind: holds
+  expect: {orders.rl_first_ico_after.status: success, orders.ico_first_rl_after.status: success}
+- id: fig14_order
+  experiment: fig14
+  where: "Sec. 5.2, Fig. 14: success rate: combinatorial highest, actor-critic lower, ICO lowest"
+  kind: order
+  paths: [learners.combined.success_rate, learners.actor_critic.success_rate, learners.ico.success_rate]
+- id: fig14_trials_combined
+  experiment: fig14
+  where: "Sec. 5.2, Fig. 14: trials to success: the combined learner far fewer than the actor-critic (medians)"
+  kind: order
+  paths: [learners.actor_critic.trials_to_success_quartiles.1, learners.combined.trials_to_success_quartiles.1]
+- id: fig14_trials_ico
+  experiment: fig14
+  where: "Sec. 5.2, Fig. 14: trials to success: ICO far fewer than the actor-critic (medians)"
+  kind: order
+  paths: [learners.actor_critic.trials_to_success_quartiles.1, learners.ico.trials_to_success_quartiles.1]
+- id: fig14_ratio
+  experiment: fig14
+  where: "Sec. 5.2: the converged weights give (rho_G + w_G) / (rho_B + w_B) = 2.9 +- 0.6 across runs"
+  path: learners.combined.weight_ratio.median
+  paper: 2.9
+  tolerance: 0.6
+  unit: "(the median over the successful combined runs)"

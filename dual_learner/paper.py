@@ -1,0 +1,173 @@
+"""`dual-learner paper --out DIR`: every experiment of the paper (Figs. 6-20) with the presets the
+report uses, each into DIR/<name> as its own subcommand would write it, then DIR/report.md and
+DIR/report.html (dual_learner/report.py). `--scale paper` runs the paper's grids and run counts,
+`--scale quick` a few minutes' worth; `--only` picks experiments. A rerun keeps what is done (an
+experiment whose folder holds its summary for the same arguments) and resumes the rest from their
+kept chunks. `dual-learner rerun DIR` recomputes a results folder from its params.yaml and its
+command and says whether it is the same."""
+import json
+import os
+import shlex
+import sys
+import tempfile
+import time
+
+# name: (title, the subcommand's arguments, {scale: extra arguments}, the claims it is checked
+# against (report.py), its time at that scale relative to the others, for the estimate)
+EXPERIMENTS = {
+    "fig6": ("Fig. 6: success over the (theta, x) grid, preset paper", ["fig6", "--config", "paper"],
+             {"quick": ["--grid", "9", "13", "--runs", "3"], "paper": []}, "fig6", {"quick": 3, "paper": 60}),
+    "fig7": ("Fig. 7: trials to success at two starts, preset paper", ["fig7", "--config", "paper"],
+             {"quick": ["--runs", "10"], "paper": []}, "fig7", {"quick": 2, "paper": 4}),
+    "fig7_paper_range15": ("Fig. 7 with preset paper_range15", ["fig7", "--config", "paper_range15"],
+                           {"quick": ["--runs", "10"], "paper": []}, "fig7", {"quick": 2, "paper": 4}),
+    "fig7_authors_code": ("Fig. 7 with preset authors_code", ["fig7", "--config", "authors_code"],
+                          {"quick": ["--runs", "10"], "paper": []}, "fig7", {"quick": 4, "paper": 10}),
+    "fig8": ("Fig. 8: the weights at (2.1 m, 11 deg)", ["fig8", "--config", "paper"], {}, "fig8",
+             {"quick": 1, "paper": 1}),
+    "fig9": ("Figs. 9-11: the converged weights held fixed", ["fig9", "--config", "paper"], {}, "fig9",
+             {"quick": 0.2, "paper": 0.2}),
+    "fig12": ("Fig. 12: one learner started 100 trials after the other", ["fig12", "--config", "paper"], {}, "fig12",
+              {"quick": 1, "paper": 1}),
+    "fig13": ("Fig. 13: the robot's arena, preset robot_eq5_draw", ["fig13"], {}, "fig13", {"quick": 0.1, "paper": 0.1}),
+    "fig14": ("Fig. 14: the robot's success and trials, preset robot_eq5_draw", ["fig14"],
+              {"quick": ["--runs", "20"], "paper": ["--runs", "50"]}, "fig14", {"quick": 1, "paper": 2}),
+    "fig14_robot": ("Fig. 14 with preset robot (the text's reading)", ["fig14", "--config", "robot"],
+                    {"quick": ["--runs", "20"], "paper": ["--runs", "50"]}, "fig14", {"quick": 1, "paper": 2}),
+    "fig15": ("Figs. 15 and 17-20: weights and paths of a combined run, preset robot_eq5_draw", ["fig15"], {},
+              "fig15", {"quick": 1, "paper": 1}),
+}
+SCALES = ("quick", "paper")
+
+
+def parse_only(text):
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    bad = [n for n in names if n not in EXPERIMENTS]
+    if bad or not names:
+        from .config import ConfigError
+        raise ConfigError(f"--only {text}: {', '.join(bad) or 'nothing'} is not an experiment (the experiments: "
+                          f"{', '.join(EXPERIMENTS)})")
+    return names
+
+
+def command(name, scale, threads=None, dask=None):
+    _, args, extra, _, _ = EXPERIMENTS[name]
+    out = list(args) + list(extra.get(scale, []))
+    if threads and args[0] not in ("fig13", "fig9"):
+        out += ["--threads", str(threads)]
+    if dask and args[0] in ("fig6", "fig7", "fig14"):
+        out += ["--dask", dask]
+    return out
+
+
+def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stderr):
+    """Every (or every `only`) experiment, then the report. Returns (rows, times {name: s})."""
+    from . import cli
+    from .report import generate
+    names = list(only or EXPERIMENTS)
+    weights = {n: EXPERIMENTS[n][4][scale] for n in names}
+    os.makedirs(out, exist_ok=True)
+    times, t0 = {}, time.monotonic()
+    done_w = 0.0
+    for k, name in enumerate(names, 1):
+        args = command(name, scale, threads, dask)
+        folder = os.path.join(out, name)
+        marker = os.path.join(folder, "done.json")
+        if os.path.exists(marker) and os.path.exists(os.path.join(folder, "summary.json")):
+            with open(marker) as f:
+                if json.load(f).get("args") == args:
+                    print(f"[{k}/{len(names)}] {name}: kept from an earlier run", file=stream, flush=True)
+                    times[name] = None
+                    weights.pop(name)
+                    continue
+        el = time.monotonic() - t0
+        left = sum(weights[n] for n in names[k - 1:] if n in weights)
+        est = f", about {el / done_w * left / 60:.0f} min left" if done_w else ""
+        print(f"[{k}/{len(names)}] {name}: dual-learner {' '.join(args)}{est}", file=stream, flush=True)
+        s = time.monotonic()
+        argv = args + ["--out", folder]
+        saved, sys.argv = sys.argv, ["dual-learner"] + argv  # each folder's provenance: its own command
+        try:
+            code = cli.main(argv)
+        finally:
+            sys.argv = saved
+        if code != 0:
+            raise RuntimeError(f"{name}: dual-learner {' '.join(argv)} exited with {code}")
+        times[name] = round(time.monotonic() - s, 1)
+        done_w += weights[name]
+        from .io import atomic_json
+        atomic_json(marker, {"args": args, "seconds": times[name]})
+        print(f"    {name} took {times[name]:.0f} s", file=stream, flush=True)
+    rows = generate(out, [(n, EXPERIMENTS[n][0], EXPERIMENTS[n][3]) for n in names])
+    return rows, times
+
+
+# -- rerun --------------------------------------------------------------------------------------
+IGNORED = {"provenance", "wall_time_s", "core_s", "elapsed_s", "resumed_runs"}
+
+
+def _strip(doc):
+    if isinstance(doc, dict):
+        return {k: _strip(v) for k, v in doc.items() if k not in IGNORED}
+    if isinstance(doc, list):
+        return [_strip(v) for v in doc]
+    return doc
+
+
+def differences(a, b, where=""):
+    """Where two summaries differ (their timings and provenance aside): [(path, a's, b's)]."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b)):
+            out += differences(a.get(k, "<missing>"), b.get(k, "<missing>"), f"{where}.{k}" if where else k)
+        return out
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{where}.{i}")]
+    same = a == b or (isinstance(a, float) and isinstance(b, float) and a != a and b != b)  # NaN == NaN here
+    return [] if same else [(where, a, b)]
+
+
+def rerun(folder, stream=sys.stdout):
+    """Recompute `folder` from its params.yaml and its command into a temporary folder; returns the
+    differences of the two summaries (none: equal)."""
+    from . import cli
+    from .config import ConfigError
+    path = os.path.join(folder, "summary.json")
+    try:
+        with open(path) as f:
+            before = json.load(f)
+    except OSError as exc:
+        raise ConfigError(f"{folder}: no summary.json ({exc.strerror})") from None
+    prov = before.get("provenance")
+    if not prov or not prov.get("command"):
+        raise ConfigError(f"{path}: no provenance: this folder was not made by this version of dual-learner")
+    words = shlex.split(prov["command"])[1:]
+    params = os.path.join(folder, "params.yaml")
+    args, i = [], 0
+    with tempfile.TemporaryDirectory(prefix="dual_learner_rerun_") as tmp:
+        while i < len(words):
+            w = words[i]
+            if w in ("--config", "--out", "--dask") and i + 1 < len(words):
+                if w == "--config" and "--config" not in args and words[0] != "sweep":
+                    args += ["--config", params]
+                elif w == "--out":
+                    args += ["--out", tmp]
+                i += 2
+                continue
+            args.append(w)
+            i += 1
+        if "--out" not in args:
+            args += ["--out", tmp]
+        if words[0] != "sweep" and "--config" not in args:
+            args += ["--config", params]
+        print(f"rerun: dual-learner {' '.join(args)}", file=stream, flush=True)
+        saved, sys.argv = sys.argv, ["dual-learner"] + args
+        try:
+            code = cli.main(args)
+        finally:
+            sys.argv = saved
+        if code != 0:
+            raise RuntimeError(f"the rerun exited with {code}")
+        with open(os.path.join(tmp, "summary.json")) as f:
+            after = json.load(f)
+    return differences(_strip(before), _strip(after))

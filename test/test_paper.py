@@ -1,0 +1,52 @@
+"""The whole paper in one command (here two quick experiments), its generated report, and a rerun
+that finds an untouched folder equal and names what was changed in a tampered one."""
+import json
+import os
+import re
+import subprocess
+import sys
+
+from .conftest import ROOT
+
+
+def _cli(*args, timeout=900):
+    return subprocess.run([sys.executable, "-m", "dual_learner.cli", *args], capture_output=True, text=True,
+                          timeout=timeout, cwd=ROOT)
+
+
+def test_two_quick_experiments_give_a_report_and_rerun_checks_them(tmp_path):
+    out = tmp_path / "paper"
+    r = _cli("paper", "--scale", "quick", "--only", "fig9,fig12", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "[1/2] fig9:" in r.stderr and "[2/2] fig12:" in r.stderr
+    md = (out / "report.md").read_text()
+    assert "## Figs. 9-11" in md and "## Fig. 12" in md and "**reproduced**" in md
+    assert "Sec. 5.1, Fig. 9: with both parts of the converged weights the pole is balanced" in md
+    assert "Command: `dual-learner fig9 --config paper --out" in md
+    page = (out / "report.html").read_text()
+    assert page.count("src='data:image/png;base64,") == 2
+    assert not re.search(r"(src|href)=['\"](?!data:)", page)  # nothing outside the file
+    for name in ("fig9", "fig12"):
+        assert (out / name / "params.yaml").exists() and json.loads((out / name / "summary.json").read_text())["provenance"]
+    # A second run keeps what is done.
+    r = _cli("paper", "--scale", "quick", "--only", "fig9,fig12", "--out", str(out))
+    assert r.returncode == 0 and "fig9: kept from an earlier run" in r.stderr and "fig12: kept" in r.stderr
+    # rerun: equal as it is; a tampered entry is named.
+    r = _cli("rerun", str(out / "fig12"))
+    assert r.returncode == 0 and "equal:" in r.stdout, r.stdout + r.stderr
+    doc = json.loads((out / "fig12" / "summary.json").read_text())
+    doc["orders"]["rl_first_ico_after"]["trials"] += 1
+    (out / "fig12" / "summary.json").write_text(json.dumps(doc))
+    r = _cli("rerun", str(out / "fig12"))
+    assert r.returncode == 1 and "orders.rl_first_ico_after.trials" in r.stdout, r.stdout
+
+
+def test_bad_paper_arguments_are_one_line(tmp_path):
+    for args, words in ((["--only", "fig6,fig99", "--out", str(tmp_path / "p")], "fig99 is not an experiment"),
+                        (["--out", "/proc/dual_learner_paper"], "cannot write into /proc")):
+        r = _cli("paper", *args)
+        lines = r.stderr.strip().splitlines()
+        assert r.returncode == 2 and len(lines) == 1 and words in lines[0], r.stderr
+    r = _cli("paper", "--scale", "huge", "--out", str(tmp_path / "p"))
+    assert r.returncode == 2 and "invalid choice: 'huge'" in r.stderr
+    assert not os.path.exists(tmp_path / "p")
