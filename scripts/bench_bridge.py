@@ -3,7 +3,7 @@ through it keeps up; then learning runs through it beside the batch engine's run
 
     python scripts/bench_bridge.py latency [--factors 1 2 4 8 16] [--seconds 40]
     python scripts/bench_bridge.py learning --factor 1 --runs 20 [--parallel 3] [--preset robot_base]
-        [--out docs/results/robot/bridge]
+        [--out docs/results/robot/bridge] [--work DIR]
 
 latency: the robot_base graph (robot_sim's base face, base_bridge at 100 Hz of sim time, the learners
 and the mixer) runs `seconds` of wall time at each real-time factor. The bridge records, for every
@@ -75,9 +75,18 @@ def latency(args):
 
 
 def _one(job):
+    """One learning run, kept in log_root/run<k>/result.json: a rerun with the same --work resumes."""
     preset, factor, run, timeout, log_root = job
-    return run, _graph_run(preset, {"robot_sim.real_time_factor": float(factor), "/**.run": run}, timeout,
-                           os.path.join(log_root, f"run{run}"))
+    d = os.path.join(log_root, f"run{run}")
+    kept = os.path.join(d, "result.json")
+    if os.path.exists(kept):
+        with open(kept) as f:
+            return run, json.load(f)
+    res = _graph_run(preset, {"robot_sim.real_time_factor": float(factor), "/**.run": run}, timeout, d)
+    with open(kept + ".tmp", "w") as f:
+        json.dump(res, f)
+    os.replace(kept + ".tmp", kept)
+    return run, res
 
 
 def learning(args):
@@ -89,7 +98,9 @@ def learning(args):
     from dual_learner.stats import quartiles, share, two_shares
     from dual_learner.tasks.cartpole.experiments import learner_cfg
     from dual_learner.tasks.common import SUCCESS
-    log_root = tempfile.mkdtemp(prefix="bridge_runs_")
+    log_root = args.work or tempfile.mkdtemp(prefix="bridge_runs_")
+    os.makedirs(log_root, exist_ok=True)
+    print(f"runs kept in {log_root} (rerun with --work {log_root} to resume)", flush=True)
     jobs = [(args.preset, args.factor, k, args.timeout, log_root) for k in range(args.runs)]
     t0 = time.monotonic()
     done = {}
@@ -144,6 +155,7 @@ def main():
     b.add_argument("--parallel", type=int, default=3)
     b.add_argument("--timeout", type=float, default=7200.0)
     b.add_argument("--preset", default="robot_base")
+    b.add_argument("--work", help="where each run is kept as it ends; the same folder resumes")
     b.add_argument("--out", default=os.path.join(ROOT, "docs", "results", "robot", "bridge"))
     args = ap.parse_args()
     (latency if args.cmd == "latency" else learning)(args)
