@@ -79,6 +79,18 @@ def preset_paths(name):
     return [path]
 
 
+def presets_paths(names):
+    """The files of several presets in load order, each file once (at its first place): with
+    `--config robot_eq5_draw --config robot_base` both overlays lie on one robot.yaml, not the second
+    overlay's base over the first overlay."""
+    out = []
+    for name in names:
+        for p in preset_paths(name):
+            if not any(os.path.samefile(p, q) for q in out):
+                out.append(p)
+    return out
+
+
 def _positive(v):
     i = int(v)
     if i < 1:
@@ -169,6 +181,11 @@ def build_parser():
     s = sub.add_parser("rerun", help="recompute a results folder from its params.yaml and command; equal, or "
                                      "every difference")
     s.add_argument("folder", help="a results folder (with summary.json and params.yaml)")
+    s.set_defaults(out=None)
+    s = sub.add_parser("report", help="rewrite the generated tables of a markdown file (docs/REPORT.md) from the "
+                                      "results they quote, or with --check list those that differ")
+    s.add_argument("doc", help="the markdown file with <!-- generated: KIND FOLDER --> blocks")
+    s.add_argument("--check", action="store_true", help="change nothing; exit 1 if a block differs")
     s.set_defaults(out=None)
 
     s = sub.add_parser("demo", help="a reduced Fig. 6 map and the Fig. 7 comparison (a few minutes)")
@@ -292,6 +309,8 @@ def main(argv=None):
     except ConfigError as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
+    if args.cmd == "report":
+        return _report(args)  # reads results only: no kernels, no numba
     from .engine.sweep import close_dask
     from .notice import compile_notice
     try:
@@ -337,6 +356,24 @@ def _rerun(args):
     return 1
 
 
+def _report(args):
+    from .report import blocks_in, update_doc
+    if not os.path.isfile(args.doc):
+        print(f"dual-learner: error: {args.doc}: no such file", file=sys.stderr)
+        return 2
+    try:
+        stale = update_doc(args.doc, check=args.check)
+    except (ValueError, OSError, KeyError) as exc:
+        print(f"dual-learner: error: {exc}", file=sys.stderr)
+        return 2
+    n = len(blocks_in(args.doc))
+    for spec, old, new in stale:
+        changed = sum(a != b for a, b in zip(old, new)) + abs(len(old) - len(new))
+        print(f"  {spec}: {changed} lines {'differ' if args.check else 'rewritten'}")
+    print(f"{args.doc}: {n} generated blocks, {len(stale)} {'differ' if args.check else 'rewritten'}")
+    return 1 if (stale and args.check) else 0
+
+
 def _interrupted(out, close_dask):
     """Ctrl-C: one line, what is kept, exit 130 at once (a running chunk is not waited for; every
     kept chunk was written whole)."""
@@ -365,7 +402,7 @@ def _interrupted(out, close_dask):
 
 def _figure(args):
     try:
-        cfg = config_mod.load([p for c in (args.config or [args.default_config]) for p in preset_paths(c)])
+        cfg = config_mod.load(presets_paths(args.config or [args.default_config]))
         task = cfg["mixer"]["task"]
         if args.max_trials:
             cfg = cfg.with_overrides({f"{config_mod.sim_section(cfg)}.max_trials": args.max_trials})

@@ -7,6 +7,8 @@ import glob
 import html
 import json
 import os
+import re
+import statistics
 
 import yaml
 
@@ -149,3 +151,180 @@ def generate(out, experiments):
             f"<p>{html.escape(head)}</p>{''.join(body)}</body></html>\n")
     atomic_write_text(os.path.join(out, "report.html"), page)
     return rows
+
+
+# -- tables of docs/REPORT.md, made from the results they quote -----------------------------------
+# A block `<!-- generated: KIND FOLDER[ FOLDER...] -->` ... `<!-- end generated -->` holds the table
+# KIND made from the folders' summary.json (paths from the document's repository root).
+# `dual-learner report --doc FILE` rewrites every block; `--check` lists the blocks that differ.
+LEARNERS = ("combined", "actor_critic", "ico")
+NAMES = {"combined": "combined", "actor_critic": "actor-critic", "ico": "ICO"}
+BLOCK = re.compile(r"(<!-- generated: (?P<spec>[^>]*?) -->\n)(?P<body>.*?)(<!-- end generated -->)", re.S)
+
+
+def _pct(v):
+    return "-" if v is None else f"{100 * v:.0f} %"
+
+
+def _num(v, fmt="{:.1f}"):
+    return "-" if v is None else fmt.format(v)
+
+
+def table_fig6(summaries):
+    """Fig. 6's areas under the three counting rules, a row per learner and folder."""
+    rows = ["| learner | grid × runs | mean rate | any | ≥ 50 % | paper | mean trials to success | diverged runs "
+            "| kernel time |", "|---|---|---|---|---|---|---|---|---|"]
+    for s in summaries:
+        g = s["grid"]
+        n = len(g["theta_deg"]) * len(g["x_m"]) * g["runs"]
+        for name in LEARNERS:
+            if name not in s["learners"]:
+                continue
+            L, a = s["learners"][name], s["learners"][name]["areas_percent"]
+            core = L.get("core_s")
+            rows.append(f"| {NAMES[name]} | {len(g['theta_deg'])} × {len(g['x_m'])} × {g['runs']} | "
+                        f"{a['mean_rate']:.1f} % | {a['any_success']:.1f} % | {a['majority']:.1f} % | "
+                        f"≈ {s['paper_areas_percent'][name]:.0f} % | {_num(L['mean_trials_to_success'])} | "
+                        f"{L['diverged_runs']:,} of {n:,} | {_num(core, '{:.0f} s')} |")
+    return rows
+
+
+def table_fig7(summaries):
+    """Fig. 7: success and trials to success at both starts."""
+    rows = ["| start | learner | success | trials to success: mean; median | paper |", "|---|---|---|---|---|"]
+    paper = {"a_noncritical": {"ico": "fastest", "combined": "second", "actor_critic": "slowest"},
+             "b_critical": {"ico": "fails", "combined": "fewer trials than actor-critic", "actor_critic": ""}}
+    for s in summaries:
+        for key, p in s["points"].items():
+            first = True
+            for name in ("ico", "combined", "actor_critic"):
+                L = p["learners"].get(name)
+                if L is None:
+                    continue
+                t = [v for v in L.get("trials_to_success", []) if v is not None]
+                med = statistics.median(t) if t else None
+                start = f"({p['x_m']:.1f} m, {p['theta_deg']:.0f}°)".replace("-", "−") if first else ""
+                first = False
+                rows.append(f"| {start} | {NAMES[name]} | {_pct(L['success_rate'])} of {s['runs']} | "
+                            f"{_num(L['mean_trials_to_success'])}; {_num(med)} | {paper.get(key, {}).get(name, '')} |")
+    return rows
+
+
+def table_fig14(summaries):
+    """Fig. 14: success share with its binomial error and 95 % interval, learning trials to success
+    (median and quartiles), the weight ratio at success."""
+    rows = ["| learner | runs | success ± se (95 % interval) | learning trials to success: median [quartiles] | "
+            "mean (sd) | ratio (ρ_G + w_G)/(ρ_B + w_B) at success: median [quartiles] |",
+            "|---|---|---|---|---|---|"]
+    for s in summaries:
+        for name in LEARNERS:
+            L = s["learners"].get(name)
+            if L is None:
+                continue
+            se, ci = L.get("success_rate_se"), L.get("success_rate_ci95")
+            err = "" if se is None else f" ± {100 * se:.1f}" + ("" if ci is None else
+                                                                  f" ({100 * ci[0]:.0f}–{100 * ci[1]:.0f} %)")
+            q = L.get("trials_to_success_quartiles") or [None] * 3
+            r = L.get("weight_ratio") or {}
+            rq = r.get("quartiles") or [None] * 3
+            rows.append(f"| {NAMES[name]} | {s['runs']} | {_pct(L['success_rate'])}{err} | {_num(q[1], '{:g}')} "
+                        f"[{_num(q[0], '{:g}')}, {_num(q[2], '{:g}')}] | {_num(L['mean_trials_to_success'])} "
+                        f"({_num(L['sd_trials_to_success'])}) | {_num(r.get('median'), '{:.2f}')} "
+                        f"[{_num(rq[0], '{:.2f}')}, {_num(rq[2], '{:.2f}')}] over {r.get('n', 0)} |")
+    return rows
+
+
+def table_orderings(summaries):
+    """Fig. 14's pairs of learners: which differences are significant (two-sided, 0.05)."""
+    rows = ["| pair | success difference ± se | p (shares) | median trials | p (trials, Mann–Whitney) |",
+            "|---|---|---|---|---|"]
+    for s in summaries:
+        for pair, o in s.get("orderings", {}).items():
+            a, b = pair.split(" vs ")
+            m = o["median_trials"]
+            star = lambda sig: " **(significant)**" if sig else ""  # noqa: E731
+            pt = "-" if o["p_trials"] is None else f"{o['p_trials']:.3f}"
+            rows.append(f"| {NAMES[a]} − {NAMES[b]} | {100 * o['share_difference']:+.1f} ± "
+                        f"{100 * o['share_difference_se']:.1f} points | {o['p_share']:.3f}{star(o['share_significant'])}"
+                        f" | {_num(m[0], '{:g}')} vs {_num(m[1], '{:g}')} | {pt}{star(o['trials_significant'])} |")
+    return rows
+
+
+def table_sweep(folders):
+    """A sweep's own table.md, as the sweep wrote it."""
+    out = []
+    for f in folders:
+        with open(os.path.join(f, "table.md")) as fh:
+            out += [line for line in fh.read().strip().splitlines()]
+    return out
+
+
+def table_claims(folders):
+    """The paper's claims checked against a `dual-learner paper` folder (its experiments' rows)."""
+    from .paper import EXPERIMENTS
+    rows = ["| experiment | the paper | ours | paper | difference | verdict |", "|---|---|---|---|---|---|"]
+    for root in folders:
+        for name, (title, *_rest) in EXPERIMENTS.items():
+            s = _summary(os.path.join(root, name))
+            if s is None:
+                continue
+            for c, ours, paper, diff, v in experiment_rows(name, s, EXPERIMENTS[name][3]):
+                unit = f" {c['unit']}" if c.get("unit") else ""
+                rows.append(f"| {name} | {c['where']} | {ours}{unit} | {paper} | {diff} | **{v}** |")
+    return rows
+
+
+TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings}
+FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims}
+
+
+def block(spec, root):
+    """The lines of one generated block, `spec` = 'KIND FOLDER ...' (folders relative to root)."""
+    kind, *folders = spec.split()
+    paths = [os.path.join(root, f) for f in folders]
+    if kind in FOLDER_TABLES:
+        return FOLDER_TABLES[kind](paths)
+    if kind not in TABLES:
+        raise ValueError(f"generated block {spec!r}: unknown table {kind!r} (known: "
+                         f"{', '.join([*TABLES, *FOLDER_TABLES])})")
+    docs = []
+    for p in paths:
+        s = _summary(p)
+        if s is None:
+            raise ValueError(f"generated block {spec!r}: no summary.json in {p}")
+        docs.append(s)
+    return TABLES[kind](docs)
+
+
+def update_doc(path, root=None, check=False):
+    """Rewrite (or, with check, only compare) every generated block of the markdown file `path`.
+    Returns [(spec, old lines, new lines)] of the blocks that differed."""
+    root = root or _repo_root(path)
+    with open(path) as f:
+        text = f.read()
+    stale = []
+
+    def fill(m):
+        new = "\n".join(block(m["spec"], root)) + "\n"
+        if new != m["body"]:
+            stale.append((m["spec"], m["body"].splitlines(), new.splitlines()))
+        return m.group(1) + new + m.group(4)
+    out = BLOCK.sub(fill, text)
+    if stale and not check:
+        from .io import atomic_write_text
+        atomic_write_text(path, out)
+    return stale
+
+
+def blocks_in(path):
+    with open(path) as f:
+        return [m["spec"] for m in BLOCK.finditer(f.read())]
+
+
+def _repo_root(path):
+    d = os.path.dirname(os.path.abspath(path))
+    while d != os.path.dirname(d):
+        if os.path.exists(os.path.join(d, "setup.py")) or os.path.exists(os.path.join(d, ".git")):
+            return d
+        d = os.path.dirname(d)
+    return os.path.dirname(os.path.abspath(path))

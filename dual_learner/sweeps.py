@@ -86,7 +86,8 @@ def from_dict(doc, source, preset_paths):
     files = []
     for b in bases:
         rel = os.path.join(here, b)
-        files += preset_paths(rel if os.path.exists(rel) else b)
+        files += [f for f in preset_paths(rel if os.path.exists(rel) else b)
+                  if not any(os.path.samefile(f, g) for g in files)]  # two overlays on one base
     cfg = config_mod.load(files)
     task = cfg["mixer"]["task"]
 

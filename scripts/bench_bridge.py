@@ -2,7 +2,7 @@
 through it keeps up; then learning runs through it beside the batch engine's runs of the same preset.
 
     python scripts/bench_bridge.py latency [--factors 1 2 4 8 16] [--seconds 40]
-    python scripts/bench_bridge.py learning --factor 1 --runs 20 [--parallel 3] [--preset robot_base]
+    python scripts/bench_bridge.py learning --factor 1 --runs 20 [--parallel 3] [--preset robot_eq5_draw robot_base]
         [--out docs/results/robot/bridge] [--work DIR]
 
 latency: the robot_base graph (robot_sim's base face, base_bridge at 100 Hz of sim time, the learners
@@ -31,10 +31,10 @@ sys.path.insert(0, ROOT)
 def _graph_run(preset, overrides, timeout, log_dir, stop_after=None):
     """One graph through the bridge: its run summary and trial summaries (and the latency file's
     contents), stopped by SIGINT after stop_after seconds if given."""
-    from dual_learner.cli import preset_paths
+    from dual_learner.cli import presets_paths
     from dual_learner.tools.harness import Graph
     lat = os.path.join(log_dir, "latency.npz")
-    g = Graph(preset_paths(preset), overrides={**overrides, "base_bridge.latency_file": lat}, log_dir=log_dir)
+    g = Graph(presets_paths(preset), overrides={**overrides, "base_bridge.latency_file": lat}, log_dir=log_dir)
     t0 = time.monotonic()
     with g:
         if stop_after:
@@ -93,7 +93,7 @@ def learning(args):
     import tempfile
 
     from dual_learner import config
-    from dual_learner.cli import preset_paths
+    from dual_learner.cli import presets_paths
     from dual_learner.engine.sweep import run_robot_batch
     from dual_learner.stats import quartiles, share, two_shares
     from dual_learner.tasks.cartpole.experiments import learner_cfg
@@ -112,7 +112,7 @@ def learning(args):
                   f"{res['wall_s']:.0f} s", flush=True)
     ok = [done[k]["summary"]["status"] == "success" for k in range(args.runs)]
     tr = [done[k]["summary"]["success_trial"] for k in range(args.runs) if ok[k]]
-    cfg = learner_cfg(config.load(preset_paths(args.preset)), "combined")
+    cfg = learner_cfg(config.load(presets_paths(args.preset)), "combined")
     eng = run_robot_batch(cfg, np.arange(args.runs), progress=False)
     e_ok = eng["status"] == SUCCESS
     e_tr = eng["success_trial"][e_ok].tolist()
@@ -148,13 +148,14 @@ def main():
     a = sub.add_parser("latency")
     a.add_argument("--factors", type=float, nargs="+", default=[1, 2, 4, 8, 16])
     a.add_argument("--seconds", type=float, default=40.0)
-    a.add_argument("--preset", default="robot_base")
+    a.add_argument("--preset", nargs="+", default=["robot_eq5_draw", "robot_base"])
     b = sub.add_parser("learning")
     b.add_argument("--factor", type=float, default=1.0)
     b.add_argument("--runs", type=int, default=20)
     b.add_argument("--parallel", type=int, default=3)
     b.add_argument("--timeout", type=float, default=7200.0)
-    b.add_argument("--preset", default="robot_base")
+    b.add_argument("--preset", nargs="+", default=["robot_eq5_draw", "robot_base"],
+                   help="presets, each overlaying the ones before (default: robot_eq5_draw robot_base)")
     b.add_argument("--work", help="where each run is kept as it ends; the same folder resumes")
     b.add_argument("--out", default=os.path.join(ROOT, "docs", "results", "robot", "bridge"))
     args = ap.parse_args()

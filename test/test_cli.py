@@ -95,3 +95,12 @@ def test_every_results_folder_says_where_it_came_from(tmp_path):
     # params.yaml holds every parameter: read back, it is the run's configuration.
     from dual_learner.cli import preset_paths
     assert config.load(str(out / "params.yaml")).sections == config.load(preset_paths("paper_range15")).sections
+
+
+def test_two_overlays_lie_on_one_base():
+    from dual_learner import config
+    from dual_learner.cli import presets_paths
+    paths = presets_paths(["robot_eq5_draw", "robot_base"])
+    assert [os.path.basename(p) for p in paths] == ["robot.yaml", "robot_eq5_draw.yaml", "robot_base.yaml"]
+    cfg = config.load(paths)  # robot.yaml read once: robot_eq5_draw's readings survive robot_base
+    assert cfg["actor_critic"]["eligibility_noise"] == "draw" and cfg["robot_sim"]["interface"] == "base"

@@ -19,7 +19,8 @@ HEARTBEAT_S = 15.0
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="dual-learner-graph-demo", description=__doc__)
-    ap.add_argument("--config", default="paper")
+    ap.add_argument("--config", action="append", default=None,
+                    help="preset name or file (default: paper); given again, each overlays the ones before")
     ap.add_argument("--out", default="results/graph_demo")
     ap.add_argument("--max-trials", type=int, default=None, help="override the simulator's max_trials")
     ap.add_argument("--run", type=int, default=None, help="override /**.run (the noise streams)")
@@ -27,10 +28,10 @@ def main(argv=None):
     ap.add_argument("--record", default=None, metavar="DIR",
                     help="also record the run as a rosbag2 bag (MCAP storage) into this new folder")
     args = ap.parse_args(argv)
-    from ..cli import preset_paths
+    from ..cli import presets_paths
     from ..config import ConfigError
     try:
-        path = preset_paths(args.config)
+        path = presets_paths(args.config or ["paper"])
         trace_file = os.path.abspath(os.path.join(args.out, "last_trial.npz"))
         from .. import config
         sim = config.sim_section(config.load(path))
