@@ -82,7 +82,22 @@ def test_actor_eq3_eq4_eq5():
     assert actor.doya_factor(0.0, 0.0, -1.0) == 0.0
     assert actor.doya_factor(-0.25, 0.0, -1.0) == 0.25
     assert actor.doya_factor(-3.0, 0.0, -1.0) == 1.0
-    assert actor.doya_exploration(2.0, -0.25, 5.0, 0.0, -1.0) == pytest.approx(2.5)
+    # Eq. 4 as the kernels run it (core/learners.exploration_noise), by hand: xi = 5, V = -0.25
+    # gives sigma = 5 * 0.25 = 1.25 and, for the draw n = 2, eps = 2.5.
+    from dual_learner.core.learners import ExplParams, exploration_noise
+    doya = ExplParams(actor.EXPLORATION_DOYA, 5.0, 0.0, -1.0, 1.0, 1.0, False)
+    assert exploration_noise(2.0, -0.25, 0.0, 0.0, 1.0, doya) == pytest.approx((2.5, 2.5, 2.0, 0.0, 1.25))
+    # low-pass (beta 0.5, e_prev 1): e = 1.5 steers and is Eq. 5's eps; half the exploration (scale 0.5)
+    filt = doya._replace(beta=0.5)
+    assert exploration_noise(2.0, -0.25, 1.0, 0.0, 0.5, filt) == pytest.approx((0.9375, 0.9375, 1.5, 1.5, 1.25))
+    # draw: Eq. 5's eps from the unfiltered draw, the filtered one still steers
+    assert exploration_noise(2.0, -0.25, 1.0, 0.0, 0.5, filt._replace(draw=True)) == pytest.approx(
+        (0.9375, 1.25, 2.0, 1.5, 1.25))
+    # Eq. 4's factor capped (0.5 -> 0.2): sigma = 1
+    assert exploration_noise(2.0, -0.5, 0.0, 0.0, 1.0, doya._replace(cap=0.2)) == pytest.approx((2.0, 2.0, 2.0, 0.0, 1.0))
+    # the authors' learned sigma: s = 0 gives xi / 2
+    learned = doya._replace(exploration=actor.EXPLORATION_LEARNED)
+    assert exploration_noise(2.0, -0.25, 0.0, 0.0, 1.0, learned) == pytest.approx((5.0, 5.0, 2.0, 0.0, 2.5))
     w = np.array([1.0, -2.0])
     x = np.array([0.5, 0.25])
     assert actor.actor_output(0.3, w, x) == pytest.approx(0.3 + 0.5 - 0.5)

@@ -17,12 +17,6 @@ def doya_factor(V, v_max, v_min):
 
 
 @njit(cache=True, inline="always")
-def doya_exploration(n, V, xi, v_max, v_min):
-    """Eq. 4 for one standard-normal draw n."""
-    return xi * n * doya_factor(V, v_max, v_min)
-
-
-@njit(cache=True, inline="always")
 def lowpass(e_prev, n, beta):
     """e <- (1 - beta) e + beta n; beta = 1 is unfiltered noise."""
     return (1.0 - beta) * e_prev + beta * n
