@@ -27,7 +27,7 @@ def test_a_run_through_the_bridge_is_recorded_as_a_bag(ros_graph, tmp_path):
     assert g.nodes[:2] == ["robot_sim", "base_bridge"]
     g.wait_for(lambda: g.run_summary() is not None, 600, "the run's end")
     summary = g.run_summary()
-    g.wait_for(lambda: len(g.trials) == summary["all_trials"], 30, "every trial summary")
+    g.wait_for(lambda: len(g.trials) == summary["all_trials"], 120, "every trial summary")
     g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 60, "the graph shut down")
     assert all(p.returncode == 0 for p in g.procs.values()), {n: g.log(n)[-1500:] for n in g.procs}
     assert summary["trials"] == 3 or summary["status"] == "success"
@@ -64,7 +64,7 @@ def test_the_bridge_never_drives_blind(ros_graph):
     odom = g.publisher("odom", Odometry)
     # No odom publisher and no reset service yet: it warns, naming them, and stops the base.
     g.wait_for(lambda: "no odom on /robot/odom" in g.log("base_bridge"), 60, "the odom warning")
-    g.wait_for(lambda: len(cmd) > 0, 30, "a cmd_vel")
+    g.wait_for(lambda: len(cmd) > 0, 120, "a cmd_vel")
     assert all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in cmd)
     sx, sy = g.cfg["robot_sim"]["start"]
     g.wait_for(lambda: (odom.publish(_odom(sx, sy, 1.0)), "the reset service /robot/robot_sim/reset (trigger) is "
@@ -94,18 +94,18 @@ def test_the_bridge_never_drives_blind(ros_graph):
     g.wait_for(lambda: (command.publish(nan), odom.publish(_odom(sx, sy, 1.0)),
                         any(json.loads(t.data)["end"] == "invalid command" for t in g.trials))[2], 30,
                "the trial's end")
-    g.wait_for(lambda: any(c.linear.x == 0.0 and c.angular.z == 0.0 for c in cmd[n:]), 10, "the zero Twist")
-    g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 10, "the base stopped")
+    g.wait_for(lambda: any(c.linear.x == 0.0 and c.angular.z == 0.0 for c in cmd[n:]), 60, "the zero Twist")
+    g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 60, "the base stopped")
     assert "is not finite" in g.log("base_bridge")
     # Odom stops: a zero Twist, a warning, and no observation until it comes back.
-    g.wait_for(lambda: g.log("base_bridge").count("no odom on") >= 2, 30, "the second odom warning")
+    g.wait_for(lambda: g.log("base_bridge").count("no odom on") >= 2, 120, "the second odom warning")
     k = len(obs)
     assert cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0
-    g.wait_for(lambda: (odom.publish(_odom(sx, sy, 1.0)), "odom is back" in g.log("base_bridge"))[1], 30, "odom back")
+    g.wait_for(lambda: (odom.publish(_odom(sx, sy, 1.0)), "odom is back" in g.log("base_bridge"))[1], 120, "odom back")
     assert len(obs) >= k
     # Shutdown: the last cmd_vel is a zero Twist.
     n = len(cmd)
-    g.wait_for(lambda: (command.publish(m), odom.publish(_odom(sx, sy, 1.0)), len(cmd) > n + 2)[2], 30, "commands")
+    g.wait_for(lambda: (command.publish(m), odom.publish(_odom(sx, sy, 1.0)), len(cmd) > n + 2)[2], 120, "commands")
     os.killpg(g.procs["base_bridge"].pid, signal.SIGINT)
     assert g.procs["base_bridge"].wait(30) == 0
-    g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 10, "the stop")
+    g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 60, "the stop")

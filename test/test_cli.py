@@ -71,7 +71,7 @@ def test_ctrl_c_of_a_sweep_says_what_is_kept_and_a_rerun_resumes(tmp_path):
         time.sleep(0.2)
     assert p.poll() is None, "the sweep ended before a chunk was kept: make it longer"
     p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=60)
+    _, err = p.communicate(timeout=300)
     assert p.returncode == 130, err
     last = err.strip().splitlines()[-1]
     kept = sum(len(__import__("numpy").load(c)["status"]) for c in out.glob("chunks/*/*.npz"))

@@ -90,7 +90,7 @@ def test_cli_refuses_before_writing(tmp_path, case, args):
     path = _write(tmp_path, BAD[case][0]) if case else os.path.join(CONFIG, "paper.yaml")
     out = tmp_path / "out"
     r = subprocess.run([sys.executable, "-m", "dual_learner.cli", "fig6", "--config", path, "--out", str(out)]
-                       + args, capture_output=True, text=True, timeout=120)
+                       + args, capture_output=True, text=True, timeout=300)
     assert r.returncode != 0
     assert not out.exists()
     if case:

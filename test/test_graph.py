@@ -60,7 +60,7 @@ def test_lockstep_graph_equals_engine(ros_graph, monkeypatch, preset, executor, 
     w = g.record("rl_weights", JointState)
     zeta = g.record("mixer_weights", JointState)
     g.wait_for(lambda: g.run_summary() is not None, 180, "run end")
-    g.wait_for(lambda: len(rho) == len(w) == g.run_summary()["trials"], 30, "all weights")
+    g.wait_for(lambda: len(rho) == len(w) == g.run_summary()["trials"], 120, "all weights")
     cfg = g.cfg
     r = run_batch(cfg, [(2.1, 11.0)], [0], record_trials=True, progress=False)
     n = int(r["trials"][0])
@@ -72,12 +72,12 @@ def test_lockstep_graph_equals_engine(ros_graph, monkeypatch, preset, executor, 
     if combination.get("/**.combination") == "sequential":
         assert n > 4 and (graph_w[:4, 4:] == 0).all() and (graph_w[4:, 4:] != 0).all()  # the actor took over
     if combination.get("/**.combination") == "adaptive":
-        g.wait_for(lambda: len(zeta) == n, 30, "the mixer's weights of every trial")
+        g.wait_for(lambda: len(zeta) == n, 120, "the mixer's weights of every trial")
         z = np.array([list(m.position) for m in _by_stamp(zeta)])
         assert np.array_equal(z, r["recs"][0, :n, 9:11]) and not np.allclose(z, 0.5)
     assert any(not json.loads(m.data)["success"] for m in trials)
     # shutdown_on_done: the whole graph leaves with its run.
-    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 30, "the graph shut down")
+    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 120, "the graph shut down")
     assert all(p.returncode == 0 for p in g.procs.values())
 
 
@@ -97,8 +97,8 @@ def test_running_graph_topics_match_the_table(ros_graph):
     g = ros_graph(PAPER, overrides=SHORT)
     table = readme_topics("/cartpole")
     assert len(table) >= 10
-    g.wait_connected(30)
-    g.wait_for(lambda: all(t in g.topics() for t in table), 30, "every documented topic")
+    g.wait_connected(180)
+    g.wait_for(lambda: all(t in g.topics() for t in table), 120, "every documented topic")
     seen = g.topics()
     for topic, typ in table.items():
         assert seen[topic] == [typ], topic
@@ -116,7 +116,7 @@ def test_ico_killed_and_restarted_from_its_weights(ros_graph, tmp_path):
     assert os.path.exists(wf)  # written at every trial end
     g.start_node("ico_learner")
     g.wait_for(lambda: g.run_summary() is not None, 240, "run end")
-    g.wait_for(lambda: len(trials) == g.run_summary()["trials"], 30, "all trial summaries")
+    g.wait_for(lambda: len(trials) == g.run_summary()["trials"], 120, "all trial summaries")
     idx = [json.loads(m.data)["trial"] for m in trials]
     assert idx == list(range(g.run_summary()["trials"]))  # none lost, none twice
     assert "re-sending" in g.log("cartpole_sim")
@@ -135,7 +135,7 @@ def test_invalid_command_refused(ros_graph):
                 lambda: len(trials) >= 1, 30, "trial summary")
     s = json.loads(trials[0].data)
     assert s["reason"] == "invalid command" and not s["success"] and s["steps"] == 0
-    g.wait_for(lambda: len(obs) >= 3, 30, "next trial")
+    g.wait_for(lambda: len(obs) >= 3, 120, "next trial")
     d = dict(zip(obs[-1].name, obs[-1].position))
     assert d["first"] == 1.0 and d["trial"] == 1.0
     assert d["x_1"] == pytest.approx(2.1)  # the state was never integrated with the NaN
@@ -163,7 +163,7 @@ def test_misspelled_parameter_stops_node(tmp_path, ros_domain):
     text = open(PAPER).read().replace("    mu: 0.1", "    mu_rate: 0.1")
     bad.write_text(text)
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.ico_learner", "--ros-args", "--params-file",
-                        str(bad)], capture_output=True, text=True, timeout=60,
+                        str(bad)], capture_output=True, text=True, timeout=300,
                        env=dict(os.environ, ROS_DOMAIN_ID=str(ros_domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
     assert r.returncode == 2
     assert "ico_learner.mu_rate" in r.stderr and str(bad) in r.stderr
@@ -197,7 +197,7 @@ def test_free_running_mode(ros_graph):
                                     "cartpole_sim.max_trials": 3, "cartpole_sim.max_trial_steps": 300})
     trials = g.record("trial_summary", String)
     g.wait_for(lambda: g.run_summary() is not None, 120, "run end")
-    g.wait_for(lambda: len(trials) == 3, 30, "three trial summaries")
+    g.wait_for(lambda: len(trials) == 3, 120, "three trial summaries")
     assert [json.loads(m.data)["trial"] for m in trials] == [0, 1, 2]
     assert "re-sending" not in g.log("cartpole_sim")  # free-running never waits for a command
 

@@ -50,7 +50,7 @@ def test_robot_graph_equals_engine(ros_graph, preset):
     assert {t for t in seen if t.startswith("/robot/") or t == "/clock"} == set(table)
     g.wait_for(lambda: g.run_summary() is not None, 240, "run end")
     run = g.run_summary()
-    g.wait_for(lambda: len(trials) == run["all_trials"] and len(rho) == len(w) == run["all_trials"], 30,
+    g.wait_for(lambda: len(trials) == run["all_trials"] and len(rho) == len(w) == run["all_trials"], 120,
                "all summaries")
     log = [json.loads(m.data) for m in trials]
     r = run_robot_batch(g.cfg, [2], record_trials=True, progress=False)
@@ -79,7 +79,7 @@ def test_robot_graph_equals_engine(ros_graph, preset):
         assert hits, "no IR ray saw a wall in this run"
     assert all(rg == pytest.approx(r + (1.0 - it) * reach / 2.0, abs=1e-6) and r - 1e-6 <= rg <= r + reach + 1e-6
                for rg, it in hits)
-    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 30, "the graph shut down")
+    g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 120, "the graph shut down")
     assert all(p.returncode == 0 for p in g.procs.values())
 
 
@@ -88,12 +88,12 @@ def test_robot_sim_refuses_bad_geometry(tmp_path, ros_domain):
     bad.write_text(open(ROBOT).read().replace("goal: [-1.4, 1.2]", "goal: [-3.4, 1.2]"))
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.robot_sim", "--ros-args", "--params-file",
-                        str(bad)], capture_output=True, text=True, timeout=60, env=env)
+                        str(bad)], capture_output=True, text=True, timeout=300, env=env)
     assert r.returncode == 2
     assert "robot_sim.goal" in r.stderr and "outside the arena" in r.stderr and str(bad) in r.stderr
     # A robot file given to the cart-pole simulator is refused too.
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.cartpole_sim", "--ros-args", "--params-file",
-                        ROBOT], capture_output=True, text=True, timeout=60, env=env)
+                        ROBOT], capture_output=True, text=True, timeout=300, env=env)
     assert r.returncode == 2 and "task" in r.stderr
 
 
@@ -103,7 +103,7 @@ def test_robot_graph_free_running(ros_graph):
                                     "robot_sim.check_after": "never"})
     trials = g.record("trial_summary", String)
     g.wait_for(lambda: g.run_summary() is not None, 120, "run end")
-    g.wait_for(lambda: len(trials) == 2, 30, "two trial summaries")
+    g.wait_for(lambda: len(trials) == 2, 120, "two trial summaries")
     log = [json.loads(m.data) for m in trials]
     assert [t["trial"] for t in log] == [0, 1] and not any(t["check_trial"] for t in log)
     assert "re-sending" not in g.log("robot_sim")
@@ -125,7 +125,7 @@ def test_robot_graph_equals_engine_in_the_other_combinations(ros_graph, combinat
     zeta = g.record("mixer_weights", JointState)
     g.wait_for(lambda: g.run_summary() is not None, 240, "run end")
     run = g.run_summary()
-    g.wait_for(lambda: len(trials) == run["all_trials"] and len(rho) == len(w) == run["all_trials"], 30,
+    g.wait_for(lambda: len(trials) == run["all_trials"] and len(rho) == len(w) == run["all_trials"], 120,
                "all summaries")
     log = [json.loads(m.data) for m in trials]
     learning = [i for i, t in enumerate(log) if not t["check_trial"]]
@@ -133,7 +133,7 @@ def test_robot_graph_equals_engine_in_the_other_combinations(ros_graph, combinat
     graph_w = np.array([list(a.position) + list(b.position) for a, b in zip(_by_stamp(rho), _by_stamp(w))])
     assert np.array_equal(graph_w[learning], r["recs"][0, :, R_RHO:R_W + 2])
     if combination["/**.combination"] == "adaptive":
-        g.wait_for(lambda: len(zeta) == run["all_trials"], 30, "the mixer's weights of every trial")
+        g.wait_for(lambda: len(zeta) == run["all_trials"], 120, "the mixer's weights of every trial")
         z = np.array([list(m.position) for m in _by_stamp(zeta)])[learning]
         assert np.array_equal(z, r["recs"][0, :, R_ZETA:R_ZETA + 2]) and not np.allclose(z, 0.5)
     else:

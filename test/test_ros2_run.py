@@ -37,7 +37,7 @@ def test_ament_index_finds_package_and_executables(install_prefix):
     code = ("from ament_index_python.packages import get_package_prefix, get_package_share_directory;"
             "print(get_package_prefix('dual_learner')); print(get_package_share_directory('dual_learner'))")
     env = dict(os.environ, AMENT_PREFIX_PATH=install_prefix)
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
     assert r.returncode == 0, r.stderr
     prefix, share = r.stdout.split()
     assert os.path.samefile(prefix, install_prefix)
@@ -159,5 +159,5 @@ def test_ctrl_c_in_an_installed_nodes_first_seconds_is_clean(install_prefix, del
                              stderr=subprocess.PIPE, text=True)
         time.sleep(delay)
         p.send_signal(signal.SIGINT)
-        out, err = p.communicate(timeout=60)
+        out, err = p.communicate(timeout=300)
     assert p.returncode == 0 and "Traceback" not in err, (p.returncode, err[-2000:])

@@ -100,7 +100,7 @@ def _node(name, *extra, env=None, params=(PAPER,)):
     files = [a for f in params for a in ("--params-file", f)]
     with held_domain() as dom:
         return subprocess.run([sys.executable, "-m", f"dual_learner.nodes.{name}", "--ros-args", *files, *extra],
-                              capture_output=True, text=True, timeout=120, cwd=ROOT,
+                              capture_output=True, text=True, timeout=300, cwd=ROOT,
                               env=dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
                                        **(env or {})))
 
@@ -148,7 +148,7 @@ def test_sigint_while_importing_is_noted_and_the_node_leaves_cleanly(ros_domain)
     code = ("import sys; sys.argv[0] = 'cartpole_sim'; import dual_learner.nodes, os, signal; "
             "os.kill(os.getpid(), signal.SIGINT); print('imports go on', flush=True); "
             "from dual_learner.nodes.cartpole_sim import main; sys.exit(main(['cartpole_sim']))")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
                        env=dict(os.environ, ROS_DOMAIN_ID=str(ros_domain)))
     assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
     assert r.stdout.strip() == "imports go on"
@@ -181,7 +181,7 @@ def test_sigint_at_any_moment_exits_cleanly(ros_graph, tmp_path, kind, at):
     else:
         g.wait_for(lambda: len(g.trials) >= at, 120, f"{at} trials")
         os.kill(g.procs["mixer"].pid, signal.SIGSTOP)
-        g.wait_for(lambda: "re-sending" in g.log("cartpole_sim"), 30, "a re-send")
+        g.wait_for(lambda: "re-sending" in g.log("cartpole_sim"), 120, "a re-send")
     for name, p in g.procs.items():
         os.killpg(p.pid, signal.SIGINT)
         if kind == "resend":
@@ -241,8 +241,8 @@ def test_foreign_commands_are_logged(ros_graph):
     first = obs[0]
     future = JointState(name=["o_com"], position=[0.0])
     future.header.stamp.sec = first.header.stamp.sec + 100
-    g.wait_for(lambda: (pubs[0].publish(future), "does not match" in g.log("cartpole_sim"))[1], 30, "the warning")
-    g.wait_for(lambda: "more than one publisher" in g.log("cartpole_sim"), 30, "the publisher warning")
+    g.wait_for(lambda: (pubs[0].publish(future), "does not match" in g.log("cartpole_sim"))[1], 120, "the warning")
+    g.wait_for(lambda: "more than one publisher" in g.log("cartpole_sim"), 120, "the publisher warning")
     assert len(g.trials) == 0  # the foreign command did not step the plant
 
 

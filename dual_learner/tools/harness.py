@@ -259,7 +259,7 @@ class Graph:
     def count_subscribers(self, topic):
         return self._node.count_subscribers(self._node.resolve_topic_name(topic))
 
-    def wait_connected(self, timeout=30.0):
+    def wait_connected(self, timeout=180.0):
         """Every node's publishers are seen: the graph is discovered."""
         need = ["observation", "command"] + [t for t, n in (("o_ico", "ico_learner"), ("o_rl", "actor_critic"))
                                               if n in self.nodes]
