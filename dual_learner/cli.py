@@ -174,8 +174,9 @@ def build_parser():
     s.add_argument("--scale", choices=("quick", "paper"), default="quick",
                    help="the paper's grids and run counts, or a few minutes' worth (default: quick)")
     s.add_argument("--only", default=None, metavar="NAME,NAME",
-                   help="these experiments only (fig6, fig7, fig7_paper_range15, fig7_authors_code, fig8, fig9, "
-                        "fig12, fig13, fig14, fig14_robot, fig15)")
+                   help="these experiments only (dual_learner/paper.py's EXPERIMENTS: fig6, fig7, fig7_paper_range15, "
+                        "fig7_authors_code, fig8..., fig9..., fig12, fig13, fig14, fig14_robot, fig14_group_code, fig15, "
+                        "fig15_robot)")
     s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
     _dask_option(s)
     s = sub.add_parser("rerun", help="recompute a results folder from its params.yaml and command; equal, or "

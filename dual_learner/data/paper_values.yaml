@@ -150,3 +150,43 @@
   paper: 2.9
   tolerance: 0.6
   unit: "(the median over the successful combined runs)"
+- id: fig15_combined_converges
+  experiment: fig15
+  where: "Sec. 5.2, Fig. 15: with combinatorial learning the weights converge and the robot approaches the goal"
+  kind: holds
+  expect: {fig15.learners.combined.status: success}
+- id: fig17_both_reach_goal
+  experiment: fig15
+  where: "Sec. 5.2, Fig. 17c: with both parts' weights at about 3e4 steps the robot always moves to the goal"
+  kind: holds
+  paths: [fig17_20.states.fig17_3e4_steps.controllers.all weights.goal_rate]
+  at_least: 1.0
+  unit: (the share of 11 headings in ±45° reaching the goal)
+- id: fig17_actor_alone_sometimes_not
+  experiment: fig15
+  where: "Sec. 5.2, Fig. 17d: with the actor's weights alone it sometimes goes to blue or straight on"
+  kind: below
+  path: fig17_20.states.fig17_3e4_steps.controllers.ICO zeroed (actor alone).goal_rate
+  paper: 1.0
+  unit: (the share of headings reaching the goal)
+- id: fig20_all_weights_reach_goal
+  experiment: fig15
+  where: "Sec. 5.2, Fig. 20a: the printed weights (0.245, 0.036, 0.224, 0.117) reach the goal from every heading"
+  kind: holds
+  paths: [fig17_20.states.paper_fig20_weights.controllers.all weights.goal_rate]
+  at_least: 1.0
+  unit: (the share of headings)
+- id: fig20_shortest_vs_ico
+  experiment: fig15
+  where: "Sec. 5.2, Fig. 20: all weights give shorter paths than ICO's weights alone (the printed weights)"
+  kind: order
+  paths: ["fig17_20.states.paper_fig20_weights.controllers.actor zeroed (ICO alone).mean_path_s_to_goal",
+          "fig17_20.states.paper_fig20_weights.controllers.all weights.mean_path_s_to_goal"]
+  unit: (mean time to the goal [s])
+- id: fig20_shortest_vs_actor
+  experiment: fig15
+  where: "Sec. 5.2, Fig. 20: all weights give shorter paths than the actor's weights alone (the printed weights)"
+  kind: order
+  paths: ["fig17_20.states.paper_fig20_weights.controllers.ICO zeroed (actor alone).mean_path_s_to_goal",
+          "fig17_20.states.paper_fig20_weights.controllers.all weights.mean_path_s_to_goal"]
+  unit: (mean time to the goal [s])
