@@ -2,6 +2,7 @@
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -16,7 +17,7 @@ from std_msgs.msg import String  # noqa: E402
 from dual_learner.cli import preset_paths  # noqa: E402
 from dual_learner.engine.sweep import run_batch  # noqa: E402
 from dual_learner.nodes.common import STEP_QOS  # noqa: E402
-from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
+from dual_learner.tools.harness import Graph, ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG, ROOT  # noqa: E402
 
@@ -252,3 +253,16 @@ def test_runtime_parameter_changes_are_validated(ros_domain):
         node.destroy_node()
     finally:
         ctx.try_shutdown()
+
+
+def test_the_harness_leaves_no_temporary_folder_unless_a_block_fails(capsys):
+    with Graph(PAPER, nodes=[]) as g:
+        d = g.log_dir
+        assert os.path.exists(os.path.join(d, "params.yaml"))
+    assert not os.path.exists(d)
+    with pytest.raises(RuntimeError):
+        with Graph(PAPER, nodes=[]) as g:
+            d = g.log_dir
+            raise RuntimeError("a failing block")
+    assert os.path.exists(os.path.join(d, "params.yaml")) and f"logs are kept in {d}" in capsys.readouterr().err
+    shutil.rmtree(d)

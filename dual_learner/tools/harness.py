@@ -10,6 +10,7 @@ and wait for conditions; stop every process (SIGINT, then SIGKILL) even when a t
 import contextlib
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -75,9 +76,12 @@ class Graph:
     def __init__(self, params_file, overrides=None, namespace=None, nodes=None, domain_id=None,
                  installed_prefix=None, log_dir=None, record=None):
         """params_file: a file, or a list applied in order (an overlay after its base). record: a
-        folder (new) into which the `recorder` node writes the run as a rosbag2 bag."""
+        folder (new) into which the `recorder` node writes the run as a rosbag2 bag. log_dir: where
+        the nodes' logs and the resolved parameters go; without it a temporary folder, removed when
+        a `with Graph(...)` block ends without an error (kept, and named on stderr, after one)."""
         from .. import config
         cfg = config.load(params_file)
+        self._own_dir = log_dir is None
         self.log_dir = log_dir or tempfile.mkdtemp(prefix="dual_learner_graph_")
         os.makedirs(self.log_dir, exist_ok=True)
         self.sim = config.sim_section(cfg)
@@ -179,8 +183,13 @@ class Graph:
     def __enter__(self):
         return self.start()
 
-    def __exit__(self, *exc):
+    def __exit__(self, exc_type, *exc):
         self.stop()
+        if self._own_dir:
+            if exc_type is None:
+                shutil.rmtree(self.log_dir, ignore_errors=True)
+            else:
+                print(f"harness: the nodes' logs are kept in {self.log_dir}", file=sys.stderr)
 
     # -- the harness's own ROS node ----------------------------------------------------------
     def _init_ros(self):
