@@ -1,7 +1,7 @@
 """The base bridge measured (not a test): its latency, odom in to cmd_vel out, and how fast a graph
 through it keeps up; then learning runs through it beside the batch engine's runs of the same preset.
 
-    python scripts/bench_bridge.py latency [--factors 1 2 4 8 16] [--seconds 40]
+    python scripts/bench_bridge.py latency [--factors 1 2 4 8 16] [--seconds 40] [--warmup 20]
     python scripts/bench_bridge.py learning --factor 1 --runs 20 [--parallel 3] [--preset robot_eq5_draw robot_base]
         [--out docs/results/robot/bridge] [--work DIR]
 
@@ -9,7 +9,8 @@ latency: the robot_base graph (robot_sim's base face, base_bridge at 100 Hz of s
 and the mixer) runs `seconds` of wall time at each real-time factor. The bridge records, for every
 command, the wall time from the odom its observation came from to the cmd_vel it sent
 (base_bridge.latency_file), and the ticks whose command had not come by the next tick (late). A
-factor keeps up while nearly every command comes within its tick (late below 5 %).
+factor keeps up while nearly every command comes within its tick (late below 5 %). Ticks count from
+the first command on (before it the learners are starting), after an unmeasured warm-up graph.
 
 learning: `runs` learning runs (run indices 0..runs-1) through the bridge at one factor, `parallel` graphs
 at a time, each in its own ROS domain; the success share with its binomial error and the learning
@@ -61,6 +62,9 @@ def latency(args):
     print("| real-time factor | commands | latency median [ms] | 99th percentile [ms] | late ticks |")
     print("|---|---|---|---|---|")
     rows = []
+    if args.warmup > 0:  # the first graph after an edit compiles the nodes' kernels: not measured
+        _graph_run(args.preset, {"robot_sim.real_time_factor": 1.0, "robot_sim.max_trials": 1000}, None,
+                   tempfile.mkdtemp(prefix="bench_bridge_warmup_"), stop_after=args.warmup)
     for f in args.factors:
         d = tempfile.mkdtemp(prefix="bench_bridge_")
         r = _graph_run(args.preset, {"robot_sim.real_time_factor": float(f), "robot_sim.max_trials": 1000},
@@ -148,6 +152,7 @@ def main():
     a = sub.add_parser("latency")
     a.add_argument("--factors", type=float, nargs="+", default=[1, 2, 4, 8, 16])
     a.add_argument("--seconds", type=float, default=40.0)
+    a.add_argument("--warmup", type=float, default=20.0, help="seconds of an unmeasured first graph")
     a.add_argument("--preset", nargs="+", default=["robot_eq5_draw", "robot_base"])
     b = sub.add_parser("learning")
     b.add_argument("--factor", type=float, default=1.0)

@@ -117,7 +117,7 @@ def sweep_rate(cfg, threads, chunk=25, n_theta=13, n_x=25, runs=2):
 def fig6_steps():
     """Steps of the paper-scale Fig. 6 with the paper preset, from its committed summary."""
     import json
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results", "fig6_paper_25x49",
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results", "paper", "fig6",
                         "summary.json")
     with open(path) as f:
         return sum(v["total_steps"] for v in json.load(f)["learners"].values())

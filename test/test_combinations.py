@@ -20,9 +20,9 @@ ROOT = os.path.join(os.path.dirname(__file__), "..")
 
 @pytest.mark.parametrize("kernel", ["auto", "scalar"])
 def test_the_parallel_sum_reproduces_the_committed_fig7(paper_cfg, kernel):
-    # docs/results/fig7 was computed before the combinations existed: every run's trials again,
-    # on the four-lane kernel and on the one-run kernel that now holds the other combinations.
-    with open(os.path.join(ROOT, "docs", "results", "fig7", "summary.json")) as f:
+    # docs/results/paper/fig7 equals the Fig. 7 computed before the combinations existed: every
+    # run's trials again, on the four-lane kernel and on the one-run kernel that holds the others.
+    with open(os.path.join(ROOT, "docs", "results", "paper", "fig7", "summary.json")) as f:
         want = json.load(f)
     for key, (x, th) in FIG7_POINTS.items():
         for learner in ("combined", "actor_critic"):

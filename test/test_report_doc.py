@@ -23,7 +23,7 @@ def test_the_report_tables_are_what_the_committed_results_give():
 
 
 def test_a_changed_result_makes_its_block_stale_and_report_rewrites_it(tmp_path):
-    src = os.path.join(ROOT, "docs", "results", "fig7")
+    src = os.path.join(ROOT, "docs", "results", "paper", "fig7")
     shutil.copytree(src, tmp_path / "fig7")
     with open(tmp_path / "setup.py", "w"):
         pass  # the document's root: where its folders are read from

@@ -1,5 +1,6 @@
 """`dual-learner sweep`: the sweep file checked against the schema before anything runs (one line,
 exit 2), the table's rows equal to the engine's own runs, and a rerun resuming from kept chunks."""
+import json
 import os
 import sys
 
@@ -81,14 +82,20 @@ def test_the_table_holds_the_engines_runs_and_a_rerun_resumes(tmp_path, capsys):
         assert f"| actor_critic.alpha = {alpha} | {cells[0]} | {cells[1]} |" in md, md
     chunks = sorted(os.listdir(out / "chunks"))
     kept = {c: os.stat(out / "chunks" / c).st_mtime_ns for c in chunks}
-    before = (out / "runs.parquet").read_bytes()
+    before = pq.read_schema(out / "runs.parquet")
     os.remove(out / "runs.parquet")
     capsys.readouterr()
     assert cli.main(["sweep", path, "--out", str(out)]) == 0
     assert sorted(os.listdir(out / "chunks")) == chunks
     assert {c: os.stat(out / "chunks" / c).st_mtime_ns for c in chunks} == kept  # read, not recomputed
     assert _same(pq.read_table(out / "runs.parquet").to_pydict(), t)
-    assert (out / "runs.parquet").read_bytes() == before
+    after = pq.read_schema(out / "runs.parquet")
+    assert after.remove_metadata() == before.remove_metadata()
+    # the provenance differs only in its times: a rerun is a new run of the command
+    prov = [json.loads(s.metadata[b"dual_learner.provenance"]) for s in (before, after)]
+    for p in prov:
+        del p["started"], p["ended"], p["core_s"]
+    assert prov[0] == prov[1] and prov[0]["presets"] == "paper"
 
 
 def _table(out):

@@ -191,8 +191,9 @@ class BaseBridgeNode(SchemaNode):
         st = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
         self.obs_pub.publish(observation_msg(st, obs))
         if not obs.last:
-            self.ticks += 1
-            self.late += self.pending is not None  # the last observation's command has not come yet
+            if self.latency:  # counted from the first command on: before it the learners are starting
+                self.ticks += 1
+                self.late += self.pending is not None  # the last observation's command has not come yet
             self.pending, self.obs_odom_at = stamp_key(st), self.odom_at
             return
         self.pending = None
