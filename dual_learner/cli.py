@@ -312,9 +312,11 @@ def main(argv=None):
         return 2
     if args.cmd == "report":
         return _report(args)  # reads results only: no kernels, no numba
-    from .engine.sweep import close_dask
-    from .notice import compile_notice
+    import signal
     try:
+        # Ctrl-C from here on says what is kept (a `paper` experiment's process starts without it).
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        from .notice import compile_notice
         with compile_notice():
             if args.cmd == "paper":
                 return _paper(args, only)
@@ -322,9 +324,15 @@ def main(argv=None):
                 return _rerun(args)
             return _sweep(args) if args.cmd == "sweep" else _figure(args)
     except KeyboardInterrupt:
-        _interrupted(args.out, close_dask)
+        _interrupted(args.out, _close_dask)
     finally:
-        close_dask()
+        _close_dask()
+
+
+def _close_dask():
+    sweep = sys.modules.get("dual_learner.engine.sweep")  # not imported: no client to close
+    if sweep is not None:
+        sweep.close_dask()
 
 
 def _paper(args, only):
@@ -380,9 +388,11 @@ def _interrupted(out, close_dask):
     kept chunk was written whole)."""
     import glob
     import logging
+    import signal
     import threading
 
     import numpy as np
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while this is said
     logging.getLogger("distributed").setLevel(logging.CRITICAL)  # its warnings about the closing client
     closing = threading.Thread(target=close_dask, daemon=True)
     closing.start()
@@ -395,9 +405,15 @@ def _interrupted(out, close_dask):
                 kept += len(z["status"])
         except (OSError, ValueError, KeyError):
             pass
+    done = glob.glob(os.path.join(out or ".", "*", "done.json"))  # `paper`: its finished experiments
     sys.stdout.flush()
-    print(f"\ninterrupted: {kept} runs kept in {chunks}; rerun the same command to resume" if os.path.isdir(chunks)
-          else "\ninterrupted: nothing kept (this experiment keeps no chunks; rerun it)", file=sys.stderr, flush=True)
+    if done:
+        msg = f"interrupted: {len(done)} finished experiments kept in {out}; rerun the same command to resume"
+    elif os.path.isdir(chunks):
+        msg = f"interrupted: {kept} runs kept in {chunks}; rerun the same command to resume"
+    else:
+        msg = "interrupted: nothing kept (this experiment keeps no chunks; rerun it)"
+    print("\n" + msg, file=sys.stderr, flush=True)
     os._exit(130)
 
 

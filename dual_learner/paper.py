@@ -1,6 +1,6 @@
 """`dual-learner paper --out DIR`: every experiment of the paper (Figs. 6-20) with the presets the
-report uses, each into DIR/<name> as its own subcommand would write it, then DIR/report.md and
-DIR/report.html (dual_learner/report.py). `--scale paper` runs the paper's grids and run counts,
+report uses, each into DIR/<name> as its own subcommand would write it (in a process of its own),
+then DIR/report.md and DIR/report.html (dual_learner/report.py). `--scale paper` runs the paper's grids and run counts,
 `--scale quick` a few minutes' worth; `--only` picks experiments. A rerun keeps what is done (an
 experiment whose folder holds its summary for the same arguments) and resumes the rest from their
 kept chunks. `dual-learner rerun DIR` recomputes a results folder from its params.yaml and its
@@ -8,6 +8,8 @@ command and says whether it is the same."""
 import json
 import os
 import shlex
+import signal
+import subprocess
 import sys
 import tempfile
 import time
@@ -73,9 +75,45 @@ def command(name, scale, threads=None, dask=None):
     return out
 
 
+# An experiment's process. It starts with Ctrl-C ignored (so that no traceback comes from its
+# start-up), leaves quietly on one while it imports, and from cli.main's work on says what is kept.
+# Its provenance names its own command (`dual-learner fig6 ...`).
+CHILD = """import os, signal, sys
+signal.signal(signal.SIGINT, lambda *_: os._exit(130))
+from dual_learner import cli
+sys.argv[0] = "dual-learner"
+sys.exit(cli.main(sys.argv[1:]))
+"""
+
+
+def _ignore_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _child(argv):
+    """One experiment in its own process: what a process keeps of its compilations and results
+    does not add up over seventeen experiments (the peak memory is the largest one's), and the
+    experiments before a crash stay done."""
+    p = subprocess.Popen([sys.executable, "-c", CHILD, *argv], preexec_fn=_ignore_sigint)
+    try:
+        return p.wait()
+    except KeyboardInterrupt:
+        # The child may have had the same Ctrl-C, or have ignored it while starting: say it again
+        # until it has said what it keeps and left.
+        deadline = time.monotonic() + 30
+        while p.poll() is None and time.monotonic() < deadline:
+            p.send_signal(signal.SIGINT)
+            try:
+                p.wait(timeout=0.5)
+            except subprocess.TimeoutExpired:
+                pass
+        if p.poll() is None:
+            p.kill()
+        raise
+
+
 def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stderr):
     """Every (or every `only`) experiment, then the report. Returns (rows, times {name: s})."""
-    from . import cli
     from .report import generate
     names = list(only or EXPERIMENTS)
     weights = {n: EXPERIMENTS[n][4][scale] for n in names}
@@ -99,11 +137,7 @@ def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stder
         print(f"[{k}/{len(names)}] {name}: dual-learner {' '.join(args)}{est}", file=stream, flush=True)
         s = time.monotonic()
         argv = args + ["--out", folder]
-        saved, sys.argv = sys.argv, ["dual-learner"] + argv  # each folder's provenance: its own command
-        try:
-            code = cli.main(argv)
-        finally:
-            sys.argv = saved
+        code = _child(argv)
         if code != 0:
             raise RuntimeError(f"{name}: dual-learner {' '.join(argv)} exited with {code}")
         times[name] = round(time.monotonic() - s, 1)

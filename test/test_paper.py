@@ -50,3 +50,24 @@ def test_bad_paper_arguments_are_one_line(tmp_path):
     r = _cli("paper", "--scale", "huge", "--out", str(tmp_path / "p"))
     assert r.returncode == 2 and "invalid choice: 'huge'" in r.stderr
     assert not os.path.exists(tmp_path / "p")
+
+
+def test_ctrl_c_keeps_the_finished_experiments_and_a_rerun_goes_on(tmp_path):
+    import signal
+    import time
+    out = tmp_path / "paper"
+    # A terminal's Ctrl-C reaches the whole process group: the command and its experiment's process.
+    p = subprocess.Popen([sys.executable, "-m", "dual_learner.cli", "paper", "--only", "fig9,fig6", "--out", str(out)],
+                         cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 600
+    while not (out / "fig9" / "done.json").exists() and time.monotonic() < deadline and p.poll() is None:
+        time.sleep(0.2)
+    assert p.poll() is None, "the command ended before fig9 was done"
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 130, err
+    assert err.strip().splitlines()[-1] == (f"interrupted: 1 finished experiments kept in {out}; rerun the same "
+                                            "command to resume"), err[-1500:]
+    assert "Traceback" not in err and not (out / "report.md").exists()
+    r = _cli("paper", "--only", "fig9", "--out", str(out))
+    assert r.returncode == 0 and "fig9: kept from an earlier run" in r.stderr, r.stderr
