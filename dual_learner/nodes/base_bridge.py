@@ -29,6 +29,7 @@ from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, ParamError, SchemaNode, json
 from .sim_node import TRIAL_STATS, WAIT_NOTE_S
 
 CMD_QOS = QoSProfile(depth=10)  # what a base's cmd_vel subscriber takes (reliable, keep last 10)
+STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
 
 
 def yaw_of(q):
@@ -49,6 +50,7 @@ class BaseBridgeNode(SchemaNode):
         self.odom_at = None      # monotonic time of the last odom
         self.scan_min = None
         self.blind = False       # no odom for odom_timeout: stopped, waiting
+        self.stopped_at = 0.0    # the last zero Twist while blind (wall clock)
         self.reset_future = None
         self.reset_asked = 0.0
         self.pending = None      # stamp of the observation awaiting its command
@@ -127,8 +129,14 @@ class BaseBridgeNode(SchemaNode):
         now = time.monotonic()
         b = self.cfg["base_bridge"]
         if self.odom_at is None or now - self.odom_at > b["odom_timeout"]:
+            if self.blind and now - self.stopped_at >= STOP_REPEAT_S:
+                # Kept stopped while blind: a base that missed the first zero Twist (or one that
+                # joined later) gets it again.
+                self.stopped_at = now
+                self.drive()
             if not self.blind and self.bridge.phase != DONE:
                 self.blind = True
+                self.stopped_at = now
                 self.drive()
                 self.get_logger().warning(
                     f"no odom on {self.resolve_topic_name('odom')} for {b['odom_timeout']} s "
