@@ -22,11 +22,11 @@ from rclpy.clock import ClockType
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState, LaserScan
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+from std_msgs.msg import Float64MultiArray, String
 
 from ..tasks.robot.bridge import DONE, RESET, RUN, TURN, BaseBridge
 from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, ParamError, SchemaNode, json_msg, observation_msg, run_node, stamp_key
-from .sim_node import TRIAL_STATS, WAIT_NOTE_S
+from .sim_node import WAIT_NOTE_S, trial_stats_msg
 
 CMD_QOS = QoSProfile(depth=10)  # what a base's cmd_vel subscriber takes (reliable, keep last 10)
 STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
@@ -212,10 +212,7 @@ class BaseBridgeNode(SchemaNode):
 
     def publish_trial(self, summary):
         self.trial_pub.publish(json_msg(summary))
-        m = Float64MultiArray(data=[float(summary.get(k, 0)) for k in TRIAL_STATS])
-        m.layout.dim = [MultiArrayDimension(label=",".join(TRIAL_STATS), size=len(TRIAL_STATS),
-                                            stride=len(TRIAL_STATS))]
-        self.stats_pub.publish(m)
+        self.stats_pub.publish(trial_stats_msg(summary))
         self.get_logger().info(f"trial {summary['trial']}: {summary['steps']} steps, {summary['end']}"
                                + (" (check trial)" if summary["check_trial"] else ""))
 

@@ -33,6 +33,14 @@ def _force_exit(bound):
 TRIAL_STATS = ("trial", "steps", "success", "check_trial", "total_steps")
 
 
+def trial_stats_msg(summary):
+    """trial_stats: a trial summary's numbers, named in the layout (robot_sim, cartpole_sim and the
+    base bridge publish the same)."""
+    m = Float64MultiArray(data=[float(summary.get(k, 0)) for k in TRIAL_STATS])
+    m.layout.dim = [MultiArrayDimension(label=",".join(TRIAL_STATS), size=len(TRIAL_STATS), stride=len(TRIAL_STATS))]
+    return m
+
+
 class SimNode(SchemaNode):
     section = None
     task = None
@@ -246,10 +254,7 @@ class SimNode(SchemaNode):
 
     def publish_trial(self, summary):
         self.trial_pub.publish(json_msg(summary))
-        m = Float64MultiArray(data=[float(summary.get(k, 0)) for k in TRIAL_STATS])
-        m.layout.dim = [MultiArrayDimension(label=",".join(TRIAL_STATS), size=len(TRIAL_STATS),
-                                            stride=len(TRIAL_STATS))]
-        self.stats_pub.publish(m)
+        self.stats_pub.publish(trial_stats_msg(summary))
         self.get_logger().info(f"trial {summary['trial']}: {summary['steps']} steps, "
                                f"{summary.get('reason', summary.get('end'))}"
                                + (" (check trial)" if summary.get("check_trial") else ""))
