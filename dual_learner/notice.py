@@ -54,16 +54,9 @@ class _Compiling:
                     self.said += 1
 
 
-_ACTIVE = []
-
-
 @contextlib.contextmanager
 def compile_notice(stream=None, who=""):
-    """Within the block, numba's compilations are said on `stream` (stderr) as they last (once:
-    a block within another says nothing more)."""
-    if _ACTIVE:
-        yield _ACTIVE[0]
-        return
+    """Within the block, numba's compilations are said on `stream` (stderr) as they last."""
     from numba.core import event
     c = _Compiling(stream or sys.stderr, who)
 
@@ -77,10 +70,8 @@ def compile_notice(stream=None, who=""):
     event.register("numba:compile", listener)
     t = threading.Thread(target=c.watch, daemon=True, name="compile-notice")
     t.start()
-    _ACTIVE.append(c)
     try:
         yield c
     finally:
-        _ACTIVE.clear()
         c.stop.set()
         event.unregister("numba:compile", listener)

@@ -177,7 +177,6 @@ def differences(a, b, where=""):
 def rerun(folder, stream=sys.stdout):
     """Recompute `folder` from its params.yaml and its command into a temporary folder; returns the
     differences of the two summaries (none: equal)."""
-    from . import cli
     from .config import ConfigError
     path = os.path.join(folder, "summary.json")
     try:
@@ -208,11 +207,7 @@ def rerun(folder, stream=sys.stdout):
         if words[0] != "sweep" and "--config" not in args:
             args += ["--config", params]
         print(f"rerun: dual-learner {' '.join(args)}", file=stream, flush=True)
-        saved, sys.argv = sys.argv, ["dual-learner"] + args
-        try:
-            code = cli.main(args)
-        finally:
-            sys.argv = saved
+        code = _child(args)
         if code != 0:
             raise RuntimeError(f"the rerun exited with {code}")
         with open(os.path.join(tmp, "summary.json")) as f:
