@@ -274,19 +274,57 @@ def table_claims(folders):
     return rows
 
 
+def table_bridge(folders):
+    """Learning through the base bridge beside the lockstep engine (scripts/bench_bridge.py
+    learning: a bridge_factor<F>.json per real-time factor)."""
+    rows = ["| run through | real-time factor | runs | success ± se | learning trials to success: median [quartiles] "
+            "| late ticks | p (shares, Fisher) | p (trials, Mann–Whitney) |", "|---|---|---|---|---|---|---|---|"]
+
+    def trials(q):
+        return "-" if q is None else f"{q[1]:g} [{q[0]:g}, {q[2]:g}]"
+    for folder in folders:
+        found = sorted(glob.glob(os.path.join(folder, "bridge_factor*.json")))
+        if not found:
+            raise ValueError(f"generated block bridge: no bridge_factor*.json in {folder}")
+        for path in found:
+            with open(path) as f:
+                r = json.load(f)
+            b, e = r["bridge"], r["engine"]
+            late = "-" if r.get("late_share") is None else f"{100 * r['late_share']:.1f} %"
+            pt = "-" if r.get("p_trials") is None else f"{r['p_trials']:.2f}"
+            unfinished = f" ({r['unfinished']} unfinished)" if r.get("unfinished") else ""
+            rows.append(f"| the bridge (free-running) | {r['real_time_factor']:g} | {r['runs']}{unfinished} | "
+                        f"{100 * b['success']['share']:.0f} ± {100 * b['success']['se']:.0f} % | "
+                        f"{trials(b['trials_to_success_quartiles'])} | {late} | {r['p_share']:.2f} | {pt} |")
+            rows.append(f"| the engine (lockstep), the same runs | - | {r['runs']} | {100 * e['success']['share']:.0f} ± "
+                        f"{100 * e['success']['se']:.0f} % | {trials(e['trials_to_success_quartiles'])} | - | | |")
+    return rows
+
+
 TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings}
-FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims}
+FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims, "bridge": table_bridge}
+
+
+def table_topics(args):
+    """docs/INTERFACE.md's topics of one graph (`topics GRAPH NAMESPACE`), from nodes/topics.py."""
+    from .nodes.topics import doc_table
+    return doc_table(*args)
+
+
+ARG_TABLES = {"topics": table_topics}  # their words are arguments, not folders
 
 
 def block(spec, root):
     """The lines of one generated block, `spec` = 'KIND FOLDER ...' (folders relative to root)."""
     kind, *folders = spec.split()
+    if kind in ARG_TABLES:
+        return ARG_TABLES[kind](folders)
     paths = [os.path.join(root, f) for f in folders]
     if kind in FOLDER_TABLES:
         return FOLDER_TABLES[kind](paths)
     if kind not in TABLES:
         raise ValueError(f"generated block {spec!r}: unknown table {kind!r} (known: "
-                         f"{', '.join([*TABLES, *FOLDER_TABLES])})")
+                         f"{', '.join([*TABLES, *FOLDER_TABLES, *ARG_TABLES])})")
     docs = []
     for p in paths:
         s = _summary(p)

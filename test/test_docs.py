@@ -55,3 +55,28 @@ def test_the_live_parameters_table_is_the_schemas():
     from dual_learner import config
     text = open(os.path.join(ROOT, "docs", "INTERFACE.md")).read()
     assert config.live_table() in text
+
+
+def test_the_topic_tables_are_the_topic_module_s():
+    from dual_learner import report
+    doc = os.path.join(ROOT, "docs", "INTERFACE.md")
+    assert [s.split()[1] for s in report.blocks_in(doc)] == ["cartpole", "robot", "base"]
+    stale = report.update_doc(doc, root=ROOT, check=True)
+    assert not stale, "stale blocks (run `dual-learner report docs/INTERFACE.md`): " + ", ".join(s for s, _, _ in stale)
+
+
+def test_a_topic_has_one_type_and_one_qos_in_every_graph():
+    from dual_learner.nodes import topics
+    by_name = {}
+    for t in topics.TOPICS:
+        by_name.setdefault(t.name, set()).add((t.type, t.qos))
+    assert all(len(v) == 1 for v in by_name.values()), {k: v for k, v in by_name.items() if len(v) > 1}
+    assert {g for t in topics.TOPICS for g in [t.graph]} == set(topics.GRAPHS)
+    # the recorder's default: every recorded row of the graph, the adaptive mixer's weights with it only
+    cfg = {"mixer": {"task": "robot", "combination": "parallel"}, "robot_sim": {"interface": "base"}}
+    assert set(topics.default_topics(cfg)) == {"odom", "scan", "cmd_vel", "command", "observation", "o_ico", "o_rl",
+                                               "trial_summary", "trial_stats", "run_summary", "ico_weights",
+                                               "rl_weights"}
+    cfg["mixer"]["combination"] = "adaptive"
+    assert "mixer_weights" in topics.default_topics(cfg)
+    assert topics.qos_for("/robot/goal_pose").durability == topics.LATCHED_QOS.durability

@@ -16,7 +16,7 @@ from std_msgs.msg import String  # noqa: E402
 
 from dual_learner.cli import preset_paths  # noqa: E402
 from dual_learner.engine.sweep import run_batch  # noqa: E402
-from dual_learner.nodes.common import STEP_QOS  # noqa: E402
+from dual_learner.nodes.topics import STEP_QOS  # noqa: E402
 from dual_learner.tools.harness import Graph, ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG, ROOT  # noqa: E402
@@ -147,7 +147,7 @@ def test_malformed_observation_dropped(ros_graph):
     out = g.record("o_ico", JointState, STEP_QOS)
     pub = g.publisher("observation", JointState)
     g.wait_for(lambda: g.count_subscribers("observation") >= 1, 60, "ico subscribed")
-    from dual_learner.nodes.common import observation_msg
+    from dual_learner.nodes.messages import observation_msg
     from dual_learner.tasks.cartpole.sim import CartPoleSim
     good = observation_msg(rclpy.time.Time(seconds=1).to_msg(), CartPoleSim(g.cfg).observation())
     bad = JointState(header=good.header, name=list(good.name), position=list(good.position)[:-3])
@@ -213,7 +213,7 @@ TWO_INPUTS = {"ico_learner.n_inputs": 2, "ico_learner.rho0": [1.0, 1.0], "ico_le
 def test_learners_are_task_agnostic(ros_graph):
     """The same executables with two inputs and two reflexes (the robot's shape), against the
     roles stepped in one process."""
-    from dual_learner.nodes.common import observation_msg
+    from dual_learner.nodes.messages import observation_msg
     from dual_learner.roles import ActorCritic, IcoLearner, Mixer, Observation
     g = ros_graph(PAPER, overrides=TWO_INPUTS, nodes=["ico_learner", "actor_critic", "mixer"])
     cmd = g.record("command", JointState)

@@ -304,7 +304,7 @@ def test_a_node_stuck_after_sigint_still_saves_and_leaves():
     # The main thread blocked where no Python signal handler can run (a lock's wait stands in for a
     # hung middleware call): the watchdog saves, says where the main thread was, and exits 0.
     code = ("import signal, threading\n"
-            "from dual_learner.nodes import common\n"
+            "from dual_learner.nodes import runtime as common\n"
             "common.LEAVE_BOUND_S = 0.5\n"
             "signal.signal(signal.SIGINT, lambda *a: None)\n"
             "common._arm_watchdog(common._once(lambda: print('saved', flush=True)))\n"

@@ -4,11 +4,11 @@ and starts from them. Adaptive combination: o_rl also carries the step's TD erro
 trial's last observation too, for the mixer's output weights."""
 import sys
 
-from sensor_msgs.msg import JointState
-
 from ..roles import ActorCritic
-from .common import LOG_QOS, labelled, run_node, stamp_key
+from . import topics
 from .learner import LearnerNode
+from .messages import labelled, stamp_key
+from .runtime import run_node
 
 
 class ActorCriticNode(LearnerNode):
@@ -22,7 +22,7 @@ class ActorCriticNode(LearnerNode):
         self.ico_rho = {}       # stamp key -> ICO's weights at that trial end
         self.pending = None     # the switch's observation, until ICO's weights arrive
         if self.learner.handover.sequential:
-            self.create_subscription(JointState, "ico_weights", self.on_ico_weights, LOG_QOS)
+            topics.subscription(self, "ico_weights", self.on_ico_weights)
 
     def ready(self, obs, msg):
         if obs.last:

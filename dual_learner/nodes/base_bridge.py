@@ -15,20 +15,18 @@ import sys
 import time
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseStamped, Twist
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import Twist
 from rclpy.clock import Clock as RClock
 from rclpy.clock import ClockType
 from rclpy.duration import Duration
-from rclpy.qos import QoSProfile
-from sensor_msgs.msg import JointState, LaserScan
-from std_msgs.msg import Float64MultiArray, String
 
 from ..tasks.robot.bridge import DONE, RESET, RUN, TURN, BaseBridge
-from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, ParamError, SchemaNode, json_msg, observation_msg, run_node, stamp_key
+from . import topics
+from .messages import json_msg, observation_msg, stamp_key
+from .parameters import ParamError, SchemaNode
+from .runtime import run_node
 from .sim_node import WAIT_NOTE_S, trial_stats_msg
 
-CMD_QOS = QoSProfile(depth=10)  # what a base's cmd_vel subscriber takes (reliable, keep last 10)
 STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
 
 
@@ -63,17 +61,17 @@ class BaseBridgeNode(SchemaNode):
                                                                   ("o_rl", self.cfg["mixer"]["use_rl"])) if on]
         self.started = False
         self.waiting_since, self.notes = time.monotonic(), 0
-        self.cmd_pub = self.create_publisher(Twist, "cmd_vel", CMD_QOS)
-        self.obs_pub = self.create_publisher(JointState, "observation", STEP_QOS)
-        self.trial_pub = self.create_publisher(String, "trial_summary", LOG_QOS)
-        self.stats_pub = self.create_publisher(Float64MultiArray, "trial_stats", LOG_QOS)
-        self.run_pub = self.create_publisher(String, "run_summary", LATCHED_QOS)
-        self.create_subscription(Odometry, "odom", self.on_odom, STEP_QOS)
+        self.cmd_pub = topics.publisher(self, "cmd_vel")
+        self.obs_pub = topics.publisher(self, "observation")
+        self.trial_pub = topics.publisher(self, "trial_summary")
+        self.stats_pub = topics.publisher(self, "trial_stats")
+        self.run_pub = topics.publisher(self, "run_summary")
+        topics.subscription(self, "odom", self.on_odom)
         if b["wall_source"] == "scan":
-            self.create_subscription(LaserScan, "scan", self.on_scan, STEP_QOS)
-        self.create_subscription(JointState, "command", self.on_command, STEP_QOS)
-        self.create_subscription(PoseStamped, "goal_pose", lambda m: self.on_object("goal", m), LATCHED_QOS)
-        self.create_subscription(PoseStamped, "avoid_pose", lambda m: self.on_object("blue", m), LATCHED_QOS)
+            topics.subscription(self, "scan", self.on_scan)
+        topics.subscription(self, "command", self.on_command)
+        topics.subscription(self, "goal_pose", lambda m: self.on_object("goal", m))
+        topics.subscription(self, "avoid_pose", lambda m: self.on_object("blue", m))
         from std_srvs.srv import Empty, Trigger
         self.reset_type = Trigger if b["reset_type"] == "trigger" else Empty
         self.reset_client = self.create_client(self.reset_type, b["reset_service"])

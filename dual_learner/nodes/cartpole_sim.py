@@ -6,7 +6,8 @@ from sensor_msgs.msg import JointState
 
 from ..params import DT
 from ..tasks.cartpole.sim import CartPoleSim
-from .common import STEP_QOS, run_node
+from . import topics
+from .runtime import run_node
 from .sim_node import SimNode
 
 
@@ -18,7 +19,7 @@ class CartPoleSimNode(SimNode):
         return CartPoleSim(self.cfg)
 
     def make_state_publishers(self):
-        self.js_pub = self.create_publisher(JointState, "joint_states", STEP_QOS)
+        self.js_pub = topics.publisher(self, "joint_states")
 
     def trace_row(self):
         x, xd, th, thd = self.sim.state

@@ -2,8 +2,8 @@
 import sys
 
 from ..roles import IcoLearner
-from .common import run_node
 from .learner import LearnerNode
+from .runtime import run_node
 
 
 class IcoNode(LearnerNode):

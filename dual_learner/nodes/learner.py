@@ -2,11 +2,12 @@
 observation), idempotent on a repeated stamp, weights saved at every trial end and on shutdown."""
 import os
 
-from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from ..io import atomic_save
-from .common import LOG_QOS, STEP_QOS, ParamError, SchemaNode, labelled, load_npz, parse_observation, stamp_key
+from . import topics
+from .messages import labelled, load_npz, parse_observation, stamp_key
+from .parameters import ParamError, SchemaNode
 
 
 class LearnerNode(SchemaNode):
@@ -25,9 +26,9 @@ class LearnerNode(SchemaNode):
             raise ParamError(f"{self.cfg.source}: {exc}") from None
         if saved is not None:
             self.get_logger().info(f"weights loaded from {self.path}")
-        self.out_pub = self.create_publisher(JointState, self.output, STEP_QOS)
-        self.w_pub = self.create_publisher(JointState, self.output.replace("o_", "") + "_weights", LOG_QOS)
-        self.create_subscription(JointState, "observation", self.on_observation, STEP_QOS)
+        self.out_pub = topics.publisher(self, self.output)
+        self.w_pub = topics.publisher(self, self.output.replace("o_", "") + "_weights")
+        topics.subscription(self, "observation", self.on_observation)
         self.last_key = None
         self.last_out = None
         self.create_service(Trigger, "~/save_weights", self.on_save_weights)

@@ -4,10 +4,11 @@ O_ICO + zeta_RL O_RL, the weights learned from each observation (its reward and 
 actor-critic's TD error, published at every trial end on mixer_weights."""
 import sys
 
-from sensor_msgs.msg import JointState
-
 from ..roles import Mixer
-from .common import LOG_QOS, STEP_QOS, SchemaNode, labelled, parse_observation, run_node, stamp_key
+from . import topics
+from .messages import labelled, parse_observation, stamp_key
+from .parameters import SchemaNode
+from .runtime import run_node
 
 
 class MixerNode(SchemaNode):
@@ -21,14 +22,13 @@ class MixerNode(SchemaNode):
         self.held = {}       # stamp -> {label: (value, active, delta) or the Observation}
         self.sent = {}       # stamp -> the command message (None: a trial's end), for re-sends
         self.checked = False
-        self.cmd_pub = self.create_publisher(JointState, "command", STEP_QOS)
+        self.cmd_pub = topics.publisher(self, "command")
         for topic in self.need:
-            self.create_subscription(JointState, topic, lambda m, t=topic: self.on_output(t, m), STEP_QOS)
+            topics.subscription(self, topic, lambda m, t=topic: self.on_output(t, m))
         if self.mixer.adaptive:
             self.n_inputs = self.cfg["ico_learner"]["n_inputs"]
-            self.z_pub = self.create_publisher(JointState, "mixer_weights", LOG_QOS)
-            self.create_subscription(JointState, "observation", lambda m: self.on_output("observation", m),
-                                     STEP_QOS)
+            self.z_pub = topics.publisher(self, "mixer_weights")
+            topics.subscription(self, "observation", lambda m: self.on_output("observation", m))
         self.follow_run_end()
 
     def retune(self):

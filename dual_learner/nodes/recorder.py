@@ -1,11 +1,10 @@
 """recorder: records a graph's topics into a rosbag2 bag (MCAP storage, with metadata.yaml) through
 the `rosbags` library, so that `ros2 bag info`, `ros2 bag play`, Foxglove and rosbags can open a run
-without `ros2 bag`. Parameters: topics (names, relative to the namespace; default: the task's topics of
-the graph's table, the task read from the --params-file files), output (the bag's folder, which must
+without `ros2 bag`. Parameters: topics (names, relative to the namespace; default: the graph's topics of
+nodes/topics.py, the task read from the --params-file files), output (the bag's folder, which must
 not exist yet), stop_on_run_end (leave with the run, after its run summary). Each topic is written with
 the QoS profile its publisher offers (metadata.yaml's offered_qos_profiles, so that a replay keeps the
 latched and transient-local topics so)."""
-import importlib
 import os
 import sys
 import time
@@ -14,34 +13,11 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from ..io import atomic_write_text
-from .common import LATCHED_QOS, ParamError, deep_qos, qos_for, run_node
+from .parameters import ParamError
+from .runtime import run_node
+from .topics import LATCHED_QOS, TYPES, deep_qos, default_topics, msg_class, qos_for
 
-# The graph's topics and their types (README, topics table).
-TYPES = {
-    "observation": "sensor_msgs/msg/JointState", "command": "sensor_msgs/msg/JointState",
-    "o_ico": "sensor_msgs/msg/JointState", "o_rl": "sensor_msgs/msg/JointState",
-    "joint_states": "sensor_msgs/msg/JointState", "ico_weights": "sensor_msgs/msg/JointState",
-    "rl_weights": "sensor_msgs/msg/JointState", "trial_summary": "std_msgs/msg/String",
-    "run_summary": "std_msgs/msg/String", "trial_stats": "std_msgs/msg/Float64MultiArray",
-    "odom": "nav_msgs/msg/Odometry", "ir": "sensor_msgs/msg/LaserScan", "/clock": "rosgraph_msgs/msg/Clock",
-    "mixer_weights": "sensor_msgs/msg/JointState", "scan": "sensor_msgs/msg/LaserScan",
-    "cmd_vel": "geometry_msgs/msg/Twist",
-}
-GRAPH_TOPICS = ["observation", "command", "o_ico", "o_rl", "ico_weights", "rl_weights", "trial_stats", "run_summary",
-                "trial_summary"]
-# Each task's own state topics (a cart-pole bag has no odom).
-TASK_TOPICS = {"cartpole": ["joint_states"], "robot": ["odom", "ir"]}
-BASE_TOPICS = ["odom", "scan", "cmd_vel"]  # a base's standard topics (robot_sim.interface base)
 ROS_DISTRO = "kilted"  # the distribution of the rclpy wheels and of the typestore below
-
-
-def default_topics(cfg):
-    task = cfg["mixer"]["task"]
-    base = task == "robot" and cfg["robot_sim"]["interface"] == "base"
-    topics = GRAPH_TOPICS + (BASE_TOPICS if base else TASK_TOPICS[task])
-    if cfg["mixer"]["combination"] == "adaptive":
-        topics.append("mixer_weights")
-    return topics
 
 
 def offered_qos(qos):
@@ -56,11 +32,6 @@ def offered_qos(qos):
                else QosDurability.VOLATILE, never, never, QosLiveliness.AUTOMATIC, never, False)
 
 
-def msg_class(type_name):
-    pkg, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
-
-
 READY_BOUND_S = 30.0  # the longest the recorder waits for the graph's publishers to match
 
 
@@ -72,7 +43,7 @@ class Recorder(Node):
 
         from .. import config
         from ..config import ConfigError
-        from .common import params_files_from_args
+        from .parameters import params_files_from_args
         try:
             paths = params_files_from_args(args)
             cfg = config.load(paths, self.get_namespace()) if paths else config.defaults()

@@ -14,18 +14,18 @@ import math
 import sys
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock as RClock
 from rclpy.clock import ClockType
-from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Trigger
 
 from .. import params as L
 from ..tasks.robot.sim import RobotSim
-from .common import STEP_QOS, ParamError, SchemaNode, run_node
+from . import topics
+from .parameters import ParamError, SchemaNode
+from .runtime import run_node
 from .sim_node import SimNode
 
 
@@ -38,8 +38,8 @@ class RobotSimNode(SimNode):
         return RobotSim(self.cfg)
 
     def make_state_publishers(self):
-        self.odom_pub = self.create_publisher(Odometry, "odom", STEP_QOS)
-        self.ir_pub = self.create_publisher(LaserScan, "ir", STEP_QOS)
+        self.odom_pub = topics.publisher(self, "odom")
+        self.ir_pub = topics.publisher(self, "ir")
 
     def trace_row(self):
         """(trial, check trial, t, x, y, heading, phi_G, phi_B, u) of every step of every trial."""
@@ -105,10 +105,10 @@ class RobotBaseNode(SchemaNode):
         self.v = self.om = 0.0
         self.last_cmd = 0       # the tick of the last cmd_vel
         self.resets = 0
-        self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
-        self.odom_pub = self.create_publisher(Odometry, "odom", STEP_QOS)
-        self.scan_pub = self.create_publisher(LaserScan, "scan", STEP_QOS)
-        self.create_subscription(Twist, "cmd_vel", self.on_cmd_vel, STEP_QOS)
+        self.clock_pub = topics.publisher(self, "/clock")
+        self.odom_pub = topics.publisher(self, "odom")
+        self.scan_pub = topics.publisher(self, "scan")
+        topics.subscription(self, "cmd_vel", self.on_cmd_vel)
         self.create_service(Trigger, "~/reset", self.on_reset)
         self.create_timer(c["dt"] / c["real_time_factor"], self.on_step,
                           clock=RClock(clock_type=ClockType.STEADY_TIME))
@@ -150,7 +150,7 @@ class RobotBaseNode(SchemaNode):
 
 def make(args):
     """robot_sim's node by its interface parameter (read as the node reads its files)."""
-    from .common import load_node_config, ros_names
+    from .parameters import load_node_config, ros_names
     ns, name = ros_names(args)
     cfg = load_node_config(args, "robot_sim", ns or "/", name or "robot_sim")
     return (RobotBaseNode if cfg["robot_sim"]["interface"] == "base" else RobotSimNode)(args)

@@ -10,13 +10,13 @@ import time
 import numpy as np
 from builtin_interfaces.msg import Time
 from rclpy.duration import Duration
-from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool, Trigger
 
-from .common import LATCHED_QOS, LOG_QOS, STEP_QOS, SchemaNode, json_msg, observation_msg, stamp_key
+from . import topics
+from .messages import json_msg, observation_msg, stamp_key
+from .parameters import SchemaNode
 
 # The numbers of a trial summary on the typed topic trial_stats (std_msgs/Float64MultiArray,
 # the labels in layout.dim[0].label), for plotting tools.
@@ -49,7 +49,7 @@ class SimNode(SchemaNode):
     def __init__(self, args):
         super().__init__(self.section, args)
         if self.cfg["mixer"]["task"] != self.task:
-            from .common import ParamError
+            from .parameters import ParamError
             raise ParamError(f"{self.cfg.source}: /**.task is {self.cfg['mixer']['task']!r}; {self.section} "
                              f"simulates task {self.task!r}")
         c = self.cfg[self.section]
@@ -63,13 +63,13 @@ class SimNode(SchemaNode):
         self.n_learners = int(self.cfg["mixer"]["use_ico"]) + int(self.cfg["mixer"]["use_rl"])
         self.outputs = [self.resolve_topic_name(t) for t, on in (("o_ico", self.cfg["mixer"]["use_ico"]),
                                                                   ("o_rl", self.cfg["mixer"]["use_rl"])) if on]
-        self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
-        self.obs_pub = self.create_publisher(JointState, "observation", STEP_QOS)
+        self.clock_pub = topics.publisher(self, "/clock")
+        self.obs_pub = topics.publisher(self, "observation")
         self.make_state_publishers()
-        self.trial_pub = self.create_publisher(String, "trial_summary", LOG_QOS)
-        self.stats_pub = self.create_publisher(Float64MultiArray, "trial_stats", LOG_QOS)
-        self.run_pub = self.create_publisher(String, "run_summary", LATCHED_QOS)
-        self.create_subscription(JointState, "command", self.on_command, STEP_QOS)
+        self.trial_pub = topics.publisher(self, "trial_summary")
+        self.stats_pub = topics.publisher(self, "trial_stats")
+        self.run_pub = topics.publisher(self, "run_summary")
+        topics.subscription(self, "command", self.on_command)
         self.pending = None  # stamp of the observation awaiting its command
         self.sent_at = 0.0
         self.started = False

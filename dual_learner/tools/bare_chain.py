@@ -8,7 +8,9 @@ import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from ..nodes.common import STEP_QOS, make_executor, stamp_key
+from ..nodes.messages import stamp_key
+from ..nodes.runtime import make_executor
+from ..nodes.topics import STEP_QOS
 
 
 class Source(Node):

@@ -98,7 +98,7 @@ def main(argv=None):
     with g:
         from rosgraph_msgs.msg import Clock
 
-        from ..nodes.common import qos_for
+        from ..nodes.topics import qos_for
         g.node.create_subscription(String, "trial_summary", on_trial, qos_for("trial_summary"))
         g.node.create_subscription(JointState, "ico_weights", on_weights("rho"), qos_for("ico_weights"))
         g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))

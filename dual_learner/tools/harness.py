@@ -204,7 +204,7 @@ class Graph:
         self._run_summary = None
         from std_msgs.msg import String
 
-        from ..nodes.common import LATCHED_QOS
+        from ..nodes.topics import LATCHED_QOS
         self._node.create_subscription(String, "run_summary", self._on_run, LATCHED_QOS)
         self._recorders = {}
         self.trials = self.record("trial_summary", String)
@@ -239,7 +239,7 @@ class Graph:
     def record(self, topic, msg_type, qos=None):
         """The messages of a topic, as they arrive. trial_summary is recorded from the start (the
         simulator waits for that subscriber), so asking for it returns the same, complete list."""
-        from ..nodes.common import deep_qos, qos_for
+        from ..nodes.topics import deep_qos, qos_for
         key = (topic, msg_type, id(qos) if qos is not None else None)
         if key not in self._recorders:
             rec = self._recorders[key] = Recorder()
@@ -247,7 +247,7 @@ class Graph:
         return self._recorders[key]
 
     def publisher(self, topic, msg_type, qos=None):
-        from ..nodes.common import qos_for
+        from ..nodes.topics import qos_for
         return self._node.create_publisher(msg_type, topic, qos or qos_for(topic))
 
     def stand_in_for_learners(self):
@@ -256,7 +256,7 @@ class Graph:
         itself subscribes to observation and publishes command."""
         from sensor_msgs.msg import JointState
 
-        from ..nodes.common import STEP_QOS
+        from ..nodes.topics import STEP_QOS
         for topic, on in (("o_ico", self.cfg["mixer"]["use_ico"]), ("o_rl", self.cfg["mixer"]["use_rl"])):
             if on:
                 self._node.create_publisher(JointState, topic, STEP_QOS)
