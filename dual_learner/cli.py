@@ -162,7 +162,7 @@ def build_parser():
                    "runs 0-49 in which the combined learner passes the success test")
     s.add_argument("--headings", type=_positive, default=11, help="start headings of the trajectory plots")
     s = sub.add_parser("sweep", help="learning runs over the product of parameters' values, one Parquet row a run "
-                                     "(dual_learner/sweeps.py describes the file)")
+                                     "(dual_learner/sweep_file.py describes the file)")
     s.add_argument("sweep_file", help="the sweep YAML file")
     s.add_argument("--out", default="results/sweep", help="output folder (default: results/sweep)")
     s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
@@ -281,18 +281,18 @@ def _connect(args):
 
 
 def _sweep(args):
-    from . import sweeps
+    from . import sweep_file
     try:
-        sw = sweeps.load(args.sweep_file, preset_paths)
+        sw = sweep_file.load(args.sweep_file, preset_paths)
         _connect(args)
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
     t0 = time.monotonic()
-    summary = sweeps.run(sw, args.out, threads=args.threads)
+    summary = sweep_file.run(sw, args.out, threads=args.threads)
     where = f" x {len(sw.inits)} points" if sw.inits is not None else ""
     print(f"== sweep: {len(sw.variants)} variants x {len(sw.learners)} learners{where} x {sw.runs} runs")
-    print(sweeps.table(sw, summary), end="")
+    print(sweep_file.table(sw, summary), end="")
     print(f"wrote {args.out}/runs.parquet, summary.json, table.md and sweep.png in {time.monotonic() - t0:.0f} s")
     return 0
 

@@ -11,7 +11,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from dual_learner import cli, sweeps  # noqa: E402
+from dual_learner import cli, sweep_file  # noqa: E402
 from dual_learner.engine.sweep import close_dask, use_dask  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -19,7 +19,7 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
 def timed(sw, out):
     t = time.perf_counter()
-    sweeps.run(sw, out)
+    sweep_file.run(sw, out)
     return time.perf_counter() - t
 
 
@@ -35,16 +35,16 @@ def main():
     ap.add_argument("sweep", nargs="?", default=os.path.join(ROOT, "config", "sweeps", "bench_dask.yaml"))
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     args = ap.parse_args()
-    sw = sweeps.load(args.sweep, cli.preset_paths)
-    warm = sweeps.from_dict({"base": "paper", "learners": ["combined"], "inits": {"points": [[1.0, -1.0]]},
-                             "runs": 1}, "<warm-up>", cli.preset_paths)
+    sw = sweep_file.load(args.sweep, cli.preset_paths)
+    warm = sweep_file.from_dict({"base": "paper", "learners": ["combined"], "inits": {"points": [[1.0, -1.0]]},
+                                "runs": 1}, "<warm-up>", cli.preset_paths)
     with tempfile.TemporaryDirectory() as tmp:
-        sweeps.run(warm, os.path.join(tmp, "w0"))
+        sweep_file.run(warm, os.path.join(tmp, "w0"))
         threads = timed(sw, os.path.join(tmp, "threads"))
         client = use_dask(f"local:{args.workers}")
         try:
             # Each worker loads the kernels once (from the cache the first sweep filled).
-            client.run(lambda: sweeps.run(warm, tempfile.mkdtemp()) and None)
+            client.run(lambda: sweep_file.run(warm, tempfile.mkdtemp()) and None)
             dask = timed(sw, os.path.join(tmp, "dask"))
         finally:
             close_dask()

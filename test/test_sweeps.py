@@ -123,7 +123,7 @@ def test_threads_a_local_cluster_and_a_killed_worker_give_one_table(tmp_path, ca
     pytest.importorskip("distributed")
     import signal
 
-    from dual_learner import sweeps
+    from dual_learner import sweep_file
     from dual_learner.engine.sweep import DASK, close_dask, use_dask
     path = _write(tmp_path, MANY)
     assert cli.main(["sweep", path, "--out", str(tmp_path / "threads")]) == 0
@@ -156,7 +156,7 @@ def test_threads_a_local_cluster_and_a_killed_worker_give_one_table(tmp_path, ca
     client = use_dask("local:2")
     try:
         client.register_plugin(KillOnFirstTask(marker))
-        sweeps.run(sweeps.load(path, cli.preset_paths), str(tmp_path / "killed_run"))
+        sweep_file.run(sweep_file.load(path, cli.preset_paths), str(tmp_path / "killed_run"))
     finally:
         close_dask()
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
@@ -262,7 +262,7 @@ def test_fig14_on_a_local_cluster_gives_the_threads_summary(tmp_path, capsys):
 @pytest.mark.parametrize("name", sorted(f for f in os.listdir(os.path.join(os.path.dirname(__file__), "..", "config",
                                                                          "sweeps")) if f.endswith(".yaml")))
 def test_the_shipped_sweep_files_pass_the_schema(name):
-    from dual_learner import sweeps
-    sw = sweeps.load(os.path.join(os.path.dirname(__file__), "..", "config", "sweeps", name), cli.preset_paths)
+    from dual_learner import sweep_file
+    sw = sweep_file.load(os.path.join(os.path.dirname(__file__), "..", "config", "sweeps", name), cli.preset_paths)
     assert sw.variants and sw.learners and sw.runs >= 1
     assert len({label for label, _, _ in sw.variants}) == len(sw.variants)  # every row of its table named apart
