@@ -321,6 +321,30 @@ def live_table():
     return "\n".join(lines) + "\n"
 
 
+# The kernels' packed vectors (params.py): P holds these sections' slotted parameters, W the
+# robot's world (slots named W_*); then the values that several parameters make.
+P_SECTIONS = ("cartpole_sim", "ico_learner", "actor_critic", "mixer")
+DERIVED_P = ("DT", "ICO_ON", "AC_ON", "GAMMA", "COMB", "SWITCH")
+DERIVED_W = ("W_HALF", "W_MAX_STEPS")
+
+
+def _slots(p):
+    return () if p.slot is None else ((p.slot,) if isinstance(p.slot, str) else tuple(p.slot))
+
+
+def packed_fields(world):
+    """(section, Param, slot names) of every packed parameter of P (world False) or W (True)."""
+    sections = ("robot_sim",) if world else P_SECTIONS
+    return [(sec, p, _slots(p)) for sec in sections for p in SCHEMA[sec]
+            if _slots(p) and _slots(p)[0].startswith("W_") == world]
+
+
+def slot_names():
+    """(P's slot names, W's slot names), in their vectors' order."""
+    return (tuple(n for _, _, ns in packed_fields(False) for n in ns) + DERIVED_P,
+            tuple(n for _, _, ns in packed_fields(True) for n in ns) + DERIVED_W)
+
+
 def params_of(section):
     return {p.name: p for p in COMMON + SCHEMA[section]}
 

@@ -5,42 +5,30 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .config import SCHEMA, critic_grid, sim_section
+from . import slots as S
+from .config import critic_grid, packed_fields, sim_section, slot_names
 from .core.actor import EXPLORATIONS
 from .core.ico import REFLEX_TIMINGS, RULES
 from .core.learners import AcParams, ExplParams
 from .core.mixer import COMBINATIONS, SIGNALS
 from .core.td import TERMINALS, TIMINGS, gamma_of
+from .slots import *  # noqa: F403  (every slot constant: ALPHA, ZETA, W_GOAL_X, ...)
+from .slots import P_SLOTS, W_SLOTS
 from .tasks.robot.world import CHECK_AFTER, REWARD_MODES, SUCCESS_TESTS
 
 # The kernels' packed vectors: P (the cart-pole, the learners and the mixer) and the robot's
 # world vector W. Their slots are the schema's (config.Param.slot, in schema order), then the
-# values that several parameters make (DERIVED_*). Each slot name becomes a module constant here
-# (numba reads module globals as compile-time constants), so a new parameter is one schema entry
-# with a slot.
-P_SECTIONS = ("cartpole_sim", "ico_learner", "actor_critic", "mixer")
-DERIVED_P = ("DT", "ICO_ON", "AC_ON", "GAMMA", "COMB", "SWITCH")
-DERIVED_W = ("W_HALF", "W_MAX_STEPS")
-
-
-def _slots(p):
-    return () if p.slot is None else ((p.slot,) if isinstance(p.slot, str) else tuple(p.slot))
-
-
-def _packed(sections, world):
-    """(section, Param, slot names) of every packed parameter of one vector."""
-    return [(sec, p, _slots(p)) for sec in sections for p in SCHEMA[sec]
-            if _slots(p) and _slots(p)[0].startswith("W_") == world]
-
-
-P_FIELDS = _packed(P_SECTIONS, False)
-W_FIELDS = _packed(("robot_sim",), True)
-P_SLOTS = tuple(n for _, _, names in P_FIELDS for n in names) + DERIVED_P
-W_SLOTS = tuple(n for _, _, names in W_FIELDS for n in names) + DERIVED_W
-globals().update({n: i for i, n in enumerate(P_SLOTS)})
-globals().update({n: i for i, n in enumerate(W_SLOTS)})
+# values that several parameters make (config.DERIVED_*). Each slot name is a constant of
+# dual_learner/slots.py, generated from the schema and committed (numba reads module globals as
+# compile-time constants; a module written out can be grepped and jumped to), so a new parameter
+# is one schema entry with a slot and `python -m dual_learner.tools.slots_gen`.
+P_FIELDS = packed_fields(False)
+W_FIELDS = packed_fields(True)
+if (P_SLOTS, W_SLOTS) != slot_names():
+    raise ImportError("dual_learner/slots.py is not the schema's slots: run python -m dual_learner.tools.slots_gen")
 NP, NW = len(P_SLOTS), len(W_SLOTS)
-# P[TWO_TRIAL]: cartpole_sim.success_rule.
+_INDEX = {**{n: i for i, n in enumerate(P_SLOTS)}, **{n: i for i, n in enumerate(W_SLOTS)}}
+# P[S.TWO_TRIAL]: cartpole_sim.success_rule.
 RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
 SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
 # The codes the kernels read for a string parameter are its index among the schema's choices;
@@ -65,7 +53,7 @@ def _fill(vec, fields, cfg):
     for sec, p, names in fields:
         values = packed_value(p, cfg[sec][p.name])
         for n, v in zip(names, values, strict=True):
-            vec[globals()[n]] = v
+            vec[_INDEX[n]] = v
 
 
 @dataclass
@@ -91,16 +79,16 @@ def pack(cfg, init=None, cartpole=True):
     P = np.zeros(NP)
     _fill(P, P_FIELDS, cfg)
     dt = cfg[sim_section(cfg)]["dt"]
-    P[DT] = dt
-    P[ICO_ON] = ico["use_ico"]
-    P[AC_ON] = ac["use_rl"]
-    P[GAMMA] = gamma_of(dt, ac["tau"])
-    P[COMB] = COMBINATIONS[cfg["mixer"]["combination"]]
-    P[SWITCH] = cfg["mixer"]["switch_trial"]
+    P[S.DT] = dt
+    P[S.ICO_ON] = ico["use_ico"]
+    P[S.AC_ON] = ac["use_rl"]
+    P[S.GAMMA] = gamma_of(dt, ac["tau"])
+    P[S.COMB] = COMBINATIONS[cfg["mixer"]["combination"]]
+    P[S.SWITCH] = cfg["mixer"]["switch_trial"]
     if not sim["friction"]:
-        P[MU_C] = P[MU_P] = 0.0
+        P[S.MU_C] = P[S.MU_P] = 0.0
     if init is not None:
-        P[INIT_X], P[INIT_TH] = init[0], math.radians(init[1])
+        P[S.INIT_X], P[S.INIT_TH] = init[0], math.radians(init[1])
     if cartpole and (ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4):
         raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
                          "len(actor_critic.critic_counts) must be 4")
@@ -119,31 +107,31 @@ def pack_world(cfg):
     r = cfg["robot_sim"]
     W = np.zeros(NW)
     _fill(W, W_FIELDS, cfg)
-    W[W_HALF] = 0.5 * r["arena_size"]
-    W[W_MAX_STEPS] = int(round(r["max_trial_time"] / r["dt"]))
+    W[S.W_HALF] = 0.5 * r["arena_size"]
+    W[S.W_MAX_STEPS] = int(round(r["max_trial_time"] / r["dt"]))
     return W, np.radians(np.asarray(r["check_headings_deg"], dtype=float))
 
 
 @njit(cache=True, inline="always")
 def ac_params(P):
     """The actor-critic's constants from P, as core.learners.ac_learn takes them."""
-    return AcParams(int(P[EXPL]), P[ALPHA], P[LAM], P[GAMMA], int(P[TD_TERM]), P[TD_CLIP], P[SIG_RATE], P[XI],
-                    int(P[TD_TIMING]), P[ACTOR_RESET])
+    return AcParams(int(P[S.EXPL]), P[S.ALPHA], P[S.LAM], P[S.GAMMA], int(P[S.TD_TERM]), P[S.TD_CLIP], P[S.SIG_RATE], P[S.XI],
+                    int(P[S.TD_TIMING]), P[S.ACTOR_RESET])
 
 
 @njit(cache=True, inline="always")
 def explore_params(P):
     """The exploration's constants from P, as core.learners.ac_act takes them."""
-    return ExplParams(int(P[EXPL]), P[XI], P[VMAX], P[VMIN], P[BETA], P[EXPL_CAP], P[ELIG_DRAW] != 0.0)
+    return ExplParams(int(P[S.EXPL]), P[S.XI], P[S.VMAX], P[S.VMIN], P[S.BETA], P[S.EXPL_CAP], P[S.ELIG_DRAW] != 0.0)
 
 
 @njit(cache=True, inline="always")
 def mixer_params(P):
     """(zeta, zeta_alone) of Eq. 10 from P."""
-    return P[ZETA], P[ZETA_ALONE] != 0.0
+    return P[S.ZETA], P[S.ZETA_ALONE] != 0.0
 
 
 @njit(cache=True, inline="always")
 def combination_params(P):
     """(combination, switch_trial, adapt_rate, adapt_signal) from P (core.mixer's codes)."""
-    return int(P[COMB]), int(P[SWITCH]), P[ADAPT_RATE], int(P[ADAPT_SIGNAL])
+    return int(P[S.COMB]), int(P[S.SWITCH]), P[S.ADAPT_RATE], int(P[S.ADAPT_SIGNAL])

@@ -141,6 +141,18 @@ def test_each_preset_resolves_to_its_recorded_values():
                 assert base_cfg[section][key] != value, f"{name}: {section}.{key} is {base}'s value"
 
 
+def test_the_committed_slot_constants_are_the_schema_s():
+    # slots.py is generated (python -m dual_learner.tools.slots_gen): a schema slot added, removed or
+    # moved without regenerating it fails here (and params refuses to import).
+    from dual_learner import slots
+    from dual_learner.tools import slots_gen
+    with open(slots_gen.PATH) as f:
+        assert f.read() == slots_gen.source()
+    assert (slots.P_SLOTS, slots.W_SLOTS) == config.slot_names()
+    assert [getattr(slots, n) for n in slots.P_SLOTS] == list(range(len(slots.P_SLOTS)))
+    assert [getattr(slots, n) for n in slots.W_SLOTS] == list(range(len(slots.W_SLOTS)))
+
+
 def test_packed_vectors_are_derived_from_the_schema():
     """Each schema parameter with a slot lands in it (choices as their index, degrees in radians,
     arrays slot by slot); the code tables the kernels use list the schema's choices in order."""
