@@ -11,7 +11,7 @@ from . import params as L
 from .core.critic import Extras
 from .core.ico import BEFORE_STEP, ico_output
 from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn, ico_learn_seen
-from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, mix_weighted
+from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_zeta, combine, ico_to_actor, zeta_total
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
 from .params import ac_params, explore_params, pack
@@ -258,11 +258,10 @@ class Mixer:
         self.P[:] = pack(cfg, cartpole=False).P
 
     def combine(self, o_ico, o_rl, ico_active, rl_active, check=False):
-        if self.adaptive and ico_active and rl_active:
-            self.last = None if check else (o_ico, o_rl)
-            return mix_weighted(o_ico, o_rl, self.zeta[0], self.zeta[1])
-        self.last = None
-        return mix(o_ico, o_rl, ico_active, rl_active, self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0)
+        weighted = bool(self.adaptive and ico_active and rl_active)
+        self.last = (o_ico, o_rl) if weighted and not check else None
+        return combine(float(o_ico), float(o_rl), bool(ico_active), bool(rl_active),
+                       (self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0), weighted, self.zeta)
 
     def adapt(self, obs, delta):
         """After a weighted step: the update from the observation it led to (R, x0) and the TD
@@ -270,7 +269,7 @@ class Mixer:
         if self.last is not None and not obs.first:
             c = adapt_signal(int(self.P[L.ADAPT_SIGNAL]), obs.reward, obs.reflex, delta)
             self.zeta[0], self.zeta[1] = adapt_zeta(self.zeta[0], self.zeta[1], self.last[0], self.last[1], c,
-                                                    self.P[L.ADAPT_RATE], 2.0 * self.P[L.ZETA])
+                                                    self.P[L.ADAPT_RATE], zeta_total(self.P[L.ZETA]))
         self.last = None
 
 

@@ -9,7 +9,7 @@ from ..simd.generic import any_of, both, select, zero_like
 from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, learned_sigma, learned_sigma_update, lowpass, reset_large
 from .critic import add_basis, exponentials, keep_next, update_value_kept, value_after_update, value_of, with_extras
 from .ico import ico_output, ico_update
-from .mixer import mix
+from .mixer import combine
 from .noise import normal
 from .td import TIMING_PROGRAM, td_error
 
@@ -50,15 +50,16 @@ def ac_act(key, counter, V, w, ua, e_filt, s, scale, xp):
 
 
 @njit(cache=True, inline="always")
-def act(rho0, x0, rho, z, ico_act, key, counter, V, w, ua, e_filt, s, scale, ac_active, xp, mx):
+def act(rho0, x0, rho, z, ico_act, key, counter, V, w, ua, e_filt, s, scale, ac_active, xp, mx, weighted, zeta):
     """One step's outputs for the plant, as a kernel composes them: O_ICO (Eq. 1) if ico_act,
-    O_RL with its exploration (`ac_act`) if ac_active, O_COM (Eq. 10) with mx = (zeta,
-    zeta_alone). Returns (o_com, o_ico, o_rl, eps, n, e_filt, sigma)."""
+    O_RL with its exploration (`ac_act`) if ac_active, O_COM (core.mixer.combine: Eq. 10 with
+    mx = (zeta, zeta_alone), or the weighted sum with zeta). Returns (o_com, o_ico, o_rl, eps, n,
+    e_filt, sigma)."""
     o_ico = ico_output(rho0, x0, rho, z) if ico_act else 0.0
     o_rl, eps, n, sigma = 0.0, 0.0, 0.0, 0.0
     if ac_active:
         o_rl, eps, n, e_filt, sigma = ac_act(key, counter, V, w, ua, e_filt, s, scale, xp)
-    return mix(o_ico, o_rl, ico_act, ac_active, mx[0], mx[1]), o_ico, o_rl, eps, n, e_filt, sigma
+    return combine(o_ico, o_rl, ico_act, ac_active, mx, weighted, zeta), o_ico, o_rl, eps, n, e_filt, sigma
 
 
 @njit(cache=True, inline="always")

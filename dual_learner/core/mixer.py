@@ -36,6 +36,21 @@ def mix_weighted(o_ico, o_rl, zeta_ico, zeta_rl):
 
 
 @njit(cache=True, inline="always")
+def combine(o_ico, o_rl, use_ico, use_rl, mx, weighted, zeta):
+    """O_COM of one step, for every kernel and the mixer role: the adaptive combination's weighted
+    sum where it weights (both learners on), else Eq. 10 (`mix`, mx = (zeta, zeta_alone))."""
+    if weighted:
+        return mix_weighted(o_ico, o_rl, zeta[0], zeta[1])
+    return mix(o_ico, o_rl, use_ico, use_rl, mx[0], mx[1])
+
+
+@njit(cache=True, inline="always")
+def zeta_total(zeta):
+    """zeta_ICO + zeta_RL of the adaptive combination: 2 zeta, the parallel sum's gain."""
+    return 2.0 * zeta
+
+
+@njit(cache=True, inline="always")
 def adapt_signal(signal, reward, x0, delta):
     """The signal c the adaptive weights correlate with the outputs: the reward R (Sec. 6), or,
     as departures for a sparse reward, minus the summed |x0| of the reflexes, or the TD error."""

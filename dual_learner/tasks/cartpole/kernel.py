@@ -10,7 +10,7 @@ from ...core.actor import actor_output
 from ...core.critic import Extras, n_bases
 from ...core.ico import BEFORE_STEP, ico_output
 from ...core.learners import ac_begin, ac_learn, act, ico_learn, ico_learn_seen
-from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, mix_weighted
+from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, zeta_total
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, combination_params, explore_params, mixer_params
@@ -125,7 +125,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     program = hp.timing == TIMING_PROGRAM
     comb, switch, eta, signal = combination_params(P)
     zeta[0] = zeta[1] = mx[0]
-    z_total = 2.0 * mx[0]
+    z_total = zeta_total(mx[0])
     switched = False
     s_sig = 0.0
     total = 0
@@ -165,9 +165,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             pick(raw, sc, ico_raw, z)
             pick(raw, sc, actor_raw, ua)
             o_com, o_ico, o_rl, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt,
-                                                            s_sig, explore, ac_active, xp, mx)
-            if weighted:
-                o_com = mix_weighted(o_ico, o_rl, zeta[0], zeta[1])
+                                                            s_sig, explore, ac_active, xp, mx, weighted, zeta)
             if before:  # the authors' program: Eq. 2 at this state, before its step, after O_ICO
                 ico_learn_seen(rho, z, seen, x0, mask, mu, rule, thresh, ico_act and not checking)
             F = gain * o_com

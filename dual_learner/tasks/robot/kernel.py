@@ -10,7 +10,7 @@ from ... import params as L
 from ...core.critic import n_bases
 from ...core.ico import BEFORE_STEP
 from ...core.learners import ac_begin, ac_learn, act, decay_scale, ico_learn, ico_learn_seen
-from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix_weighted
+from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, zeta_total
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, combination_params, explore_params, mixer_params
@@ -114,9 +114,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
         pick(raw, sc, ico_raw, z)
         pick(raw, sc, actor_raw, ua)
         u, o_ico, o_rl, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt, s_sig,
-                                                    scale, ac_active, xp, mx)
-        if weighted:
-            u = mix_weighted(o_ico, o_rl, zeta[0], zeta[1])
+                                                    scale, ac_active, xp, mx, weighted, zeta)
         if before:  # Eq. 2 at this state, before its step (ico_learner.reflex_timing)
             ico_learn_seen(rho, z, seen, x0, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH], ico_act and not check)
         trace_row(trace, steps, dt, x, y, a, raw, u)
@@ -145,7 +143,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
             ico_learn(rho, z, x0, x0_n, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH])
         if weighted and not check:
             zeta[0], zeta[1] = adapt_zeta(zeta[0], zeta[1], o_ico, o_rl, adapt_signal(signal, R, x0_n, delta), eta,
-                                          2.0 * mx[0])
+                                          zeta_total(mx[0]))
         copy(x0_n, x0)
         if end != END_NONE:
             break
