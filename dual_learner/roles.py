@@ -2,8 +2,6 @@
 objects that call the same compiled core functions as the batch engine's kernels, in the same
 order; each task's simulator role is in its folder (tasks/cartpole/sim.py, tasks/robot/sim.py).
 The nodes wrap these; the equivalence with the engine is tested here and over the graph."""
-from dataclasses import dataclass
-
 import numpy as np
 from numba import njit
 
@@ -15,21 +13,7 @@ from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
 from .params import ac_params, explore_params, pack
-
-
-@dataclass
-class Observation:
-    """What the simulator publishes each step (the fields a learner needs)."""
-    raw: np.ndarray          # x_k in SI units
-    scaled: np.ndarray       # x_k mapped onto [-1, 1]
-    reflex: np.ndarray       # x0 per reflex
-    reward: float
-    first: bool              # first step of a trial: no transition to learn from
-    terminal: bool           # failure: TD error without bootstrap
-    last: bool               # the trial ends here: no command is needed
-    check: bool              # the two-trial rule's check trial: exploration and ICO learning off
-    trial: int
-    step: int                # steps taken so far in the run (the noise counter)
+from .tasks.common import Observation  # noqa: F401  (the roles' message; tasks and nodes import it from there)
 
 
 class IcoLearner:

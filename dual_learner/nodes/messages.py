@@ -32,7 +32,7 @@ _LAYOUTS = {}
 
 def parse_observation(msg, n_inputs):
     """An Observation from the labelled JointState, or ValueError naming what is wrong."""
-    from ..roles import Observation
+    from ..tasks.common import Observation
     names = msg.name
     if len(names) != len(msg.position):
         raise ValueError(f"{len(names)} names but {len(msg.position)} values")

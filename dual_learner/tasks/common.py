@@ -1,5 +1,8 @@
-"""What every task shares: the run statuses, two array helpers for the compiled runs, and the
-simulator roles' run bookkeeping."""
+"""What every task shares: the observation a simulator role gives the learners, the run statuses,
+two array helpers for the compiled runs, and the simulator roles' run bookkeeping."""
+from dataclasses import dataclass
+
+import numpy as np
 from numba import njit
 
 TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
@@ -19,6 +22,21 @@ def copy(src, dst):
     # An explicit loop: slice assignment costs reference counting on the hot path.
     for k in range(dst.shape[0]):
         dst[k] = src[k]
+
+
+@dataclass
+class Observation:
+    """What the simulator publishes each step (the fields a learner needs)."""
+    raw: np.ndarray          # x_k in SI units
+    scaled: np.ndarray       # x_k mapped onto [-1, 1]
+    reflex: np.ndarray       # x0 per reflex
+    reward: float
+    first: bool              # first step of a trial: no transition to learn from
+    terminal: bool           # failure: TD error without bootstrap
+    last: bool               # the trial ends here: no command is needed
+    check: bool              # the two-trial rule's check trial: exploration and ICO learning off
+    trial: int
+    step: int                # steps taken so far in the run (the noise counter)
 
 
 class SimRole:

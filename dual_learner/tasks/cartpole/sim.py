@@ -5,8 +5,7 @@ import numpy as np
 
 from ... import params as L
 from ...params import pack
-from ...roles import Observation
-from ..common import SimRole
+from ..common import Observation, SimRole
 from .dynamics import failed, reflex, rk4, trial_result
 from .kernel import initial_velocities, observe
 

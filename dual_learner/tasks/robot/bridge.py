@@ -16,7 +16,7 @@ import numpy as np
 
 from ... import params as L
 from ...params import pack_world
-from ...roles import Observation
+from ..common import Observation
 from . import world as R
 from .trials import RobotTrials
 

@@ -5,7 +5,7 @@ import numpy as np
 
 from ... import params as L
 from ...params import pack
-from ...roles import Observation
+from ..common import Observation
 from .trials import RobotTrials
 
 
