@@ -7,14 +7,11 @@ from numba import njit
 
 from . import slots as S
 from .config import critic_grid, packed_fields, sim_section, slot_names
-from .core.actor import EXPLORATIONS
-from .core.ico import REFLEX_TIMINGS, RULES
 from .core.learners import AcParams, ExplParams
-from .core.mixer import COMBINATIONS, SIGNALS
-from .core.td import TERMINALS, TIMINGS, gamma_of
+from .core.mixer import COMBINATIONS
+from .core.td import gamma_of
 from .slots import *  # noqa: F403  (every slot constant: ALPHA, ZETA, W_GOAL_X, ...)
 from .slots import P_SLOTS, W_SLOTS
-from .tasks.robot.world import CHECK_AFTER, REWARD_MODES, SUCCESS_TESTS
 
 # The kernels' packed vectors: P (the cart-pole, the learners and the mixer) and the robot's
 # world vector W. Their slots are the schema's (config.Param.slot, in schema order), then the
@@ -33,11 +30,6 @@ RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
 SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
 # The codes the kernels read for a string parameter are its index among the schema's choices;
 # the named tables of the core and the tasks list them in that order (test_config checks).
-CODE_TABLES = {("ico_learner", "rule"): RULES, ("ico_learner", "reflex_timing"): REFLEX_TIMINGS, ("actor_critic", "exploration"): EXPLORATIONS,
-               ("actor_critic", "td_terminal"): TERMINALS, ("actor_critic", "td_timing"): TIMINGS,
-               ("cartpole_sim", "success_rule"): SUCCESS_RULES, ("robot_sim", "check_after"): CHECK_AFTER,
-               ("robot_sim", "reward_mode"): REWARD_MODES, ("robot_sim", "success_test"): SUCCESS_TESTS, ("mixer", "adapt_signal"): SIGNALS,
-               ("mixer", "combination"): COMBINATIONS}
 
 
 def packed_value(p, value):

@@ -42,11 +42,19 @@ def _graph_run(preset, overrides, timeout, log_dir, stop_after=None):
             g.wait_for(lambda: time.monotonic() - t0 > stop_after or g.run_summary() is not None, stop_after + 60,
                        "the measuring window")
         else:
-            g.wait_for(lambda: g.run_summary() is not None, timeout, "the run's end")
+            try:
+                g.wait_for(lambda: g.run_summary() is not None, timeout, "the run's end")
+            except TimeoutError:  # censored, not lost: the trials so far are kept
+                pass
             summary = g.run_summary()
-            g.wait_for(lambda: len(g.trials) >= summary["all_trials"], 30, "every trial summary")
+            if summary is not None:
+                g.wait_for(lambda: len(g.trials) >= summary["all_trials"], 30, "every trial summary")
         trials = [json.loads(m.data) for m in g.trials]
         summary = g.run_summary()
+        if summary is None and not stop_after:
+            learn = [t for t in trials if not t.get("check_trial")]
+            summary = {"status": "unfinished", "trials": len(learn), "all_trials": len(trials),
+                       "success_trial": None}
     wall = time.monotonic() - t0
     out = {"summary": summary, "trials": trials, "wall_s": wall}
     if os.path.exists(lat):
@@ -80,17 +88,34 @@ def latency(args):
 
 def _one(job):
     """One learning run, kept in log_root/run<k>/result.json: a rerun with the same --work resumes."""
-    preset, factor, run, timeout, log_root = job
+    preset, factor, run, timeout, until, log_root = job
     d = os.path.join(log_root, f"run{run}")
     kept = os.path.join(d, "result.json")
     if os.path.exists(kept):
         with open(kept) as f:
             return run, json.load(f)
+    if until:  # a deadline for the whole measurement: a run still going then is kept as unfinished
+        timeout = min(timeout, until - time.time())
+        if timeout < 60:
+            return run, {"summary": {"status": "not run", "trials": 0, "all_trials": 0, "success_trial": None},
+                         "trials": [], "wall_s": 0.0}
     res = _graph_run(preset, {"robot_sim.real_time_factor": float(factor), "/**.run": run}, timeout, d)
     with open(kept + ".tmp", "w") as f:
         json.dump(res, f)
     os.replace(kept + ".tmp", kept)
     return run, res
+
+
+def _late_share(results):
+    """Ticks whose command had not come by the next tick, over all ticks of these runs."""
+    ticks = sum(r.get("ticks") or 0 for r in results)
+    return round(sum(r.get("late") or 0 for r in results) / ticks, 4) if ticks else None
+
+
+def _latency_ms(results):
+    lat = np.concatenate([np.asarray(r.get("latency_s", []), dtype=float) for r in results] + [np.empty(0)]) * 1e3
+    return {"median": round(float(np.median(lat)), 2), "p99": round(float(np.percentile(lat, 99)), 2),
+            "commands": int(lat.size)} if lat.size else None
 
 
 def learning(args):
@@ -105,7 +130,8 @@ def learning(args):
     log_root = args.work or tempfile.mkdtemp(prefix="bridge_runs_")
     os.makedirs(log_root, exist_ok=True)
     print(f"runs kept in {log_root} (rerun with --work {log_root} to resume)", flush=True)
-    jobs = [(args.preset, args.factor, k, args.timeout, log_root) for k in range(args.runs)]
+    until = time.time() + args.deadline if args.deadline else None
+    jobs = [(args.preset, args.factor, k, args.timeout, until, log_root) for k in range(args.runs)]
     t0 = time.monotonic()
     done = {}
     with ProcessPoolExecutor(args.parallel) as ex:
@@ -124,16 +150,27 @@ def learning(args):
             (not e_ok[k] or done[k]["summary"]["success_trial"] == int(eng["success_trial"][k]))
             for k in range(args.runs)]
     d, se, p = two_shares(sum(ok), len(ok), int(e_ok.sum()), len(e_ok))
+    # 20 runs a side are few for the z test: Fisher's exact test on the shares, Mann-Whitney on the trials
+    from scipy.stats import fisher_exact, mannwhitneyu
+    p_fisher = float(fisher_exact([[sum(ok), len(ok) - sum(ok)], [int(e_ok.sum()), len(e_ok) - int(e_ok.sum())]])[1])
+    p_trials = (float(mannwhitneyu(tr, e_tr, alternative="two-sided").pvalue) if len(tr) >= 2 and len(e_tr) >= 2
+                else None)
     out = {"preset": args.preset, "real_time_factor": args.factor, "runs": args.runs,
            "bridge": {"success": share(sum(ok), len(ok)), "trials_to_success_quartiles": quartiles(tr),
                       "trials_to_success": tr},
            "engine": {"success": share(int(e_ok.sum()), len(e_ok)), "trials_to_success_quartiles": quartiles(e_tr),
                       "trials_to_success": e_tr},
-           "share_difference": d, "share_difference_se": se, "p_share": p,
-           "runs_alike": sum(same), "wall_s": round(time.monotonic() - t0, 1),
+           "share_difference": d, "share_difference_se": se, "p_share_z": p, "p_share": p_fisher,
+           "p_trials": p_trials,
+           "runs_alike": sum(same),
+           "late_share": _late_share([done[k] for k in range(args.runs)]),
+           "latency_ms": _latency_ms([done[k] for k in range(args.runs)]),
+           "unfinished": sum(done[k]["summary"]["status"] in ("unfinished", "not run") for k in range(args.runs)),
+           "timeout_s": args.timeout, "deadline_s": args.deadline, "wall_s": round(time.monotonic() - t0, 1),
            "per_run": {k: {"status": done[k]["summary"]["status"], "success_trial": done[k]["summary"]["success_trial"],
                            "engine_status": int(eng["status"][k]), "engine_success_trial": int(eng["success_trial"][k]),
-                           "wall_s": round(done[k]["wall_s"], 1)} for k in range(args.runs)}}
+                           "wall_s": round(done[k]["wall_s"], 1), "late_share": _late_share([done[k]])}
+                       for k in range(args.runs)}}
     os.makedirs(args.out, exist_ok=True)
     path = os.path.join(args.out, f"bridge_factor{args.factor:g}.json")
     with open(path, "w") as f:
@@ -142,7 +179,7 @@ def learning(args):
     print(f"bridge at x{args.factor:g}: success {100 * b['success']['share']:.0f} +- {100 * b['success']['se']:.0f} % "
           f"of {args.runs}, trials {b['trials_to_success_quartiles']}; engine: {100 * e['success']['share']:.0f} +- "
           f"{100 * e['success']['se']:.0f} %, trials {e['trials_to_success_quartiles']}; runs that end alike: "
-          f"{out['runs_alike']}; p = {p:.2f}; wrote {path}")
+          f"{out['runs_alike']}; p (Fisher) = {p_fisher:.2f}; wrote {path}")
     return out
 
 
@@ -158,7 +195,9 @@ def main():
     b.add_argument("--factor", type=float, default=1.0)
     b.add_argument("--runs", type=int, default=20)
     b.add_argument("--parallel", type=int, default=3)
-    b.add_argument("--timeout", type=float, default=7200.0)
+    b.add_argument("--timeout", type=float, default=7200.0, help="a run's wall-time bound [s]")
+    b.add_argument("--deadline", type=float, help="the whole measurement's wall-time bound [s]: runs still "
+                   "going are kept as unfinished (no success), runs not started as not run")
     b.add_argument("--preset", nargs="+", default=["robot_eq5_draw", "robot_base"],
                    help="presets, each overlaying the ones before (default: robot_eq5_draw robot_base)")
     b.add_argument("--work", help="where each run is kept as it ends; the same folder resumes")

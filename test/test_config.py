@@ -161,7 +161,18 @@ def test_packed_vectors_are_derived_from_the_schema():
     from dual_learner import params
     from dual_learner.core.td import TERMINAL_ABSORBING
     assert len(set(params.P_SLOTS)) == params.NP and len(set(params.W_SLOTS)) == params.NW
-    for (sec, name), table in params.CODE_TABLES.items():
+    from dual_learner.core.actor import EXPLORATIONS
+    from dual_learner.core.ico import REFLEX_TIMINGS, RULES
+    from dual_learner.core.mixer import COMBINATIONS, SIGNALS
+    from dual_learner.core.td import TERMINALS, TIMINGS
+    from dual_learner.tasks.robot.world import CHECK_AFTER, REWARD_MODES, SUCCESS_TESTS
+    code_tables = {("ico_learner", "rule"): RULES, ("ico_learner", "reflex_timing"): REFLEX_TIMINGS,
+                   ("actor_critic", "exploration"): EXPLORATIONS, ("actor_critic", "td_terminal"): TERMINALS,
+                   ("actor_critic", "td_timing"): TIMINGS, ("cartpole_sim", "success_rule"): params.SUCCESS_RULES,
+                   ("robot_sim", "check_after"): CHECK_AFTER, ("robot_sim", "reward_mode"): REWARD_MODES,
+                   ("robot_sim", "success_test"): SUCCESS_TESTS, ("mixer", "adapt_signal"): SIGNALS,
+                   ("mixer", "combination"): COMBINATIONS}
+    for (sec, name), table in code_tables.items():
         assert table == {c: i for i, c in enumerate(config.params_of(sec)[name].choices)}, (sec, name)
     cfg = config.load(os.path.join(CONFIG, "paper.yaml")).with_overrides({
         "actor_critic.alpha": 0.25, "cartpole_sim.theta_limit_deg": 30.0, "cartpole_sim.friction": False,
