@@ -25,6 +25,14 @@ def test_a_run_through_the_bridge_is_recorded_as_a_bag(ros_graph, tmp_path):
     g = ros_graph(preset_paths("robot_base"), overrides={"robot_sim.max_trials": 3, "robot_sim.real_time_factor": 4.0},
                   record=str(bag))
     assert g.nodes[:2] == ["robot_sim", "base_bridge"]
+    # The running graph's topics are the base table's (nodes/topics.py, docs/INTERFACE.md), no more.
+    from dual_learner.nodes import topics as table
+    want = {t.name if t.name.startswith("/") else "/robot/" + t.name: t.type for t in table.TOPICS
+            if t.graph == "base" and not t.when}
+    g.wait_for(lambda: all(t in g.topics() for t in want), 120, "every topic of the base table")
+    seen = g.topics()
+    assert {t: seen[t] for t in want} == {t: [ty] for t, ty in want.items()}
+    assert {t for t in seen if t.startswith("/robot/")} == {t for t in want if t.startswith("/robot/")}
     g.wait_for(lambda: g.run_summary() is not None, 600, "the run's end")
     summary = g.run_summary()
     g.wait_for(lambda: len(g.trials) == summary["all_trials"], 120, "every trial summary")
