@@ -15,6 +15,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 import yaml
@@ -42,6 +43,9 @@ def claim_domain():
         return dom, fd
     raise RuntimeError(f"every ROS domain {DOMAIN_IDS.start}-{DOMAIN_IDS.stop - 1} is held by a harness "
                        f"(locks in {_LOCKS})")
+
+
+TEARDOWN_BOUND_S = 30.0  # the longest the harness node's teardown may take (see Graph._shutdown_ros)
 
 
 def release_domain(fd):
@@ -176,8 +180,8 @@ class Graph:
                 except ProcessLookupError:
                     pass
                 p.wait(5)
-        self._shutdown_ros()
-        release_domain(self._domain_lock)
+        if self._shutdown_ros():
+            release_domain(self._domain_lock)  # else the domain stays held: its participant lives on
         self._domain_lock = None
 
     def __enter__(self):
@@ -213,11 +217,28 @@ class Graph:
         self._run_summary = json.loads(msg.data)
 
     def _shutdown_ros(self):
-        if self._ctx is not None:
-            self._executor.shutdown()
-            self._node.destroy_node()
-            self._ctx.try_shutdown()
-            self._ctx = None
+        """The harness node's teardown, bounded: Fast DDS can deadlock while it deletes a writer (its
+        event thread and a listener wait for the participant's discovery mutex; seen once in a
+        loaded CI run; eProsima/Fast-DDS#6502). A teardown that has not ended within
+        TEARDOWN_BOUND_S is left behind in its thread, which keeps the participant alive, and
+        its domain is not released. Returns whether the teardown ended."""
+        if self._ctx is None:
+            return True
+        ctx, node, executor = self._ctx, self._node, self._executor
+        self._ctx = None
+
+        def down():
+            executor.shutdown()
+            node.destroy_node()
+            ctx.try_shutdown()
+        t = threading.Thread(target=down, daemon=True, name="harness-teardown")
+        t.start()
+        t.join(TEARDOWN_BOUND_S)
+        if t.is_alive():
+            print(f"harness: the middleware's teardown of the harness node did not end within {TEARDOWN_BOUND_S:.0f} s "
+                  f"(a Fast DDS deadlock); left behind, ROS domain {self.domain_id} kept", file=sys.stderr, flush=True)
+            return False
+        return True
 
     @property
     def node(self):
