@@ -117,3 +117,28 @@ def test_the_bridge_never_drives_blind(ros_graph):
     os.killpg(g.procs["base_bridge"].pid, signal.SIGINT)
     assert g.procs["base_bridge"].wait(30) == 0
     g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 60, "the stop")
+
+
+def test_a_hung_harness_teardown_is_left_behind_with_its_domain_held(monkeypatch, capsys):
+    # Fast DDS can deadlock while deleting a writer (eProsima/Fast-DDS#6502): the harness then leaves
+    # its node's teardown behind, within its bound, and keeps the domain from the next graph.
+    import fcntl
+    import threading
+
+    from dual_learner.tools import harness
+    g = harness.Graph(preset_paths("robot_base"), nodes=[])
+    g.start()
+    lock_fd, dom = g._domain_lock, g.domain_id
+    release, real_destroy = threading.Event(), g._node.destroy_node
+    monkeypatch.setattr(g._node, "destroy_node", lambda: (release.wait(), real_destroy()))
+    monkeypatch.setattr(harness, "TEARDOWN_BOUND_S", 0.5)
+    g.stop()
+    assert "did not end within" in capsys.readouterr().err
+    probe = os.open(os.path.join(harness._LOCKS, f"{dom}.lock"), os.O_RDWR)
+    try:
+        with pytest.raises(OSError):
+            fcntl.flock(probe, fcntl.LOCK_EX | fcntl.LOCK_NB)  # still held
+    finally:
+        os.close(probe)
+        release.set()
+        harness.release_domain(lock_fd)
