@@ -24,7 +24,6 @@ W_FIELDS = packed_fields(True)
 if (P_SLOTS, W_SLOTS) != slot_names():
     raise ImportError("dual_learner/slots.py is not the schema's slots: run python -m dual_learner.tools.slots_gen")
 NP, NW = len(P_SLOTS), len(W_SLOTS)
-_INDEX = {**{n: i for i, n in enumerate(P_SLOTS)}, **{n: i for i, n in enumerate(W_SLOTS)}}
 # P[S.TWO_TRIAL]: cartpole_sim.success_rule.
 RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
 SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
@@ -45,7 +44,7 @@ def _fill(vec, fields, cfg):
     for sec, p, names in fields:
         values = packed_value(p, cfg[sec][p.name])
         for n, v in zip(names, values, strict=True):
-            vec[_INDEX[n]] = v
+            vec[getattr(S, n)] = v
 
 
 @dataclass

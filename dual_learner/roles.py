@@ -12,7 +12,7 @@ from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn, i
 from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_zeta, combine, ico_to_actor, zeta_total
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
-from .params import ac_params, explore_params, pack
+from .params import ac_params, explore_params, mixer_params, pack
 from .tasks.common import Observation  # noqa: F401  (the roles' message; tasks and nodes import it from there)
 
 
@@ -236,16 +236,17 @@ class Mixer:
         self.P = pack(cfg, cartpole=False).P
         self.adaptive = COMBINATIONS[cfg["mixer"]["combination"]] == ADAPTIVE
         self.zeta = np.full(2, self.P[L.ZETA])
+        self.mx = mixer_params(self.P)  # (zeta, zeta_alone), made once: combine runs every step
         self.last = None  # (o_ico, o_rl) of a weighted step, for the update after it
 
     def retune(self, cfg):
         self.P[:] = pack(cfg, cartpole=False).P
+        self.mx = mixer_params(self.P)
 
     def combine(self, o_ico, o_rl, ico_active, rl_active, check=False):
         weighted = bool(self.adaptive and ico_active and rl_active)
         self.last = (o_ico, o_rl) if weighted and not check else None
-        return combine(float(o_ico), float(o_rl), bool(ico_active), bool(rl_active),
-                       (self.P[L.ZETA], self.P[L.ZETA_ALONE] != 0.0), weighted, self.zeta)
+        return combine(o_ico, o_rl, ico_active, rl_active, self.mx, weighted, self.zeta)
 
     def adapt(self, obs, delta):
         """After a weighted step: the update from the observation it led to (R, x0) and the TD

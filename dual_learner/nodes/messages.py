@@ -7,6 +7,8 @@ import numpy as np
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
+from ..tasks.common import Observation
+
 OBS_SCALARS = ("reward", "first", "terminal", "last", "check", "trial", "step")
 
 
@@ -32,7 +34,6 @@ _LAYOUTS = {}
 
 def parse_observation(msg, n_inputs):
     """An Observation from the labelled JointState, or ValueError naming what is wrong."""
-    from ..tasks.common import Observation
     names = msg.name
     if len(names) != len(msg.position):
         raise ValueError(f"{len(names)} names but {len(msg.position)} values")

@@ -107,9 +107,7 @@ TOPICS = (
                     "`w_1`, `w_2`")
 )
 
-TYPES = {}
-for _t in TOPICS:  # a name has one type and one QoS in every graph (test_topics checks)
-    TYPES.setdefault(_t.name, _t.type)
+TYPES = {t.name: t.type for t in TOPICS}  # a name has one type in every graph (test_docs checks)
 
 
 def _row(name, graph=None):

@@ -28,7 +28,7 @@ from ...core.actor import actor_output
 from ...core.critic import critic_update, n_bases
 from ...core.ico import BEFORE_STEP, ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, ac_learn_deferred, exploration_noise
-from ...core.mixer import combine
+from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, box_muller, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, explore_params, mixer_params
@@ -198,7 +198,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         a0, a1 = (x, xd) if actor_raw else (s0, s1)
         a2, a3 = (th, thd) if actor_raw else (s2, s3)
         # O_ICO (Eq. 1), exploration (Eq. 4) and O_RL (Eq. 3), O_COM (Eq. 10): ico.ico_output,
-        # learners.ac_act (the draw lane by lane), mixer.combine.
+        # learners.ac_act (the draw lane by lane), mixer.mix.
         o_ico = zero
         if ico_on:
             o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
@@ -219,7 +219,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             n = box_muller(u1, u2)
             applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
             o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
-        F = gain * combine(o_ico, o_rl, ico_on, ac_on, mx, False, (mx[0], mx[0]))  # the parallel sum only
+        F = gain * mix(o_ico, o_rl, ico_on, ac_on, mx[0], mx[1])  # the parallel sum only
         # A lane whose F is not finite ends its run before the step (as kernel._run).
         stepping = lanes.where(active, lanes.finite(F), 0.0)
         F = lanes.where(stepping, F, 0.0)
