@@ -365,3 +365,45 @@ def test_a_broken_or_missing_params_file_is_one_line(tmp_path):
         lines = r.stderr.strip().splitlines()
         assert r.returncode == 2 and len(lines) == 1 and str(path) in lines[0], r.stderr
         assert "Traceback" not in r.stderr
+
+
+ACK_PROBE = """
+import json, os, signal, subprocess, sys, threading, time
+import rclpy
+from std_msgs.msg import String
+from dual_learner.nodes.runtime import wait_acked
+sub = subprocess.Popen([sys.executable, "-c", "import rclpy; from std_msgs.msg import String; rclpy.init(); "
+                        "n = rclpy.create_node('acker'); n.create_subscription(String, 't', lambda m: None, 10); "
+                        "print('ready', flush=True); rclpy.spin(n)"], stdout=subprocess.PIPE, text=True)
+rclpy.init()
+node = rclpy.create_node("prober")
+pub = node.create_publisher(String, "t", 10)
+assert sub.stdout.readline().strip() == "ready"
+while pub.get_subscription_count() == 0:
+    time.sleep(0.02)
+pub.publish(String(data="first"))
+acked = wait_acked([pub], 30.0)  # a live subscriber acknowledges
+os.kill(sub.pid, signal.SIGSTOP)  # now it cannot
+for _ in range(50):
+    pub.publish(String(data="x" * 10000))
+ticks = []
+threading.Thread(target=lambda: [ticks.append(time.sleep(0.01)) for _ in iter(int, 1)], daemon=True).start()
+time.sleep(0.1)
+n0, t0 = len(ticks), time.monotonic()
+stopped = wait_acked([pub], 1.0)
+print(json.dumps({"acked": acked, "stopped": stopped, "waited": time.monotonic() - t0, "ticks": len(ticks) - n0}))
+os.kill(sub.pid, signal.SIGKILL)
+os._exit(0)
+"""
+
+
+def test_waiting_for_acknowledgements_is_bounded_and_lets_watchdogs_run(ros_domain):
+    # rclpy's wait_for_all_acked holds the GIL while it waits; wait_acked waits in slices, so a
+    # watchdog thread still runs while a subscriber never acknowledges.
+    r = subprocess.run([sys.executable, "-c", ACK_PROBE], capture_output=True, text=True, timeout=120, cwd=ROOT,
+                       env=dict(os.environ, ROS_DOMAIN_ID=str(ros_domain)))
+    assert r.returncode == 0, r.stderr
+    got = json.loads(r.stdout.strip().splitlines()[-1])
+    assert got["acked"] is True and got["stopped"] is False
+    assert 1.0 <= got["waited"] < 5.0, got
+    assert got["ticks"] >= 10, got  # a 10-ms ticker thread ran through the wait (unsliced: about 1 tick)

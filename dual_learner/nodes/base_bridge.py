@@ -18,14 +18,13 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Twist
 from rclpy.clock import Clock as RClock
 from rclpy.clock import ClockType
-from rclpy.duration import Duration
 
 from ..tasks.robot.bridge import DONE, RESET, RUN, TURN, BaseBridge
 from . import topics
 from .messages import json_msg, observation_msg, stamp_key
 from .parameters import ParamError, SchemaNode
-from .runtime import run_node
-from .sim_node import WAIT_NOTE_S, trial_stats_msg
+from .runtime import run_node, wait_acked
+from .sim_node import LEAVE_ACK_S, WAIT_NOTE_S, trial_stats_msg
 
 STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
 
@@ -231,14 +230,13 @@ class BaseBridgeNode(SchemaNode):
             self.create_timer(r["shutdown_delay"], self.leave, clock=RClock(clock_type=ClockType.STEADY_TIME))
 
     def leave(self):
-        for pub in (self.trial_pub, self.stats_pub, self.run_pub):
-            pub.wait_for_all_acked(Duration(seconds=5))
+        wait_acked((self.trial_pub, self.stats_pub, self.run_pub), LEAVE_ACK_S)
         self.request_exit()
 
     def on_shutdown(self):
         """The base stops before the node leaves (and the stop is acknowledged, within a second)."""
         self.drive()
-        self.cmd_pub.wait_for_all_acked(Duration(seconds=1))
+        wait_acked((self.cmd_pub,), 1.0)
         b = self.cfg["base_bridge"]
         if b["latency_file"] and self.latency:
             import numpy as np

@@ -8,6 +8,7 @@ import threading
 import time
 
 import rclpy
+import rclpy.duration
 import rclpy.executors
 from rclpy.signals import SignalHandlerOptions
 
@@ -90,25 +91,52 @@ def run_node(factory, args=None):
         except rclpy.executors.ExternalShutdownException:
             pass
         finally:
+            code = getattr(node, "leave_with", None)
+            if stop or code is not None:
+                # A GIL-free bound on the save hook and the exit itself (see ask_stop).
+                faulthandler.dump_traceback_later(LEAVE_BOUND_S + 10.0, exit=True)
             save()
             if stop:
                 leave_now()
-            teardown(executor, node)
+            if code is not None:
+                leave_now(code)
+            teardown(executor, node)  # the context was shut down from outside (in-process use)
     return getattr(node, "leave_with", None) or 0
 
 
-def leave_now():
-    """After a signal, with everything written: exit without tearing the middleware down.
+def leave_now(code=0):
+    """After a signal or at a run's end, with everything written: exit without tearing the
+    middleware down.
     The EventsExecutor hands the middleware a listener callback per subscription; unregistering
     or destroying those while messages still arrive (a signal comes mid-run, the other nodes
     still publish) runs into rmw_fastrtps' unsynchronised listener teardown: a lock-order
     inversion between its on_new_message mutex and Fast DDS's reader lock (a hang in C++ that
     holds the GIL, seen here in 1 of 20 SIGINT cases under load; rmw_fastrtps#646 and #890), or
-    a callback into a freed subscription (a SIGSEGV in destroy_node). The process's exit frees
-    everything at once; the other nodes see this one's endpoints go with its lease."""
+    a callback into a freed subscription (a SIGSEGV in destroy_node). At a run's end the other
+    nodes are still publishing their last messages, and the teardown hung there too (a simulator
+    whose log ends at "run ended", in CI). The process's exit frees everything at once; the other
+    nodes see this one's endpoints go with its lease."""
     sys.stdout.flush()
     sys.stderr.flush()
-    os._exit(0)
+    os._exit(code)
+
+
+ACK_SLICE_S = 0.05
+
+
+def wait_acked(publishers, seconds):
+    """Wait up to `seconds` for every subscriber to acknowledge what each publisher sent: True if
+    all did. rclpy's wait_for_all_acked holds the GIL for its whole wait (a 1-ms Python thread
+    ticked once during a 2-s wait here), so no watchdog thread could run while a middleware wait
+    hangs; waiting in slices of ACK_SLICE_S lets them run in between."""
+    deadline = time.monotonic() + seconds
+    pending = list(publishers)
+    while pending:
+        pending = [p for p in pending if not p.wait_for_all_acked(rclpy.duration.Duration(seconds=ACK_SLICE_S))]
+        if pending and time.monotonic() >= deadline:
+            return False
+        time.sleep(0)  # hand the GIL over
+    return True
 
 
 def teardown(executor, node):

@@ -2,6 +2,7 @@
 summaries, lockstep (step only when the command stamped with the current observation's time
 arrives, re-send on a timeout) and free-running modes, the trace file, the pause, resume and
 reset_run services. A subclass makes the plant and publishes its own state messages."""
+import faulthandler
 import os
 import sys
 import threading
@@ -9,7 +10,6 @@ import time
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool, Trigger
@@ -17,10 +17,9 @@ from std_srvs.srv import SetBool, Trigger
 from . import topics
 from .messages import json_msg, observation_msg, stamp_key
 from .parameters import SchemaNode
+from .runtime import wait_acked
 
-# The numbers of a trial summary on the typed topic trial_stats (std_msgs/Float64MultiArray,
-# the labels in layout.dim[0].label), for plotting tools.
-LEAVE_ACK_S = 5  # how long leave() waits for each publisher's acknowledgements
+LEAVE_ACK_S = 5.0  # how long leave() waits for the kept summaries' acknowledgements
 WAIT_NOTE_S = 10.0  # before the first step, say what the graph still lacks this often
 
 
@@ -30,6 +29,8 @@ def _force_exit(bound):
     os._exit(0)
 
 
+# The numbers of a trial summary on the typed topic trial_stats (std_msgs/Float64MultiArray,
+# the labels in layout.dim[0].label), for plotting tools.
 TRIAL_STATS = ("trial", "steps", "success", "check_trial", "total_steps")
 
 
@@ -200,18 +201,20 @@ class SimNode(SchemaNode):
                     # Linger so that late subscribers still get the kept trial and run summaries.
                     self.create_timer(c["shutdown_delay"], self.leave, clock=self._wall_clock())
                     # Everything is written by now: should the middleware's teardown hang, leave anyway.
-                    bound = c["shutdown_delay"] + 3 * LEAVE_ACK_S + 15.0
+                    bound = c["shutdown_delay"] + LEAVE_ACK_S + 15.0
                     watchdog = threading.Timer(bound, _force_exit, args=(bound,))
                     watchdog.daemon = True
                     watchdog.start()
+                    # And should the hang hold the GIL (no Python thread runs), a C thread: the
+                    # stacks, then status 1.
+                    faulthandler.dump_traceback_later(bound + 10.0, exit=True)
                 return
             self.sim.next_trial()
             self.tick += 1
 
     def leave(self):
         """Exit once every matched subscriber has acknowledged the kept summaries (bounded)."""
-        for pub in (self.trial_pub, self.stats_pub, self.run_pub):
-            pub.wait_for_all_acked(Duration(seconds=LEAVE_ACK_S))
+        wait_acked((self.trial_pub, self.stats_pub, self.run_pub), LEAVE_ACK_S)
         self.request_exit()
 
     def on_command(self, msg):
