@@ -6,7 +6,7 @@ import numpy as np
 from numba import njit
 
 from . import params as L
-from .core.critic import Extras
+from .core.critic import Extras, scratch_size
 from .core.ico import BEFORE_STEP, ico_output
 from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn, ico_learn_seen
 from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_zeta, combine, ico_to_actor, zeta_total
@@ -105,8 +105,8 @@ class ActorCritic:
         self.ua_prev = np.zeros(n)
         self.e_old = np.empty(pk.centres.shape[0])
         self.e_new = np.empty(pk.centres.shape[0])
-        self.y_old = np.empty(max(3 * Mb + 1, Mb + K))
-        self.y_new = np.empty(max(3 * Mb + 1, Mb + K))
+        self.y_old = np.empty(scratch_size(pk.counts, K))
+        self.y_new = np.empty(scratch_size(pk.counts, K))
 
     @property
     def added(self):

@@ -211,7 +211,7 @@ def test_separable_critic_equals_direct_162_terms(preset, request):
     v = rng.normal(size=162)
     e = np.empty(g.centres.size)
     y = np.empty(162)
-    f = np.empty(critic.scratch_size(g.counts))
+    f = np.empty(critic.scratch_size(g.counts, 0))
     assert f.size >= 162
     for _ in range(50):
         u = rng.uniform([-2.4, -2, -0.21, -2], [2.4, 2, 0.21, 2])
@@ -231,7 +231,7 @@ def test_critic_far_outside_the_grid_is_silent(authors_cfg):
     updated (an infinite 1/Z once turned the critic's weights into NaN)."""
     from dual_learner.config import critic_grid
     g = critic_grid(authors_cfg)
-    e, f = np.empty(g.centres.size), np.empty(critic.scratch_size(g.counts))
+    e, f = np.empty(g.centres.size), np.empty(critic.scratch_size(g.counts, 0))
     v = np.ones(g.M)
     u = np.array([-2.15671991, 16.99047493, -0.27588829, -25.04677407])
     C, S = g.dense()
@@ -256,7 +256,7 @@ def test_fused_update_equals_update_then_value():
     e0, e1 = np.empty(15), np.empty(15)
     z0 = critic.exponentials(u0, g.centres, g.inv_widths, g.offsets, g.counts, e0)
     z1 = critic.exponentials(u1, g.centres, g.inv_widths, g.offsets, g.counts, e1)
-    f0, f1 = np.empty(critic.scratch_size(g.counts)), np.empty(critic.scratch_size(g.counts))
+    f0, f1 = np.empty(critic.scratch_size(g.counts, 0)), np.empty(critic.scratch_size(g.counts, 0))
     v2 = v.copy()
     V1 = critic.value_of(v, e1, z1, g.offsets, g.counts, 0.0, f1)
     V = critic.update_value_of(v2, e0, z0, 0.25, e1, z1, V1, g.offsets, g.counts, 0.0, f0, f1)
@@ -276,7 +276,7 @@ def test_kept_factors_equal_recomputed(centres, prune):
     states (the cart-pole, robot and an odd-dimensional grid)."""
     g = critic.Grid(centres)
     rng = np.random.default_rng(11)
-    n = critic.scratch_size(g.counts)
+    n = critic.scratch_size(g.counts, 0)
     v_ref = rng.normal(size=g.M)
     v_kept = v_ref.copy()
     e_old, e_new = np.empty(g.centres.size), np.empty(g.centres.size)

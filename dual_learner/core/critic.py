@@ -217,11 +217,13 @@ def keep_next(e_new, f_new, e_old, f_old, counts, prune):
         put_weight(f_old, j, weight(f_new, j))
 
 
-def scratch_size(counts):
-    """Length of the scratch arrays `value_of` and `update_value_of` take."""
-    counts = [int(c) for c in counts]
-    s = len(counts) - 2 if len(counts) >= 2 else 0
-    return max(int(np.prod(counts[:s])) + 2 * int(np.prod(counts[s:])), int(np.prod(counts)))
+@njit(cache=True)
+def scratch_size(counts, K):
+    """Length of the scratch arrays `value_of` and `update_value_of` take (the one rule, for the
+    kernels and the roles): the factors and the t_b of `factored_value` (A + 2B), or with pruning
+    all M activations, and the K added bases' after them (`with_extras`)."""
+    A, B = blocks(counts)
+    return max(A + 2 * B, n_bases(counts) + K)
 
 
 @njit(cache=True)
@@ -323,11 +325,9 @@ def update_value_of(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, co
 def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, counts, prune, f_old, f_new):
     """`update_value_of` with f_old already holding what `value_of` of x wrote (and, with
     pruning, f_new what `value_of` of x' wrote): the same arithmetic, without forming them again."""
+    critic_update(v, g, f_old, counts, prune)
     if prune > 0.0:
-        for j in range(v.shape[0]):
-            put_weight(v, j, weight(v, j) + g * weight(f_old, j))
         return value(v, f_new)
-    critic_update(v, g, f_old, counts)
     return value_after_update(V_new, g, e_old, inv_z_old, e_new, inv_z_new, offsets, counts)
 
 
@@ -338,9 +338,13 @@ def value_after_update(V_new, g, e_old, inv_z_old, e_new, inv_z_new, offsets, co
 
 
 @njit(cache=True, inline="always")
-def critic_update(v, g, f, counts):
-    """v_j += g y_j (Eq. 8, g = lambda delta) with y_{aB+b} = f_a f_{A+b}, the factors of
-    `value_of` in f."""
+def critic_update(v, g, f, counts, prune):
+    """v_j += g y_j (Eq. 8, g = lambda delta), from what `value_of` wrote into f: with pruning
+    the y_j themselves (the added bases' too), otherwise the factors, y_{aB+b} = f_a f_{A+b}."""
+    if prune > 0.0:
+        for j in range(v.shape[0]):
+            put_weight(v, j, weight(v, j) + g * weight(f, j))
+        return
     Ai, Bi = blocks(counts)
     A, B = uint64(Ai), uint64(Bi)
     for a in range(A):

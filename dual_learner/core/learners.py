@@ -130,7 +130,7 @@ def ac_learn_deferred(v, w, e_old, inv_z_old, e_new, y_new, uc_next, centres, in
                       counts, ua, R, terminal, V, eps, sigma, s, on, hp):
     """`ac_learn` under the paper's timing, without pruning, learning, with the critic's weight
     update left to the caller: returns (delta, V(x'), s, 1/Z of x', g), and
-    `critic.critic_update(v, g, y_old, counts)` must run before v is next read (V(x') already
+    `critic.critic_update(v, g, y_old, counts, 0.0)` must run before v is next read (V(x') already
     includes it, as in `ac_learn`). e_old, y_old are left as they are, so that the caller can
     keep the factors for that update and swap buffers instead of copying (keep_next)."""
     inv_z_new, V_next = ac_observe(v, uc_next, centres, inv_widths, offsets, counts, 0.0, e_new, y_new)

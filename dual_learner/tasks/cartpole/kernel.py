@@ -7,7 +7,7 @@ from numba import literally, njit
 
 from ... import params as L
 from ...core.actor import actor_output
-from ...core.critic import Extras, n_bases
+from ...core.critic import Extras, n_bases, scratch_size
 from ...core.ico import BEFORE_STEP, ico_output
 from ...core.learners import ac_begin, ac_learn, act, ico_learn, ico_learn_seen
 from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, mix, zeta_total
@@ -72,7 +72,7 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
     # old and new state; the inputs (raw, scaled, ICO, actor, critic); the reflex now, next and
     # last seen. Allocated here and kept alive here, so that _run may use views of them without
     # an owner.
-    n_f = max(3 * Mb + 1, Mb + K)
+    n_f = scratch_size(counts, K)
     scratch = (np.empty(n_f), np.empty(n_f), np.empty(n_e), np.empty(n_e), np.empty(4), np.empty(4), np.empty(4),
                np.empty(4), np.empty(4), np.zeros(1), np.zeros(1), np.zeros(1))
     status, trials, total = _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,

@@ -25,7 +25,7 @@ from numba import literally, njit
 
 from ... import params as L
 from ...core.actor import actor_output
-from ...core.critic import critic_update, n_bases
+from ...core.critic import critic_update, n_bases, scratch_size
 from ...core.ico import BEFORE_STEP, ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, ac_learn_deferred, exploration_noise
 from ...core.mixer import mix
@@ -57,7 +57,7 @@ def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, i
     literally(code)
     Mb = n_bases(counts)
     n_e = centres.shape[0]
-    n_f = max(counts[0] * counts[1] + 2 * counts[2] * counts[3], Mb)  # critic.value_of's scratch
+    n_f = scratch_size(counts, 0)
     # Per-entry arrays hold one row per entry, one lane per run. Scratch, allocated and kept alive
     # here so that _lanes may use views without an owner.
     _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
@@ -139,7 +139,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         starting = zero
         if ended:
             if pending:
-                critic_update(vL, g_pend, f_pend, counts)
+                critic_update(vL, g_pend, f_pend, counts, prune)
                 pending = False
             for k in range(W):
                 if ist[I_RUN, k] < 0 and nxt < n_runs:
@@ -227,7 +227,7 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         x, xd = lanes.where(stepping, xn, x), lanes.where(stepping, xdn, xd)
         th, thd = lanes.where(stepping, thn, th), lanes.where(stepping, thdn, thd)
         if pending:
-            critic_update(vL, g_pend, f_pend, counts)
+            critic_update(vL, g_pend, f_pend, counts, prune)
             pending = False
         fail = failed(x, th, x_lim, th_lim)
         s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)

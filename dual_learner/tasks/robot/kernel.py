@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from ... import params as L
-from ...core.critic import n_bases
+from ...core.critic import n_bases, scratch_size
 from ...core.ico import BEFORE_STEP
 from ...core.learners import ac_begin, ac_learn, act, decay_scale, ico_learn, ico_learn_seen
 from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, zeta_total
@@ -158,8 +158,9 @@ def input_scales(raw):
 
 
 @njit(cache=True)
-def make_scratch(n_centres, Mb):
-    return (np.empty(3 * Mb + 1), np.empty(3 * Mb + 1), np.empty(n_centres), np.empty(n_centres),
+def make_scratch(n_centres, counts):
+    n_f = scratch_size(counts, 0)
+    return (np.empty(n_f), np.empty(n_f), np.empty(n_centres), np.empty(n_centres),
             np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.zeros(2), np.zeros(2), np.zeros(2))
 
 
@@ -170,8 +171,7 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
     learning trials, goal arrivals); zeta (2) receives the final (zeta_ICO, zeta_RL)."""
     if zeta is None:
         zeta = np.empty(2)
-    Mb = v.shape[0]
-    scratch = make_scratch(centres.shape[0], Mb)
+    scratch = make_scratch(centres.shape[0], counts)
     no_trace = np.empty((0, 7))
     key = stream_key(seed, run, STREAM_EXPLORATION)
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
@@ -268,5 +268,5 @@ def rollout_robot(P, W, centres, inv_widths, offsets, counts, rho0, mask, rho, w
     Q[L.LEARN_CHECK] = 0.0
     end, steps, _, _, _ = robot_trial(Q, W, centres, inv_widths, offsets, counts, rho0, mask, np.uint64(0), heading,
                                    rho.copy(), w.copy(), np.zeros(Mb), 0, 0, 0.0, use_ico, use_rl, True,
-                                   make_scratch(centres.shape[0], Mb), trace, np.full(2, P[L.ZETA]))
+                                   make_scratch(centres.shape[0], counts), trace, np.full(2, P[L.ZETA]))
     return end, steps
