@@ -87,15 +87,27 @@ sys.exit(cli.main(sys.argv[1:]))
 
 
 def _ignore_sigint():
+    # In the child, before exec: Ctrl-C ignored first, then let through (_child held it back).
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
 def _child(argv):
     """One experiment in its own process: what a process keeps of its compilations and results
     does not add up over seventeen experiments (the peak memory is the largest one's), and the
     experiments before a crash stay done."""
-    p = subprocess.Popen([sys.executable, "-c", CHILD, *argv], preexec_fn=_ignore_sigint)
+    # Ctrl-C is held back while the child is made: one that came between the fork and `p` would
+    # leave this process without the child's handle, and the child (which starts with Ctrl-C
+    # ignored) running on unseen; in the forked child it was a traceback from threading's
+    # _after_fork.
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
+        p = subprocess.Popen([sys.executable, "-c", CHILD, *argv], preexec_fn=_ignore_sigint)
+    except BaseException:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        raise
+    try:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)  # a Ctrl-C held back arrives here
         return p.wait()
     except KeyboardInterrupt:
         # The child may have had the same Ctrl-C, or have ignored it while starting: say it again

@@ -52,6 +52,42 @@ def test_bad_paper_arguments_are_one_line(tmp_path):
     assert not os.path.exists(tmp_path / "p")
 
 
+CTRL_C_AT_SPAWN = """
+import json, os, signal, subprocess, sys
+from dual_learner import paper
+# The experiment stands in: it leaves with 130 on Ctrl-C, else sleeps a minute.
+paper.CHILD = "import os, signal, time; signal.signal(signal.SIGINT, lambda *_: os._exit(130)); print(flush=True); time.sleep(60)"
+made = []
+real = subprocess.Popen
+def popen(*a, **k):
+    p = real(*a, stdout=subprocess.PIPE, **k)
+    made.append(p)
+    os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C just as the child is made, before _child holds it
+    return p
+paper.subprocess.Popen = popen
+try:
+    paper._child([])
+    out = "returned"
+except KeyboardInterrupt:
+    out = "interrupted"
+child = made[0]
+try:
+    child.wait(timeout=40)
+except subprocess.TimeoutExpired:
+    child.kill()
+print(json.dumps({"out": out, "child": child.returncode}))
+"""
+
+
+def test_a_ctrl_c_as_an_experiment_starts_reaches_it():
+    # The window between the fork and _child's handle on the child: the Ctrl-C is held back until
+    # the handle is there, then passed on, and the experiment leaves with it.
+    r = subprocess.run([sys.executable, "-c", CTRL_C_AT_SPAWN], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout.strip().splitlines()[-1]) == {"out": "interrupted", "child": 130}, r.stderr
+    assert "Traceback" not in r.stderr and "Exception ignored" not in r.stderr, r.stderr
+
+
 def test_ctrl_c_keeps_the_finished_experiments_and_a_rerun_goes_on(tmp_path):
     import signal
     import time
