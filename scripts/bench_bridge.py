@@ -19,6 +19,7 @@ protocol, no latency). Writes OUT/bridge_factor<F>.json."""
 import argparse
 import json
 import os
+import shutil
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -87,19 +88,27 @@ def latency(args):
 
 
 def _one(job):
-    """One learning run, kept in log_root/run<k>/result.json: a rerun with the same --work resumes."""
+    """One learning run, kept in log_root/run<k>/result.json: a rerun with the same --work resumes
+    (and runs again what a deadline cut short; a run that reached its own --timeout stays censored)."""
     preset, factor, run, timeout, until, log_root = job
     d = os.path.join(log_root, f"run{run}")
     kept = os.path.join(d, "result.json")
     if os.path.exists(kept):
         with open(kept) as f:
-            return run, json.load(f)
+            res = json.load(f)
+        if not res.get("cut_by_deadline"):
+            return run, res
+        shutil.rmtree(d)
+    cut = False
     if until:  # a deadline for the whole measurement: a run still going then is kept as unfinished
+        cut = until - time.time() < timeout
         timeout = min(timeout, until - time.time())
         if timeout < 60:
             return run, {"summary": {"status": "not run", "trials": 0, "all_trials": 0, "success_trial": None},
                          "trials": [], "wall_s": 0.0}
     res = _graph_run(preset, {"robot_sim.real_time_factor": float(factor), "/**.run": run}, timeout, d)
+    if cut and res["summary"]["status"] == "unfinished":
+        res["cut_by_deadline"] = True
     with open(kept + ".tmp", "w") as f:
         json.dump(res, f)
     os.replace(kept + ".tmp", kept)
@@ -125,8 +134,7 @@ def learning(args):
     from dual_learner.cli import presets_paths
     from dual_learner.engine.sweep import run_robot_batch
     from dual_learner.stats import quartiles, share, two_shares
-    from dual_learner.tasks.cartpole.experiments import learner_cfg
-    from dual_learner.tasks.common import SUCCESS
+    from dual_learner.tasks.common import SUCCESS, learner_cfg
     log_root = args.work or tempfile.mkdtemp(prefix="bridge_runs_")
     os.makedirs(log_root, exist_ok=True)
     print(f"runs kept in {log_root} (rerun with --work {log_root} to resume)", flush=True)
@@ -197,7 +205,8 @@ def main():
     b.add_argument("--parallel", type=int, default=3)
     b.add_argument("--timeout", type=float, default=7200.0, help="a run's wall-time bound [s]")
     b.add_argument("--deadline", type=float, help="the whole measurement's wall-time bound [s]: runs still "
-                   "going are kept as unfinished (no success), runs not started as not run")
+                   "going are kept as unfinished (no success), runs not started as not run; the same --work "
+                   "runs both again")
     b.add_argument("--preset", nargs="+", default=["robot_eq5_draw", "robot_base"],
                    help="presets, each overlaying the ones before (default: robot_eq5_draw robot_base)")
     b.add_argument("--work", help="where each run is kept as it ends; the same folder resumes")
