@@ -90,3 +90,12 @@ def write_params(cfg, out):
     atomic_write_text(os.path.join(out, "params.yaml"),
                       "# The fully resolved parameters of this results folder (dual_learner).\n"
                       + yaml.safe_dump(config_mod.to_dict(cfg), sort_keys=False))
+
+
+def finish(cfg, out, summary, started, **extra):
+    """Every results folder: params.yaml and summary.json with its provenance."""
+    from .io import atomic_json
+    summary["provenance"] = provenance(cfg, started, **extra)
+    write_params(cfg, out)
+    atomic_json(os.path.join(out, "summary.json"), summary)
+    return summary

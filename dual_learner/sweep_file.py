@@ -72,7 +72,8 @@ def _fmt(v):
 
 
 def from_dict(doc, source, preset_paths):
-    from .tasks.cartpole.experiments import LEARNERS, grid_axes
+    from .tasks.cartpole.experiments import grid_axes
+    from .tasks.common import LEARNERS
     if not isinstance(doc, dict):
         _fail(source, "a sweep file is a mapping of " + ", ".join(KEYS))
     unknown = sorted(set(doc) - set(KEYS))
@@ -162,7 +163,7 @@ def from_dict(doc, source, preset_paths):
 
 
 def _jobs(sw, out):
-    from .tasks.cartpole.experiments import learner_cfg
+    from .tasks.common import learner_cfg
     chunk_dir = os.path.join(out, "chunks")
     jobs = []
     for i, (_, over, _) in enumerate(sw.variants):

@@ -28,7 +28,8 @@ def worker(repo, learner, reps):
 
     from dual_learner import config
     from dual_learner.engine.sweep import run_batch
-    from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
+    from dual_learner.tasks.cartpole.experiments import grid_axes
+    from dual_learner.tasks.common import learner_cfg
     cfg = learner_cfg(config.load(os.path.join(repo, "config", "paper.yaml")), learner)
     thetas, xs = grid_axes(13, 25)
     T, X = np.meshgrid(thetas, xs, indexing="ij")

@@ -32,7 +32,8 @@ def main():
     from dual_learner import config
     from dual_learner.cli import presets_paths
     from dual_learner.engine.sweep import run_batch
-    from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
+    from dual_learner.tasks.cartpole.experiments import grid_axes
+    from dual_learner.tasks.common import learner_cfg
     base = learner_cfg(config.load(presets_paths(["authors_code"])), args.learner)
     forms = {"lanes": (base.with_overrides({"actor_critic.add_bases": False}), "auto"),
              "one run": (base.with_overrides({"actor_critic.add_bases": False}), "scalar"),

@@ -100,7 +100,8 @@ def sweep_rate(cfg, threads, chunk=25, n_theta=13, n_x=25, runs=2):
     runs by default), whole learning runs, chunks of `chunk` runs. Returns (steps/s summed over the
     threads, lanes busy, threads' utilisation)."""
     from dual_learner.engine import sweep
-    from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
+    from dual_learner.tasks.cartpole.experiments import grid_axes
+    from dual_learner.tasks.common import learner_cfg
     thetas, xs = grid_axes(n_theta, n_x)
     T, X = np.meshgrid(thetas, xs, indexing="ij")
     inits = np.repeat(np.column_stack([X.ravel(), T.ravel()]), runs, axis=0)
@@ -150,7 +151,8 @@ def core_peak():
 
 def sweep_peak_memory(cfg, threads):
     """Peak RSS of a sweep of the full Fig. 6 size (3 x 30,625 runs), trials shortened."""
-    from dual_learner.tasks.cartpole.experiments import grid_axes, learner_cfg
+    from dual_learner.tasks.cartpole.experiments import grid_axes
+    from dual_learner.tasks.common import learner_cfg
     short = cfg.with_overrides({"cartpole_sim.max_trial_steps": 50, "cartpole_sim.max_trials": 3})
     thetas, xs = grid_axes(25, 49)
     T, X = np.meshgrid(thetas, xs, indexing="ij")

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from dual_learner.engine.sweep import interleaved, run_batch
-from dual_learner.tasks.cartpole.experiments import LEARNERS, areas, learner_cfg
-from dual_learner.tasks.common import DIVERGED, SUCCESS
+from dual_learner.tasks.cartpole.experiments import areas
+from dual_learner.tasks.common import DIVERGED, LEARNERS, SUCCESS, learner_cfg
 
 
 def _small(cfg, **ov):

@@ -14,9 +14,8 @@ from dual_learner.simd import generic, lanes
 from dual_learner.simd.borrow import shape_code
 from dual_learner.simd.lanes import WIDTH as W
 from dual_learner.tasks.cartpole import dynamics
-from dual_learner.tasks.cartpole.experiments import learner_cfg
 from dual_learner.tasks.cartpole.lane_kernel import eligible
-from dual_learner.tasks.common import DIVERGED, SUCCESS, TRIAL_LIMIT
+from dual_learner.tasks.common import DIVERGED, SUCCESS, TRIAL_LIMIT, learner_cfg
 
 INITS = [(1.0, -1.0), (-1.8, -5.0), (2.1, 11.0), (0.0, 0.0), (-2.2, 8.0), (0.5, 3.0), (1.5, -9.0)]
 

@@ -9,7 +9,7 @@ import pytest
 
 from dual_learner import cli
 from dual_learner.engine.sweep import run_batch, run_robot_batch
-from dual_learner.tasks.cartpole.experiments import learner_cfg
+from dual_learner.tasks.common import learner_cfg
 
 pq = pytest.importorskip("pyarrow.parquet")
 

@@ -1,5 +1,5 @@
 """What every task shares: the observation a simulator role gives the learners, the run statuses,
-two array helpers for the compiled runs, and the simulator roles' run bookkeeping."""
+the learner variants, two array helpers for the compiled runs, and the simulator roles' run bookkeeping."""
 from dataclasses import dataclass
 
 import numpy as np
@@ -8,6 +8,20 @@ from numba import njit
 TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
 RUNNING = -1  # the run goes on
 STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diverged"}
+
+# The learner variants of every task: each learner's switches, set explicitly, so that a file that
+# switches a learner off still gives the three learners their own runs. A learner alone has
+# nothing to combine: its runs are the same whatever /**.combination says.
+LEARNERS = {
+    "combined": {"/**.use_ico": True, "/**.use_rl": True},
+    "actor_critic": {"/**.use_ico": False, "/**.use_rl": True, "/**.combination": "parallel"},
+    "ico": {"/**.use_ico": True, "/**.use_rl": False, "/**.combination": "parallel"},
+}
+
+
+def learner_cfg(cfg, learner):
+    """cfg with one learner variant's switches (LEARNERS)."""
+    return cfg.with_overrides(LEARNERS[learner])
 
 
 @njit(cache=True, inline="always")

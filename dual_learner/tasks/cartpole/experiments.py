@@ -6,33 +6,13 @@ import time
 
 import numpy as np
 
-from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, batch_job, run_batch, run_jobs
+from ...engine.sweep import LAST_SWEEP, atomic_save, batch_job, run_batch, run_jobs
 from ...params import pack
-from ...provenance import footer, now, provenance, write_params
-from ..common import STATUS_NAMES, SUCCESS
+from ...provenance import finish, footer, now
+from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
 from .kernel import REC_RHO, REC_STEPS, REC_W, rollout
 
-# Each learner's switches, set explicitly: a file that switches a learner off still gives the
-# three learners their own runs.
-# A learner alone has nothing to combine: its runs are the same whatever /**.combination says.
-LEARNERS = {
-    "combined": {"/**.use_ico": True, "/**.use_rl": True},
-    "actor_critic": {"/**.use_ico": False, "/**.use_rl": True, "/**.combination": "parallel"},
-    "ico": {"/**.use_ico": True, "/**.use_rl": False, "/**.combination": "parallel"},
-}
 PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}
-
-
-def finish(cfg, out, summary, started, **extra):
-    """Every results folder: params.yaml and the summary with its provenance (dual_learner.provenance)."""
-    summary["provenance"] = provenance(cfg, started, **extra)
-    write_params(cfg, out)
-    atomic_json(os.path.join(out, "summary.json"), summary)
-    return summary
-
-
-def learner_cfg(cfg, learner):
-    return cfg.with_overrides(LEARNERS[learner])
 
 
 def grid_axes(n_theta, n_x):

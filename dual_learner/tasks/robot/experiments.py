@@ -8,10 +8,9 @@ import numpy as np
 
 from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, robot_job, run_jobs, run_robot_batch
 from ...params import W_MAX_STEPS, pack, pack_world
-from ...provenance import footer, now, provenance, write_params
+from ...provenance import finish, footer, now, provenance, write_params
 from ...stats import orderings, quartiles, share
-from ..cartpole.experiments import LEARNERS, finish, learner_cfg
-from ..common import STATUS_NAMES, SUCCESS
+from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
 from .kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
 from .world import END_GOAL, END_NAMES
 
