@@ -125,7 +125,7 @@ class BaseBridge:
                               self.W[L.W_RESET_D])
             reward = R.reward_step(D[0], D[1], self.D_prev[0], self.D_prev[1], self.W[L.W_REWARD_D],
                                    int(self.W[L.W_REWARD_MODE]))
-            terminal = end in (R.END_GOAL, R.END_BLUE, R.END_WALL)
+            terminal = bool(R.terminal_end(end))
             if end != R.END_NONE:
                 last = True
                 summary = self.end_trial(end)

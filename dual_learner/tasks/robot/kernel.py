@@ -16,11 +16,9 @@ from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, combination_params, explore_params, mixer_params
 from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, copy, pick
 from .world import (
-    END_BLUE,
     END_GOAL,
     END_INVALID,
     END_NONE,
-    END_WALL,
     advance,
     bearing,
     drive,
@@ -29,6 +27,7 @@ from .world import (
     reflex_of,
     reward_step,
     run_status,
+    terminal_end,
     touches_wall,
     trial_end,
 )
@@ -129,7 +128,7 @@ def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, hea
         end = trial_end(dg, db, touches_wall(x, y, half, radius), steps, max_steps, W[L.W_RESET_D])
         R = reward_step(dg, db, dg_prev, db_prev, W[L.W_REWARD_D], reward_mode)
         dg_prev, db_prev = dg, db
-        terminal = end == END_GOAL or end == END_BLUE or end == END_WALL
+        terminal = terminal_end(end)
         arrived = terminal and R > 0.0
         delta = 0.0
         if ac_active:

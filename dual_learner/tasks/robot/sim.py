@@ -146,7 +146,7 @@ class RobotSim:
         dg, db = self.D
         end = R.trial_end(dg, db, self.touching_wall(), self.steps, self.max_steps, W[L.W_RESET_D])
         self.reward = R.reward_step(dg, db, dg_prev, db_prev, W[L.W_REWARD_D], int(W[L.W_REWARD_MODE]))
-        self.terminal = end in (R.END_GOAL, R.END_BLUE, R.END_WALL)
+        self.terminal = bool(R.terminal_end(end))
         if end == R.END_NONE:
             return None
         self.last = True

@@ -123,6 +123,13 @@ def trial_end(D_G, D_B, wall, steps, max_steps, reset_d):
 
 
 @njit(cache=True, inline="always")
+def terminal_end(end):
+    """Whether a trial's end is terminal for the TD error (Eq. 9): the goal, the blue object or a
+    wall ends the episode; the time limit and a refused command do not."""
+    return end == END_GOAL or end == END_BLUE or end == END_WALL
+
+
+@njit(cache=True, inline="always")
 def starts_success_test(end, first_pass, check_after):
     """Whether the success test (check trials from the fixed headings) follows a learning trial
     that ended with `end`: until it has passed once, after every trial or after goal arrivals."""
