@@ -11,11 +11,13 @@ _UMASK = os.umask(0)
 os.umask(_UMASK)
 
 
-def _atomic(path, mode, write, suffix):
-    """Write through a temporary file in the same folder, then rename: all or nothing."""
+def _atomic(path, mode, write):
+    """Write through a temporary file in the same folder, then rename: all or nothing. The
+    temporary file is hidden and ends in .tmp, so that no glob for the results (`*.npz`, a
+    reader of kept chunks) sees one half-written."""
     d = os.path.dirname(os.path.abspath(path))
     os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=d, suffix=suffix)
+    fd, tmp = tempfile.mkstemp(dir=d, prefix="." + os.path.basename(path) + ".", suffix=".tmp")
     try:
         with os.fdopen(fd, mode) as f:
             write(f)
@@ -28,11 +30,11 @@ def _atomic(path, mode, write, suffix):
 
 
 def atomic_save(path, **arrays):
-    _atomic(path, "wb", lambda f: np.savez_compressed(f, **arrays), ".tmp.npz")
+    _atomic(path, "wb", lambda f: np.savez_compressed(f, **arrays))
 
 
 def atomic_write_text(path, text):
-    _atomic(path, "w", lambda f: f.write(text), ".tmp")
+    _atomic(path, "w", lambda f: f.write(text))
 
 
 def atomic_json(path, obj):

@@ -19,8 +19,9 @@ def footer(fig, text):
 
 def save(fig, path, dpi=110):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
+    # Hidden, and not *.png, while it is written (the report globs a folder's *.png).
+    tmp = os.path.join(os.path.dirname(os.path.abspath(path)), "." + os.path.basename(path) + ".tmp")
+    fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=os.path.splitext(path)[1][1:] or "png")
     plt.close(fig)
     os.replace(tmp, path)
 

@@ -8,6 +8,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 import yaml
 
@@ -77,6 +78,24 @@ def test_ctrl_c_of_a_sweep_says_what_is_kept_and_a_rerun_resumes(tmp_path):
     kept = sum(len(__import__("numpy").load(c)["status"]) for c in out.glob("chunks/*/*.npz"))
     assert last == f"interrupted: {kept} runs kept in {out}/chunks; rerun the same command to resume", err[-1500:]
     assert "Traceback" not in err and kept > 0
+
+
+def test_a_file_being_written_is_not_seen_by_a_glob_for_the_results(tmp_path):
+    # The Ctrl-C test above waits for `chunks/*/*.npz`: a temporary file that matched it was taken
+    # for a kept chunk, and a Ctrl-C during its write then left none.
+    import glob
+
+    from dual_learner import io
+    seen = []
+
+    def write(f):
+        seen.extend(glob.glob(str(tmp_path / "*.npz")) + glob.glob(str(tmp_path / "*.json")))
+        f.write(b"x")
+    io._atomic(str(tmp_path / "chunk.npz"), "wb", write)
+    assert seen == [] and os.listdir(tmp_path) == ["chunk.npz"]
+    io.atomic_save(str(tmp_path / "b.npz"), a=np.arange(3))
+    io.atomic_json(str(tmp_path / "c.json"), {"k": 1})
+    assert sorted(os.listdir(tmp_path)) == ["b.npz", "c.json", "chunk.npz"]
 
 
 def test_every_results_folder_says_where_it_came_from(tmp_path):
