@@ -237,3 +237,44 @@ def test_updates_and_exploration_on_lanes_equal_them_on_floats(rule, expl):
         learnt += int((rhoA != rho0).any(axis=0).sum())
         held += int(((rhoA == rho0).all(axis=0) & (wA == w0).all(axis=0)).sum())
     assert learnt > 10 and held > 10  # lanes that learn and lanes left as they were, side by side
+
+
+@njit(cache=True)
+def _plant_step_on_lanes(s, F, on, pl, out):
+    r = dynamics.step(lanes.load(s, 0), lanes.load(s, W), lanes.load(s, 2 * W), lanes.load(s, 3 * W),
+                      lanes.load(F, 0), pl, lanes.load(on, 0))
+    for i in range(7):
+        lanes.store(out, W * i, r[i])
+
+
+def test_the_plant_step_on_lanes_equals_it_on_floats_and_keeps_the_lanes_that_do_not_step(paper_cfg):
+    """dynamics.step, the one plant step of both kernels and the simulator role: in each lane what
+    it gives on that lane's floats (state, reward, failure, finiteness), and a lane that does not
+    step keeps its state and is judged on it."""
+    pl = dynamics.plant_params(pack(paper_cfg).P)
+    rng = np.random.default_rng(5)
+    bits = lambda v: np.asarray(v, np.float64).view(np.uint64)  # noqa: E731
+    seen = set()
+    for trial in range(40):
+        s = np.concatenate([rng.normal(0, 2.0, W), rng.normal(0, 1, W), rng.normal(0, 0.25, W), rng.normal(0, 1, W)])
+        F = rng.normal(0, 10, W)
+        if trial % 5 == 4:
+            F[trial % W] = np.nan
+        on = np.array([1.0, 0.0, 1.0, 1.0])
+        out = np.empty(7 * W)
+        _plant_step_on_lanes(s, F, on, pl, out)
+        got = out.reshape(7, W)
+        for k in range(W):
+            x, xd, th, thd = s[k], s[W + k], s[2 * W + k], s[3 * W + k]
+            if on[k]:
+                want = dynamics.step(x, xd, th, thd, F[k], pl, True)
+            else:
+                want = (x, xd, th, thd) + dynamics.step(x, xd, th, thd, F[k], pl, False)[4:]
+            assert all(bits(got[i, k]) == bits(want[i]) or (math.isnan(got[i, k]) and math.isnan(want[i]))
+                       for i in range(4)), (trial, k)
+            assert got[4, k] == want[4] and bool(got[5, k]) == want[5] and bool(got[6, k]) == want[6]
+            fail = abs(want[0]) > pl.x_lim or abs(want[2]) > pl.th_lim
+            assert want[5] == fail and want[4] == (-1.0 if fail else 0.0)  # the failure and its reward
+            assert want[6] == all(math.isfinite(v) for v in want[:4])
+            seen.add((bool(on[k]), bool(want[5]), bool(want[6])))
+    assert {(True, True, True), (True, False, True), (False, False, True), (True, False, False)} <= seen

@@ -8,7 +8,7 @@ import math
 from numba import types, uint64
 from numba.extending import overload, register_jitable
 
-from .lanes import WIDTH, LanesType, any_set, fabs, load, splat, sqrt, store, where
+from .lanes import WIDTH, LanesType, any_set, fabs, finite, load, splat, sqrt, store, where
 
 
 def select(c, a, b):
@@ -42,6 +42,11 @@ def square_root(x):
 def zero_like(x):
     """0.0 of x's type."""
     return 0.0
+
+
+def is_finite(x):
+    """Whether x is finite (for Lanes: masks of 1.0 / 0.0)."""
+    return math.isfinite(x)
 
 
 def weight(w, k):
@@ -132,6 +137,13 @@ def _ov_square_root(x):
     if isinstance(x, LanesType):
         return lambda x: sqrt(x)
     return lambda x: math.sqrt(x)
+
+
+@overload(is_finite)
+def _ov_is_finite(x):
+    if isinstance(x, LanesType):
+        return lambda x: finite(x)
+    return lambda x: math.isfinite(x)
 
 
 @overload(zero_like)

@@ -1,9 +1,12 @@
-"""Cart-pole of Sec. 5.1: Eq. 11-12, RK4, reflex, reward, failure, input scaling, and the run's
-success rule after each trial."""
+"""Cart-pole of Sec. 5.1: Eq. 11-12, RK4, the plant's step (with its failure test and reward),
+reflex, input scaling, and the run's success rule after each trial."""
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
-from ...simd.generic import absolute, either, select
+from ... import params as L
+from ...simd.generic import absolute, both, either, is_finite, select
 from ...simd.libm import sincos
 from ..common import DIVERGED, RUNNING, SUCCESS, TRIAL_LIMIT
 
@@ -45,6 +48,31 @@ def rk4(x, xd, th, thd, F, dt, g, M, m, l, mu_c, mu_p):
             xd + d6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
             th + d6 * (thd + 2.0 * thd2 + 2.0 * thd3 + thd4),
             thd + d6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4))
+
+
+# The plant's constants as `step` takes them (one record): Eq. 11-12's and the failure limits.
+Plant = namedtuple("Plant", "dt g m_cart m_pole l_half mu_c mu_p x_lim th_lim")
+
+
+@njit(cache=True)
+def plant_params(P):
+    """The packed parameters' Plant record."""
+    return Plant(P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P],
+                 P[L.X_LIM], P[L.TH_LIM])
+
+
+@njit(cache=True, inline="always")
+def step(x, xd, th, thd, F, pl, on):
+    """The plant's step, the one of the scalar kernel, the four-lane kernel and the simulator role:
+    RK4 with F held over dt where `on` holds (True for one run; for four, the lanes that step, the
+    others keep their state), then, on the state reached, the failure test (the trial's terminal
+    step), the reward (-1 on failure, else 0) and whether the state is finite. Floats or Lanes.
+    Returns (x, xd, th, thd, R, fail, finite)."""
+    xn, xdn, thn, thdn = rk4(x, xd, th, thd, F, pl.dt, pl.g, pl.m_cart, pl.m_pole, pl.l_half, pl.mu_c, pl.mu_p)
+    x, xd, th, thd = select(on, xn, x), select(on, xdn, xd), select(on, thn, th), select(on, thdn, thd)
+    fail = failed(x, th, pl.x_lim, pl.th_lim)
+    fin = both(both(is_finite(x), is_finite(xd)), both(is_finite(th), is_finite(thd)))
+    return x, xd, th, thd, select(fail, -1.0, 0.0), fail, fin
 
 
 @njit(cache=True, inline="always")

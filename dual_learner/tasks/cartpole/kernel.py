@@ -16,7 +16,7 @@ from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, combination_params, explore_params, mixer_params
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ..common import RUNNING, TRIAL_LIMIT, pick
-from .dynamics import failed, reflex, rk4, scale, trial_result
+from .dynamics import failed, plant_params, reflex, scale, step, trial_result
 
 # Columns of the per-trial record: steps, rho, w, and the combination's output weights.
 REC_STEPS, REC_RHO, REC_W, REC_ZETA = 0, 1, 5, 9
@@ -110,8 +110,8 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
     ext = Extras(borrowed(ext.c), borrowed(ext.inv_w), borrowed(ext.n), borrowed(ext.amax), ext.act, ext.td)
     inv_z = 0.0
     key = stream_key(seed, run, STREAM_EXPLORATION)
-    dt, g, Mc, m, l, mu_c, mu_p = P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P]
-    gain, x_lim, th_lim, ref_x, ref_th = P[L.GAIN], P[L.X_LIM], P[L.TH_LIM], P[L.REF_X], P[L.REF_TH]
+    pl = plant_params(P)
+    gain, ref_x, ref_th = P[L.GAIN], P[L.REF_X], P[L.REF_TH]
     max_steps = int(P[L.MAX_STEPS])
     max_trials = int(P[L.MAX_TRIALS])
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
@@ -172,12 +172,10 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
             if not math.isfinite(F):
                 diverged = True
                 break
-            x, xd, th, thd = rk4(x, xd, th, thd, F, dt, g, Mc, m, l, mu_c, mu_p)
+            x, xd, th, thd, R, fail, fin = step(x, xd, th, thd, F, pl, True)
             total += 1
             steps += 1
-            fail = failed(x, th, x_lim, th_lim)
             observe(x, xd, th, thd, P, raw, sc)
-            R = -1.0 if fail else 0.0
             delta = 0.0
             if ac_active:
                 pick(raw, sc, critic_raw, uc)
@@ -193,7 +191,7 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
                 zeta[0], zeta[1] = adapt_zeta(zeta[0], zeta[1], o_ico, o_rl, adapt_signal(signal, R, x0_n, delta),
                                               eta, z_total)
             x0[0] = x0_n[0]
-            if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th) and math.isfinite(thd)):
+            if not fin:
                 diverged = True
                 break
             if fail:
@@ -247,6 +245,7 @@ def rollout(P, rho, w, rho0, x_init, th_init, steps, use_ico, use_rl, trace):
     x0 = np.zeros(1)
     x, xd, th, thd = x_init, 0.0, th_init, 0.0
     dt = P[L.DT]
+    pl = plant_params(P)
     for i in range(steps + 1):
         observe(x, xd, th, thd, P, raw, sc)
         x0[0] = reflex(x, th, P[L.REF_X], P[L.REF_TH])
@@ -262,5 +261,5 @@ def rollout(P, rho, w, rho0, x_init, th_init, steps, use_ico, use_rl, trace):
         if i == steps or (i > 0 and failed(x, th, P[L.X_LIM], P[L.TH_LIM])):
             trace[i, 5] = 0.0
             return i
-        x, xd, th, thd = rk4(x, xd, th, thd, F, dt, P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P])
+        x, xd, th, thd, _, _, _ = step(x, xd, th, thd, F, pl, True)
     return steps

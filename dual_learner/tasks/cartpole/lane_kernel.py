@@ -36,7 +36,7 @@ from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ...simd.generic import put_weight, weight
 from ..common import RUNNING
-from .dynamics import failed, reflex, rk4, scale, trial_result
+from .dynamics import plant_params, reflex, scale, step, trial_result
 from .kernel import REC_RHO, REC_STEPS, REC_W, REC_ZETA, initial_velocities
 
 W = lanes.WIDTH
@@ -98,8 +98,8 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
     # What value_of of a state leaves in f for the next step: the factors, or with pruning all M
     # activations.
     n_kept = Mb if prune > 0.0 else counts[0] * counts[1] + counts[2] * counts[3]
-    dt, g, Mc, m, l, mu_c, mu_p = P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P]
-    gain, x_lim, th_lim, ref_x, ref_th = P[L.GAIN], P[L.X_LIM], P[L.TH_LIM], P[L.REF_X], P[L.REF_TH]
+    pl = plant_params(P)
+    gain, ref_x, ref_th = P[L.GAIN], P[L.REF_X], P[L.REF_TH]
     r_x, r_xd, r_th, r_thd, clip = P[L.R_X], P[L.R_XD], P[L.R_TH], P[L.R_THD], P[L.CLIP] != 0.0
     max_steps = int(P[L.MAX_STEPS])
     max_trials = int(P[L.MAX_TRIALS])
@@ -223,13 +223,10 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
         # A lane whose F is not finite ends its run before the step (as kernel._run).
         stepping = lanes.where(active, lanes.finite(F), 0.0)
         F = lanes.where(stepping, F, 0.0)
-        xn, xdn, thn, thdn = rk4(x, xd, th, thd, F, dt, g, Mc, m, l, mu_c, mu_p)
-        x, xd = lanes.where(stepping, xn, x), lanes.where(stepping, xdn, xd)
-        th, thd = lanes.where(stepping, thn, th), lanes.where(stepping, thdn, thd)
+        x, xd, th, thd, R, fail, fin = step(x, xd, th, thd, F, pl, stepping)
         if pending:
             critic_update(vL, g_pend, f_pend, counts, prune)
             pending = False
-        fail = failed(x, th, x_lim, th_lim)
         s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
         if ac_on:
             # Factors of x', TD error (Eq. 9), actor (Eq. 5, in the lanes that stepped), critic (Eq. 8).
@@ -237,7 +234,6 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             ua = (a0, a1, a2, a3)
             if program:  # the actor learns with the inputs of x'
                 ua = (x, xd, th, thd) if actor_raw else (s0, s1, s2, s3)
-            R = lanes.where(fail, -1.0, 0.0)
             if deferred:
                 _, V, s_sig, inv_z, g_pend = ac_learn_deferred(vL, wA, e_old, inv_z, e_new, f_new, uc, centres,
                                                                inv_widths, offsets, counts, ua, R, fail, V, eps,
@@ -255,8 +251,6 @@ def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, init
             ico_update(rhoA, (z0, z1, z2, z3), (x0,), (x0n,), mask, mu, rule, thresh,
                        lanes.where(notcheck, stepping, 0.0))
         x0 = x0n
-        fin = lanes.where(lanes.where(lanes.finite(x), lanes.finite(xd), 0.0),
-                          lanes.where(lanes.finite(th), lanes.finite(thd), 0.0), 0.0)
         # Ends of trials and runs (per lane).
         for k in range(W):
             if ist[I_RUN, k] < 0:

@@ -6,7 +6,7 @@ import numpy as np
 from ... import params as L
 from ...params import pack
 from ..common import Observation, SimRole
-from .dynamics import failed, reflex, rk4, trial_result
+from .dynamics import plant_params, reflex, step, trial_result
 from .kernel import initial_velocities, observe
 
 
@@ -16,6 +16,7 @@ class CartPoleSim(SimRole):
     def __init__(self, cfg):
         self.pk = pack(cfg)
         self.P = self.pk.P
+        self.plant = plant_params(self.P)
         self.seed = cfg["cartpole_sim"]["seed"]
         self.run = cfg["cartpole_sim"]["run"]
         self.max_steps = int(self.P[L.MAX_STEPS])
@@ -56,21 +57,19 @@ class CartPoleSim(SimRole):
         A non-finite command is refused: the trial ends as failed, the state is not integrated."""
         if self.done or self.last:
             raise RuntimeError("the trial has ended; call next_trial()")
-        P = self.P
         F = self.force(o_com)
         self.first = False
         if not math.isfinite(F):
             self.terminal = self.last = True
             self.reward = -1.0
             return self._end(False, "invalid command")
-        self.state = rk4(*self.state, F, P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P])
+        x, xd, th, thd, R, fail, fin = step(*self.state, F, self.plant, True)
+        self.state = (x, xd, th, thd)
         self.total += 1
         self.steps += 1
-        x, _, th, _ = self.state
-        fail = failed(x, th, P[L.X_LIM], P[L.TH_LIM])
-        self.reward = -1.0 if fail else 0.0
+        self.reward = R
         self.terminal = bool(fail)
-        if not all(math.isfinite(s) for s in self.state):
+        if not fin:
             self.terminal = self.last = True
             return self._end(False, "diverged")
         if fail:
