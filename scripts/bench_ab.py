@@ -29,7 +29,10 @@ def worker(repo, learner, reps):
     from dual_learner import config
     from dual_learner.engine.sweep import run_batch
     from dual_learner.tasks.cartpole.experiments import grid_axes
-    from dual_learner.tasks.common import learner_cfg
+    try:
+        from dual_learner.tasks.common import learner_cfg
+    except ImportError:  # a checkout from before the learner variants moved
+        from dual_learner.tasks.cartpole.experiments import learner_cfg
     cfg = learner_cfg(config.load(os.path.join(repo, "config", "paper.yaml")), learner)
     thetas, xs = grid_axes(13, 25)
     T, X = np.meshgrid(thetas, xs, indexing="ij")
