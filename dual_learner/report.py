@@ -282,6 +282,7 @@ def table_bridge(folders):
 
     def trials(q):
         return "-" if q is None else f"{q[1]:g} [{q[0]:g}, {q[2]:g}]"
+    engine_rows = []  # the engine's runs are the same at every factor: one row for them, last
     for folder in folders:
         found = sorted(glob.glob(os.path.join(folder, "bridge_factor*.json")))
         if not found:
@@ -296,9 +297,11 @@ def table_bridge(folders):
             rows.append(f"| the bridge (free-running) | {r['real_time_factor']:g} | {r['runs']}{unfinished} | "
                         f"{100 * b['success']['share']:.0f} ± {100 * b['success']['se']:.0f} % | "
                         f"{trials(b['trials_to_success_quartiles'])} | {late} | {r['p_share']:.2f} | {pt} |")
-            rows.append(f"| the engine (lockstep), the same runs | - | {r['runs']} | {100 * e['success']['share']:.0f} ± "
-                        f"{100 * e['success']['se']:.0f} % | {trials(e['trials_to_success_quartiles'])} | - | | |")
-    return rows
+            engine = (f"| the engine (lockstep), the same runs | - | {r['runs']} | {100 * e['success']['share']:.0f} ± "
+                      f"{100 * e['success']['se']:.0f} % | {trials(e['trials_to_success_quartiles'])} | - | | |")
+            if engine not in engine_rows:
+                engine_rows.append(engine)
+    return rows + engine_rows
 
 
 TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings}
