@@ -276,13 +276,14 @@ def table_claims(folders):
 
 def table_bridge(folders):
     """Learning through the base bridge beside the lockstep engine (scripts/bench_bridge.py
-    learning: a bridge_factor<F>.json per real-time factor)."""
+    learning: a bridge_factor<F>.json per real-time factor). Each factor's row counts the runs that
+    ended; the engine's row below it has the same runs (one row for factors that share them)."""
     rows = ["| run through | real-time factor | runs | success ± se | learning trials to success: median [quartiles] "
             "| late ticks | p (shares, Fisher) | p (trials, Mann–Whitney) |", "|---|---|---|---|---|---|---|---|"]
 
     def trials(q):
         return "-" if q is None else f"{q[1]:g} [{q[0]:g}, {q[2]:g}]"
-    engine_rows = []  # the engine's runs are the same at every factor: one row for them, last
+    groups = {}  # the engine's row -> the bridge's rows beside it
     for folder in folders:
         found = sorted(glob.glob(os.path.join(folder, "bridge_factor*.json")))
         if not found:
@@ -293,15 +294,16 @@ def table_bridge(folders):
             b, e = r["bridge"], r["engine"]
             late = "-" if r.get("late_share") is None else f"{100 * r['late_share']:.1f} %"
             pt = "-" if r.get("p_trials") is None else f"{r['p_trials']:.2f}"
-            unfinished = f" ({r['unfinished']} unfinished)" if r.get("unfinished") else ""
-            rows.append(f"| the bridge (free-running) | {r['real_time_factor']:g} | {r['runs']}{unfinished} | "
-                        f"{100 * b['success']['share']:.0f} ± {100 * b['success']['se']:.0f} % | "
-                        f"{trials(b['trials_to_success_quartiles'])} | {late} | {r['p_share']:.2f} | {pt} |")
+            unfinished = f" of {r['runs_asked']} ({r['unfinished']} not ended)" if r.get("unfinished") else ""
             engine = (f"| the engine (lockstep), the same runs | - | {r['runs']} | {100 * e['success']['share']:.0f} ± "
                       f"{100 * e['success']['se']:.0f} % | {trials(e['trials_to_success_quartiles'])} | - | | |")
-            if engine not in engine_rows:
-                engine_rows.append(engine)
-    return rows + engine_rows
+            groups.setdefault(engine, []).append(
+                f"| the bridge (free-running) | {r['real_time_factor']:g} | {r['runs']}{unfinished} | "
+                f"{100 * b['success']['share']:.0f} ± {100 * b['success']['se']:.0f} % | "
+                f"{trials(b['trials_to_success_quartiles'])} | {late} | {r['p_share']:.2f} | {pt} |")
+    for engine, bridge in groups.items():
+        rows += bridge + [engine]
+    return rows
 
 
 TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings}

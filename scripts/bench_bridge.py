@@ -93,19 +93,21 @@ def _one(job):
     preset, factor, run, timeout, until, log_root = job
     d = os.path.join(log_root, f"run{run}")
     kept = os.path.join(d, "result.json")
+    res = None
     if os.path.exists(kept):
         with open(kept) as f:
             res = json.load(f)
         if not res.get("cut_by_deadline"):
             return run, res
-        shutil.rmtree(d)
     cut = False
     if until:  # a deadline for the whole measurement: a run still going then is kept as unfinished
         cut = until - time.time() < timeout
         timeout = min(timeout, until - time.time())
-        if timeout < 60:
-            return run, {"summary": {"status": "not run", "trials": 0, "all_trials": 0, "success_trial": None},
-                         "trials": [], "wall_s": 0.0}
+        if timeout < 60:  # no time left: a cut run stays as it was kept
+            return run, res or {"summary": {"status": "not run", "trials": 0, "all_trials": 0, "success_trial": None},
+                                "trials": [], "wall_s": 0.0}
+    if res is not None:
+        shutil.rmtree(d)
     res = _graph_run(preset, {"robot_sim.real_time_factor": float(factor), "/**.run": run}, timeout, d)
     if cut and res["summary"]["status"] == "unfinished":
         res["cut_by_deadline"] = True
@@ -148,22 +150,24 @@ def learning(args):
             s = res["summary"]
             print(f"run {run}: {s['status']} after {s['trials']} learning trials ({s['all_trials']} in all), "
                   f"{res['wall_s']:.0f} s", flush=True)
-    ok = [done[k]["summary"]["status"] == "success" for k in range(args.runs)]
-    tr = [done[k]["summary"]["success_trial"] for k in range(args.runs) if ok[k]]
+    # The comparison is over the runs that ended (a run cut by the deadline or not run has no
+    # outcome), and the engine's same runs.
+    ended = [k for k in range(args.runs) if done[k]["summary"]["status"] not in ("unfinished", "not run")]
+    ok = [done[k]["summary"]["status"] == "success" for k in ended]
+    tr = [done[k]["summary"]["success_trial"] for k, o in zip(ended, ok) if o]
     cfg = learner_cfg(config.load(presets_paths(args.preset)), "combined")
     eng = run_robot_batch(cfg, np.arange(args.runs), progress=False)
-    e_ok = eng["status"] == SUCCESS
-    e_tr = eng["success_trial"][e_ok].tolist()
-    same = [bool(done[k]["summary"]["status"] == "success") == bool(e_ok[k]) and
-            (not e_ok[k] or done[k]["summary"]["success_trial"] == int(eng["success_trial"][k]))
-            for k in range(args.runs)]
+    e_ok = (eng["status"] == SUCCESS)[ended]
+    e_tr = eng["success_trial"][ended][e_ok].tolist()
+    same = [bool(o) == bool(e) and (not e or done[k]["summary"]["success_trial"] == int(eng["success_trial"][k]))
+            for k, o, e in zip(ended, ok, e_ok)]
     d, se, p = two_shares(sum(ok), len(ok), int(e_ok.sum()), len(e_ok))
     # 20 runs a side are few for the z test: Fisher's exact test on the shares, Mann-Whitney on the trials
     from scipy.stats import fisher_exact, mannwhitneyu
     p_fisher = float(fisher_exact([[sum(ok), len(ok) - sum(ok)], [int(e_ok.sum()), len(e_ok) - int(e_ok.sum())]])[1])
     p_trials = (float(mannwhitneyu(tr, e_tr, alternative="two-sided").pvalue) if len(tr) >= 2 and len(e_tr) >= 2
                 else None)
-    out = {"preset": args.preset, "real_time_factor": args.factor, "runs": args.runs,
+    out = {"preset": args.preset, "real_time_factor": args.factor, "runs": len(ended), "runs_asked": args.runs,
            "bridge": {"success": share(sum(ok), len(ok)), "trials_to_success_quartiles": quartiles(tr),
                       "trials_to_success": tr},
            "engine": {"success": share(int(e_ok.sum()), len(e_ok)), "trials_to_success_quartiles": quartiles(e_tr),
@@ -175,6 +179,9 @@ def learning(args):
            "latency_ms": _latency_ms([done[k] for k in range(args.runs)]),
            "unfinished": sum(done[k]["summary"]["status"] in ("unfinished", "not run") for k in range(args.runs)),
            "timeout_s": args.timeout, "deadline_s": args.deadline, "wall_s": round(time.monotonic() - t0, 1),
+           "runs_wall_s": round(sum(done[k]["wall_s"] for k in range(args.runs)), 1),
+           "measured": {"date": time.strftime("%Y-%m-%d"), "command": "python scripts/bench_bridge.py " + " ".join(sys.argv[1:]),
+                        "cores": os.cpu_count()},
            "per_run": {k: {"status": done[k]["summary"]["status"], "success_trial": done[k]["summary"]["success_trial"],
                            "engine_status": int(eng["status"][k]), "engine_success_trial": int(eng["success_trial"][k]),
                            "wall_s": round(done[k]["wall_s"], 1), "late_share": _late_share([done[k]])}
@@ -185,7 +192,7 @@ def learning(args):
         json.dump(out, f, indent=1)
     b, e = out["bridge"], out["engine"]
     print(f"bridge at x{args.factor:g}: success {100 * b['success']['share']:.0f} +- {100 * b['success']['se']:.0f} % "
-          f"of {args.runs}, trials {b['trials_to_success_quartiles']}; engine: {100 * e['success']['share']:.0f} +- "
+          f"of {len(ended)} ended runs, trials {b['trials_to_success_quartiles']}; engine: {100 * e['success']['share']:.0f} +- "
           f"{100 * e['success']['se']:.0f} %, trials {e['trials_to_success_quartiles']}; runs that end alike: "
           f"{out['runs_alike']}; p (Fisher) = {p_fisher:.2f}; wrote {path}")
     return out
