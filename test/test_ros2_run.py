@@ -135,6 +135,8 @@ def test_the_launch_files_command_lines_run_the_graph(install_prefix, tmp_path, 
                     p.kill()
         logs = {exe: p.stdout.read() for exe, p in procs.items()}
         assert all(c == 0 for c in codes.values()), (codes, logs)
+        # The nodes may all be gone before the harness's own executor has handed over the summary.
+        g.wait_for(lambda: runs, 30, "the run summary")
         summary = __import__("json").loads(runs[-1].data)
         assert summary["trials"] == 3 and summary["status"] == "trial_limit"
 
