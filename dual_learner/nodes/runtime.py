@@ -96,10 +96,8 @@ def run_node(factory, args=None):
                 # A GIL-free bound on the save hook and the exit itself (see ask_stop).
                 faulthandler.dump_traceback_later(LEAVE_BOUND_S + 10.0, exit=True)
             save()
-            if stop:
-                leave_now()
-            if code is not None:
-                leave_now(code)
+            if stop or code is not None:
+                leave_now(code or 0)
             teardown(executor, node)  # the context was shut down from outside (in-process use)
     return getattr(node, "leave_with", None) or 0
 
@@ -130,12 +128,11 @@ def wait_acked(publishers, seconds):
     ticked once during a 2-s wait here), so no watchdog thread could run while a middleware wait
     hangs; waiting in slices of ACK_SLICE_S lets them run in between."""
     deadline = time.monotonic() + seconds
-    pending = list(publishers)
+    pending, slice_ = list(publishers), rclpy.duration.Duration(seconds=ACK_SLICE_S)
     while pending:
-        pending = [p for p in pending if not p.wait_for_all_acked(rclpy.duration.Duration(seconds=ACK_SLICE_S))]
+        pending = [p for p in pending if not p.wait_for_all_acked(slice_)]
         if pending and time.monotonic() >= deadline:
             return False
-        time.sleep(0)  # hand the GIL over
     return True
 
 
