@@ -6,6 +6,7 @@ import sys
 import time
 
 from . import config as config_mod
+from . import tasks
 from .config import ConfigError
 
 PRESETS_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config"))
@@ -174,7 +175,7 @@ def build_parser():
     s.add_argument("--scale", choices=("quick", "paper"), default="quick",
                    help="the paper's grids and run counts, or a few minutes' worth (default: quick)")
     s.add_argument("--only", default=None, metavar="NAME,NAME",
-                   help="these experiments only (dual_learner/paper.py's EXPERIMENTS: fig6, fig7, fig7_paper_range15, "
+                   help="these experiments only (dual_learner/experiments.py's EXPERIMENTS: fig6, fig7, fig7_paper_range15, "
                         "fig7_authors_code, fig8..., fig9..., fig12, fig13, fig14, fig14_robot, fig14_group_code, fig15, "
                         "fig15_robot)")
     s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
@@ -429,15 +430,14 @@ def _figure(args):
         if task != wanted:
             raise ConfigError(f"{cfg.source}: /**.task is {task!r}, but {args.cmd} is a {wanted} experiment")
         if args.cmd in ("fig6", "demo"):
-            from .tasks.cartpole.experiments import grid_axes
-            grid_axes(*args.grid)
+            tasks.get("cartpole").load("experiments").grid_axes(*args.grid)
         from .params import pack
         pack(cfg, cartpole=task == "cartpole")
         _connect(args)
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
-    from .tasks.cartpole import experiments as ex
+    ex = tasks.get("cartpole").load("experiments")
     t0 = time.monotonic()
     out = args.out
     if args.cmd == "fig6":
@@ -452,7 +452,7 @@ def _figure(args):
     elif args.cmd == "fig12":
         _print_summary("fig12", ex.fig12(cfg, out, delay=args.delay, run=args.run))
     elif args.cmd in ROBOT_CMDS:
-        from .tasks.robot import experiments as rx
+        rx = tasks.get("robot").load("experiments")
         if args.cmd == "fig13":
             _print_summary("fig13", rx.fig13(cfg, out))
         elif args.cmd == "fig14":

@@ -9,6 +9,9 @@ from dataclasses import dataclass, field
 
 import yaml
 
+from . import tasks
+from .schema import SIM_PROTOCOL, ConfigError, Param, _p  # noqa: F401  (re-exported: the schema's types)
+
 WILDCARD = "/**"
 
 # Centres on the boxes of Barto, Sutton & Anderson (1983) in SI units: box midpoints for x
@@ -20,30 +23,6 @@ BOXES_CENTRES = [-1.6, 0.0, 1.6,
                  -1.333333333, 0.0, 1.333333333]
 
 
-class ConfigError(ValueError):
-    """A bad experiment file; the message names the file and the key."""
-
-
-@dataclass(frozen=True)
-class Param:
-    name: str
-    kind: str  # float, int, bool, str, float_array, int_array
-    default: object
-    description: str
-    lo: float = None
-    hi: float = None
-    lo_open: bool = False
-    choices: tuple = ()
-    length: int = None  # exact length for arrays, if fixed
-    # Its slot (or, for an array, slots) in the kernels' packed vectors (params.py): P, or the
-    # robot's world vector W for names that begin with W_. None: not packed as it is.
-    slot: object = None
-
-
-def _p(*a, **k):
-    return Param(*a, **k)
-
-
 COMMON = [
     _p("use_sim_time", "bool", True, "Nodes take their time from /clock (the simulator's)."),
     _p("seed", "int", 1, "Seed of the counter-based noise (exploration and initial state).", lo=0),
@@ -51,8 +30,9 @@ COMMON = [
     # Which learners run: every node must agree, so these belong in the /** section.
     _p("use_ico", "bool", True, "The ICO learner runs and O_ICO enters the mix."),
     _p("use_rl", "bool", True, "The actor-critic learner runs and O_RL enters the mix."),
-    _p("task", "str", "cartpole", "The plant: cartpole (Sec. 5.1, section cartpole_sim) or robot (Sec. 5.2, "
-       "section robot_sim).", choices=("cartpole", "robot")),
+    _p("task", "str", "cartpole", "The plant: cartpole (Sec. 5.1, section cartpole_sim), robot (Sec. 5.2, "
+       "section robot_sim), or a task registered in DUAL_LEARNER_TASKS (tasks/__init__.py).",
+       choices=tasks.names()),
     # How the two learners combine; the learners act on it too, so every node must agree.
     _p("combination", "str", "parallel", "parallel: O_COM = zeta (O_ICO + O_RL) (Eq. 10); sequential: ICO alone "
        "until switch_trial, then the actor-critic alone from ICO's weights (Sec. 4, Fig. 3); adaptive: "
@@ -62,151 +42,18 @@ COMMON = [
        "actor-critic takes over, its actor weights mapped from ICO's (docs/DESIGN.md); ICO stops there.", lo=1),
 ]
 SHARED = ("use_ico", "use_rl", "seed", "run", "task", "combination", "switch_trial")
-SIM_SECTIONS = {"cartpole": "cartpole_sim", "robot": "robot_sim"}
+SIM_SECTIONS = {t.name: t.section for t in tasks.every()}
 
-# The simulator-node protocol, the same for both plants.
-SIM_PROTOCOL = [
-        _p("mode", "str", "lockstep", "lockstep: step when the command of the current step arrives; "
-           "free: step on a timer with the latest command.", choices=("lockstep", "free")),
-        _p("real_time_factor", "float", 1.0, "Free-running speed relative to real time.", lo=0.0, hi=1e4, lo_open=True),
-        _p("command_timeout", "float", 1.0, "Lockstep: re-send the observation after this long without a "
-           "command [s].", lo=0.0, hi=3600.0, lo_open=True),
-        _p("shutdown_on_done", "bool", True, "The graph shuts down when the run has ended: the simulator, "
-           "and the learners and the mixer on its run summary (false: all stay up)."),
-        _p("shutdown_delay", "float", 2.0, "Seconds the node stays up after the run, so that late subscribers "
-           "still get the kept summaries.", lo=0.0, hi=3600.0),
-        _p("trace_file", "str", "", "At the end of the run, the last trial's states and commands (per step) are "
-           "written here (npz, atomically); empty: not kept."),
-        _p("state_every", "int", 1, "Publish the plant's state (joint_states; odom and ir for the robot) every this many "
-           "steps (and at every trial's last "
-           "step).", lo=1, hi=100000),
-        _p("wait_subscribers", "int", 0, "Before its first step the simulator waits until trial_summary has this many "
-           "matched subscribers (a recorder, the test harness): nothing of the run is missed.", lo=0, hi=1000),
-        _p("run_summary_file", "str", "", "The run summary is also written here (JSON, atomically) when the run ends; "
-           "empty: not written."),
-        _p("clock_every", "int", 10, "Publish /clock every this many steps (every node with use_sim_time "
-           "receives each one; per-step messages carry their own stamps).", lo=1, hi=100000),
-]
+
+def _tasks_sections():
+    """Every task's parameter sections (its schema module's SECTIONS), in the registry's order."""
+    out = {}
+    for t in tasks.every():
+        out.update(t.load("schema").SECTIONS)
+    return out
 
 SCHEMA = {
-    "cartpole_sim": SIM_PROTOCOL + [
-        _p("dt", "float", 0.01, "Integration step [s] (RK4).", lo=0.0, hi=1.0, lo_open=True),
-        _p("gravity", "float", 9.8, "g [m/s^2].", lo=0.0, hi=100.0, lo_open=True, slot="G"),
-        _p("cart_mass", "float", 1.0, "M [kg].", lo=0.0, hi=1e3, lo_open=True, slot="M_CART"),
-        _p("pole_mass", "float", 0.1, "m [kg].", lo=0.0, hi=1e3, lo_open=True, slot="M_POLE"),
-        _p("half_length", "float", 0.5, "l, half the pole length [m].", lo=0.0, hi=100.0, lo_open=True, slot="L_HALF"),
-        _p("mu_c", "float", 5e-4, "Cart friction coefficient.", lo=0.0, hi=10.0, slot="MU_C"),
-        _p("mu_p", "float", 2e-6, "Pole friction coefficient.", lo=0.0, hi=10.0, slot="MU_P"),
-        _p("friction", "bool", True, "Use the friction terms of Eq. 11-12."),
-        _p("force_gain", "float", 10.0, "F = force_gain * O_COM [N].", lo=0.0, hi=1e4, lo_open=True, slot="GAIN"),
-        _p("x_limit", "float", 2.4, "Failure at |x| > x_limit [m].", lo=0.0, hi=100.0, lo_open=True, slot="X_LIM"),
-        _p("theta_limit_deg", "float", 12.0, "Failure at |theta| > theta_limit [deg].", lo=0.0, hi=90.0, lo_open=True, slot="TH_LIM"),
-        _p("reflex_x", "float", 2.35, "Reflex x0 = +-1 beyond |x| > reflex_x [m].", lo=0.0, hi=100.0, lo_open=True, slot="REF_X"),
-        _p("reflex_theta_deg", "float", 11.5, "Reflex x0 = +-1 beyond |theta| > reflex_theta [deg].", lo=0.0, hi=90.0, lo_open=True, slot="REF_TH"),
-        _p("input_range", "float_array", [2.4, 3.5, 0.20943951023931956, 2.0],
-           "Half ranges (x [m], x_dot [m/s], theta [rad], theta_dot [rad/s]) mapped onto [-1, 1].",
-           lo=0.0, lo_open=True, length=4, slot=("R_X", "R_XD", "R_TH", "R_THD")),
-        _p("input_clip", "bool", True, "Clip the scaled inputs to [-1, 1].", slot="CLIP"),
-        _p("init_x", "float", 2.1, "Initial cart position [m].", lo=-100.0, hi=100.0, slot="INIT_X"),
-        _p("init_theta_deg", "float", 11.0, "Initial pole angle [deg].", lo=-90.0, hi=90.0, slot="INIT_TH"),
-        _p("init_noise", "str", "gaussian", "Distribution of the initial x_dot and theta_dot.",
-           choices=("gaussian", "uniform"), slot="INIT_UNIFORM"),
-        _p("init_noise_xdot", "float", 0.007, "Std (gaussian) or half width (uniform) of the initial x_dot [m/s].",
-           lo=0.0, hi=10.0, slot="INIT_SD_XD"),
-        _p("init_noise_thetadot", "float", 0.004, "Std or half width of the initial theta_dot [rad/s].", lo=0.0, hi=10.0, slot="INIT_SD_THD"),
-        _p("init_noise_per_trial", "bool", False, "Draw the initial velocities anew every trial "
-           "(false: once per run, so every trial restarts from the same state).", slot="INIT_PER_TRIAL"),
-        _p("max_trial_steps", "int", 50000, "A trial that lasts this many steps is a success.", lo=1, slot="MAX_STEPS"),
-        _p("max_trials", "int", 1000, "Trials per learning run at most.", lo=1, slot="MAX_TRIALS"),
-        _p("success_rule", "str", "single", "single: one trial of max_trial_steps; two_trial: then at once a "
-           "second one with exploration and ICO learning off (if it fails, learning resumes as before); "
-           "second_success: after the first such trial exploration and ICO learning are off for good, and "
-           "the run succeeds at the next one (the authors' program).",
-           choices=("single", "two_trial", "second_success"), slot="TWO_TRIAL"),
-    ],
-    "robot_sim": SIM_PROTOCOL + [
-        _p("dt", "float", 0.01, "Simulator step [s] (pymunk).", lo=0.0, hi=1.0, lo_open=True),
-        _p("arena_size", "float", 6.0, "Side of the square arena [m], centred on the origin.", lo=0.0, hi=1e3,
-           lo_open=True),
-        _p("start", "float_array", [0.0, -2.0], "Start and reset point (x, y) [m].", lo=-1e3, hi=1e3, length=2, slot=("W_SX", "W_SY")),
-        _p("start_heading_deg", "float", 90.0, "Mean start heading, counter-clockwise from +x [deg].",
-           lo=-360.0, hi=360.0, slot="W_HEAD"),
-        _p("heading_range_deg", "float", 45.0, "Start heading drawn uniformly within +-this of the mean [deg].",
-           lo=0.0, hi=180.0, slot="W_HRANGE"),
-        _p("goal", "float_array", [-1.4, 1.2], "Green object (the goal), centre (x, y) [m].", lo=-1e3, hi=1e3,
-           length=2, slot=("W_GX", "W_GY")),
-        _p("blue", "float_array", [1.4, 1.2], "Blue object (undesired), centre (x, y) [m].", lo=-1e3, hi=1e3,
-           length=2, slot=("W_BX", "W_BY")),
-        _p("object_radius", "float", 0.15, "Radius of the objects as drawn [m] (they are sensed, not collided "
-           "with).", lo=0.0, hi=100.0, lo_open=True),
-        _p("sense_range", "float", 4.0, "D = 1 - distance / sense_range, clipped to [0, 1] (1 = near) [m].",
-           lo=0.0, hi=1e3, lo_open=True, slot="W_SENSE"),
-        _p("reward_d", "float", 0.7, "Reward and reflex inside an object's circle, D > reward_d.", lo=0.0, hi=1.0,
-           lo_open=True, slot="W_REWARD_D"),
-        _p("reward_mode", "str", "inside", "R = +1 (green) / -1 (blue) at every step inside a circle, or only "
-           "on the step that enters it.", choices=("inside", "entry"), slot="W_REWARD_MODE"),
-        _p("reset_d", "float", 0.95, "The trial ends at an object when D > reset_d.", lo=0.0, hi=1.0, lo_open=True, slot="W_RESET_D"),
-        _p("speed", "float", 0.4, "Constant forward speed [m/s].", lo=0.0, hi=100.0, lo_open=True, slot="W_SPEED"),
-        _p("wheel_base", "float", 0.4, "Distance between the wheels [m]; yaw rate = -4 speed u / wheel_base.",
-           lo=0.0, hi=100.0, lo_open=True, slot="W_BASE"),
-        _p("command_clip", "float", 1.0, "The steering command u = O_COM is clipped to +-this.", lo=0.0, hi=100.0,
-           lo_open=True, slot="W_UCLIP"),
-        _p("robot_radius", "float", 0.2, "Radius of the robot's body (the collision disc) [m].", lo=0.0, hi=100.0,
-           lo_open=True, slot="W_RADIUS"),
-        _p("reflex_gain", "float", 1.0, "Reflex x0 = reflex_gain * phi [rad] inside the object's circle.",
-           lo=0.0, hi=1e3, lo_open=True, slot="W_REFLEX_GAIN"),
-        _p("ir_range", "float", 1.0, "IR sensors see this far beyond the body [m]: reading -1 (nothing) to "
-           "+1 (touching).", lo=0.0, hi=100.0, lo_open=True),
-        _p("max_trial_time", "float", 15.0, "A trial ends after this long [s].", lo=0.0, hi=1e5, lo_open=True),
-        _p("max_trials", "int", 200, "Learning trials per run at most.", lo=1, slot="W_MAX_TRIALS"),
-        _p("check_headings_deg", "float_array", [-45.0, -22.5, 0.0, 22.5, 45.0], "Success test: from the start, "
-           "at these headings relative to the mean, with exploration and learning off, the robot must reach the "
-           "goal every time.", lo=-180.0, hi=180.0),
-        _p("check_after", "str", "goal", "When the success test runs: after a learning trial that reached the "
-           "goal, after every trial, or never.", choices=("goal", "every", "never"), slot="W_CHECK_AFTER"),
-        _p("success_test", "str", "check_trials", "How success is judged: check_trials (from the fixed "
-           "check_headings_deg with exploration and learning off, by check_after) or learning_trials "
-           "(success_streak learning trials in a row, from their random headings with exploration on, reach "
-           "the goal; no check trials run).", choices=("check_trials", "learning_trials"), slot="W_SUCCESS_TEST"),
-        _p("success_streak", "int", 5, "learning_trials: the goal arrivals in a row that pass.", lo=1, hi=10000,
-           slot="W_STREAK"),
-        _p("stop_on_success", "bool", True, "The run ends when the success test passes (false: it goes on to "
-           "max_trials and records the first pass).", slot="W_STOP"),
-        _p("interface", "str", "protocol", "protocol: the simulator of the learners' step protocol (observation, "
-           "command, trials); base: a differential-drive base only, as a Gazebo diff-drive robot is (cmd_vel in; odom, "
-           "scan and /clock out on a timer at real_time_factor; a reset service), which base_bridge drives.",
-           choices=("protocol", "base")),
-    ],
-    # base_bridge: the learners on a base's standard topics (odom, scan, cmd_vel); the world (goal,
-    # blue, start, sensing, drive) is robot_sim's section.
-    "base_bridge": [
-        _p("rate", "float", 0.0, "Observations a second, each from the latest odom [Hz]; 0: 1 / robot_sim.dt.",
-           lo=0.0, hi=1e4),
-        _p("max_linear", "float", 1.0, "cmd_vel's linear.x is clipped to +-this [m/s].", lo=0.0, hi=100.0, lo_open=True),
-        _p("max_angular", "float", 4.0, "cmd_vel's angular.z is clipped to +-this [rad/s].", lo=0.0, hi=100.0,
-           lo_open=True),
-        _p("odom_timeout", "float", 0.5, "No odom for this long [s, wall time]: a zero Twist, a warning, and the "
-           "trial paused until odom returns.", lo=0.0, hi=3600.0, lo_open=True),
-        _p("reset_service", "str", "robot_sim/reset", "The service that puts the base back at robot_sim.start after a "
-           "trial (relative to the namespace; Gazebo: /reset_world).",),
-        _p("reset_type", "str", "trigger", "Its type: std_srvs/srv/Trigger or std_srvs/srv/Empty.",
-           choices=("trigger", "empty")),
-        _p("reset_tolerance", "float", 0.05, "The base is back at the start when its odom is within this of "
-           "robot_sim.start [m].", lo=0.0, hi=100.0, lo_open=True),
-        _p("start_heading", "str", "reset", "A learning trial starts at the heading the reset gave (reset) or turns "
-           "in place to one drawn as robot_sim draws it (draw; for a reset that always gives one heading). Check "
-           "trials always turn to their fixed headings.", choices=("reset", "draw")),
-        _p("heading_tolerance_deg", "float", 2.0, "A turn to the start heading ends within this [deg].", lo=0.0,
-           hi=180.0, lo_open=True),
-        _p("turn_gain", "float", 3.0, "The turn's angular velocity per radian of heading error [1/s].", lo=0.0,
-           hi=1e3, lo_open=True),
-        _p("wall_source", "str", "arena", "A trial ends at a wall: from robot_sim's arena and the odom pose (arena), "
-           "from scan's nearest range (scan), or never (none).", choices=("arena", "scan", "none")),
-        _p("scan_margin", "float", 0.02, "wall_source scan: a wall is touched when a range is below robot_radius + this "
-           "[m].", lo=0.0, hi=100.0),
-        _p("latency_file", "str", "", "The time from each odom used to the cmd_vel of its command [s] is written here "
-           "(npz) on shutdown; empty: not kept."),
-    ],
+    **_tasks_sections(),
     "ico_learner": [
         _p("n_inputs", "int", 4, "Number of predictive inputs x_k.", lo=1, hi=64),
         _p("inputs", "str", "scaled", "Which observation the ICO learner reads.", choices=("scaled", "raw"), slot="ICO_RAW"),
@@ -298,9 +145,7 @@ SECTIONS = tuple(SCHEMA)
 # timeouts and publishing rates. Every other parameter shapes the run (the plant, the grid, the
 # inputs, seeds, files, modes) and is read-only once the node runs.
 LIVE = {
-    "cartpole_sim": {"command_timeout", "state_every", "clock_every"},
-    "robot_sim": {"command_timeout", "state_every", "clock_every"},
-    "base_bridge": {"max_linear", "max_angular", "odom_timeout", "turn_gain"},
+    **{sec: names for t in tasks.every() for sec, names in t.load("schema").LIVE.items()},
     "ico_learner": {"mu", "threshold"},
     "actor_critic": {"alpha", "lam", "tau", "xi", "v_max", "v_min", "sigma_rate", "noise_filter", "noise_decay",
                      "exploration_cap", "td_clip", "w_reset"},
@@ -310,9 +155,13 @@ LIVE = {
 
 def live_table():
     """docs/INTERFACE.md's table of the live parameters, made from LIVE (a test checks the doc)."""
-    rows = [("`cartpole_sim`, `robot_sim`", LIVE["cartpole_sim"])] if LIVE["cartpole_sim"] == LIVE["robot_sim"] else [
-        (f"`{s}`", LIVE[s]) for s in ("cartpole_sim", "robot_sim")]
-    rows += [(f"`{s}`", LIVE[s]) for s in SECTIONS if s not in ("cartpole_sim", "robot_sim") and LIVE.get(s)]
+    sims = list(SIM_SECTIONS.values())
+    rows = []
+    for sec in sims:  # the simulators with the same live parameters share a row
+        same = [s for s in sims if LIVE.get(s) == LIVE.get(sec)]
+        if same[0] == sec and LIVE.get(sec):
+            rows.append((", ".join(f"`{s}`" for s in same), LIVE[sec]))
+    rows += [(f"`{s}`", LIVE[s]) for s in SECTIONS if s not in sims and LIVE.get(s)]
     order = {s: [p.name for p in SCHEMA[s]] for s in SCHEMA}
     lines = ["| node | live parameters |", "|---|---|"]
     for label, names in rows:
@@ -321,9 +170,8 @@ def live_table():
     return "\n".join(lines) + "\n"
 
 
-# The kernels' packed vectors (params.py): P holds these sections' slotted parameters, W the
-# robot's world (slots named W_*); then the values that several parameters make.
-P_SECTIONS = ("cartpole_sim", "ico_learner", "actor_critic", "mixer")
+# The kernels' packed vectors (params.py): P holds the slotted parameters, W the robot's world
+# (slots named W_*), in schema order; then the values that several parameters make.
 DERIVED_P = ("DT", "ICO_ON", "AC_ON", "GAMMA", "COMB", "SWITCH")
 DERIVED_W = ("W_HALF", "W_MAX_STEPS")
 
@@ -334,8 +182,7 @@ def _slots(p):
 
 def packed_fields(world):
     """(section, Param, slot names) of every packed parameter of P (world False) or W (True)."""
-    sections = ("robot_sim",) if world else P_SECTIONS
-    return [(sec, p, _slots(p)) for sec in sections for p in SCHEMA[sec]
+    return [(sec, p, _slots(p)) for sec in SCHEMA for p in SCHEMA[sec]
             if _slots(p) and _slots(p)[0].startswith("W_") == world]
 
 
@@ -598,7 +445,7 @@ def to_dict(cfg):
 def cross_check(cfg):
     """Checks that involve more than one parameter."""
     src = cfg.source
-    ico, ac, sim = cfg["ico_learner"], cfg["actor_critic"], cfg["cartpole_sim"]
+    ico, ac = cfg["ico_learner"], cfg["actor_critic"]
     n_ref = len(ico["rho0"])
     if n_ref == 0:
         raise ConfigError(f"{src}: ico_learner.rho0: at least one reflex weight is needed")
@@ -630,45 +477,13 @@ def cross_check(cfg):
         if ac["td_timing"] != "program" or not ac["prune"] > 0.0:
             raise ConfigError(f"{src}: actor_critic.add_bases: needs td_timing program and prune > 0 (the authors' "
                               "program's critic, whose activations are formed whole)")
-        if ico["task"] != "cartpole":
+        if not tasks.of(cfg).add_bases:
             raise ConfigError(f"{src}: actor_critic.add_bases: the cart-pole's kernel only")
-    if ico["task"] == "robot":
-        robot_check(cfg)
-    if sim["reflex_x"] > sim["x_limit"] or sim["reflex_theta_deg"] > sim["theta_limit_deg"]:
-        raise ConfigError(f"{src}: cartpole_sim.reflex_x / reflex_theta_deg: the reflex must fire "
-                          "inside the failure limits")
+    tasks.of(cfg).load("schema").check(cfg)
     try:
         critic_grid(cfg)
     except ValueError as exc:
         raise ConfigError(f"{src}: actor_critic.critic_centres: {exc}") from None
-
-
-def robot_check(cfg):
-    """The arena's geometry: objects and start inside, reward circles apart, start outside both."""
-    src, r = cfg.source, cfg["robot_sim"]
-    half = 0.5 * r["arena_size"]
-    circle = (1.0 - r["reward_d"]) * r["sense_range"]
-    reach = (1.0 - r["reset_d"]) * r["sense_range"]
-    if not r["reset_d"] > r["reward_d"]:
-        raise ConfigError(f"{src}: robot_sim.reset_d: must be greater than reward_d (the reset lies inside the "
-                          "reward circle)")
-    for key in ("start", "goal", "blue"):
-        x, y = r[key]
-        margin = r["robot_radius"] if key == "start" else r["object_radius"]
-        if abs(x) + margin > half or abs(y) + margin > half:
-            raise ConfigError(f"{src}: robot_sim.{key}: ({x}, {y}) is outside the arena "
-                              f"(+-{half} m, less the {'robot' if key == 'start' else 'object'}'s radius)")
-    (gx, gy), (bx, by), (sx, sy) = r["goal"], r["blue"], r["start"]
-    if math.hypot(gx - bx, gy - by) <= 2.0 * circle:
-        raise ConfigError(f"{src}: robot_sim.goal / blue: the reward circles (radius {circle:.3g} m = "
-                          f"(1 - reward_d) sense_range) overlap; the objects are {math.hypot(gx - bx, gy - by):.3g} m apart")
-    for key, (ox, oy) in (("goal", r["goal"]), ("blue", r["blue"])):
-        if math.hypot(ox - sx, oy - sy) <= circle:
-            raise ConfigError(f"{src}: robot_sim.start: inside the {key} object's reward circle")
-    if reach < 0.5 * r["robot_radius"]:
-        raise ConfigError(f"{src}: robot_sim.reset_d: the reset radius {(reach):.3g} m is too small to reach")
-    if not r["check_headings_deg"] and r["check_after"] != "never":
-        raise ConfigError(f"{src}: robot_sim.check_headings_deg: the success test needs at least one heading")
 
 
 def sim_section(cfg):

@@ -14,45 +14,7 @@ import sys
 import tempfile
 import time
 
-# name: (title, the subcommand's arguments, {scale: extra arguments}, the claims it is checked
-# against (report.py), its time at that scale relative to the others, for the estimate)
-EXPERIMENTS = {
-    "fig6": ("Fig. 6: success over the (theta, x) grid, preset paper", ["fig6", "--config", "paper"],
-             {"quick": ["--grid", "9", "13", "--runs", "3"], "paper": []}, "fig6", {"quick": 3, "paper": 60}),
-    "fig7": ("Fig. 7: trials to success at two starts, preset paper", ["fig7", "--config", "paper"],
-             {"quick": ["--runs", "10"], "paper": []}, "fig7", {"quick": 2, "paper": 4}),
-    "fig7_paper_range15": ("Fig. 7 with preset paper_range15", ["fig7", "--config", "paper_range15"],
-                           {"quick": ["--runs", "10"], "paper": []}, "fig7", {"quick": 2, "paper": 4}),
-    "fig7_authors_code": ("Fig. 7 with preset authors_code", ["fig7", "--config", "authors_code"],
-                          {"quick": ["--runs", "10"], "paper": []}, "fig7", {"quick": 4, "paper": 10}),
-    "fig8": ("Fig. 8: the weights at (2.1 m, 11 deg)", ["fig8", "--config", "paper"], {}, "fig8",
-             {"quick": 1, "paper": 1}),
-    "fig8_paper_range15": ("Fig. 8 with preset paper_range15", ["fig8", "--config", "paper_range15"], {}, "fig8",
-                           {"quick": 1, "paper": 1}),
-    "fig8_authors_code": ("Fig. 8 with preset authors_code", ["fig8", "--config", "authors_code"], {}, "fig8",
-                          {"quick": 2, "paper": 2}),
-    "fig9": ("Figs. 9-11: the converged weights held fixed", ["fig9", "--config", "paper"], {}, "fig9",
-             {"quick": 0.2, "paper": 0.2}),
-    "fig9_paper_range15": ("Figs. 9-11 with preset paper_range15", ["fig9", "--config", "paper_range15"], {}, "fig9",
-                           {"quick": 0.2, "paper": 0.2}),
-    "fig9_authors_code": ("Figs. 9-11 with preset authors_code", ["fig9", "--config", "authors_code"], {}, "fig9",
-                          {"quick": 0.2, "paper": 0.2}),
-    "fig12": ("Fig. 12: one learner started 100 trials after the other", ["fig12", "--config", "paper"], {}, "fig12",
-              {"quick": 1, "paper": 1}),
-    "fig13": ("Fig. 13: the robot's arena, preset robot_eq5_draw", ["fig13"], {}, "fig13", {"quick": 0.1, "paper": 0.1}),
-    "fig14": ("Fig. 14: the robot's success and trials, preset robot_eq5_draw", ["fig14"],
-              {"quick": ["--runs", "20"], "paper": ["--runs", "200"]}, "fig14", {"quick": 1, "paper": 4}),
-    "fig14_robot": ("Fig. 14 with preset robot (the text's reading)", ["fig14", "--config", "robot"],
-                    {"quick": ["--runs", "20"], "paper": ["--runs", "200"]}, "fig14", {"quick": 1, "paper": 4}),
-    "fig14_group_code": ("Fig. 14 with preset robot_group_code (the group's robot controller)",
-                         ["fig14", "--config", "robot_group_code"],
-                         {"quick": ["--runs", "20"], "paper": ["--runs", "200"]}, "fig14", {"quick": 1, "paper": 4}),
-    "fig15": ("Figs. 15 and 17-20: weights and paths of a combined run, preset robot_eq5_draw", ["fig15"], {},
-              "fig15", {"quick": 1, "paper": 1}),
-    "fig15_robot": ("Figs. 15 and 17-20 with preset robot", ["fig15", "--config", "robot"], {}, "fig15",
-                    {"quick": 1, "paper": 1}),
-}
-SCALES = ("quick", "paper")
+from .experiments import EXPERIMENTS, SCALES  # noqa: F401  (re-exported)
 
 
 def parse_only(text):

@@ -7,6 +7,8 @@ from numba import njit
 
 from . import slots as S
 from .config import critic_grid, packed_fields, sim_section, slot_names
+from .core.critic import CriticGrid
+from .core.ico import Reflexes
 from .core.learners import AcParams, ExplParams
 from .core.mixer import COMBINATIONS
 from .core.td import gamma_of
@@ -61,6 +63,16 @@ class Packed:
     @property
     def M(self):
         return int(np.prod(self.counts))
+
+    @property
+    def grid(self):
+        """The critic's grid as the kernels take it (core.critic.CriticGrid)."""
+        return CriticGrid(self.centres, self.inv_widths, self.offsets, self.counts)
+
+    @property
+    def reflexes(self):
+        """rho0 and the training mask as the kernels take them (core.ico.Reflexes)."""
+        return Reflexes(self.rho0, self.mask)
 
 
 def pack(cfg, init=None, cartpole=True):

@@ -261,7 +261,7 @@ def table_sweep(folders):
 
 def table_claims(folders):
     """The paper's claims checked against a `dual-learner paper` folder (its experiments' rows)."""
-    from .paper import EXPERIMENTS
+    from .experiments import EXPERIMENTS
     rows = ["| experiment | the paper | ours | paper | difference | verdict |", "|---|---|---|---|---|---|"]
     for root in folders:
         for name, (title, *_rest) in EXPERIMENTS.items():

@@ -1,11 +1,12 @@
 """The graph's roles one step at a time, without ROS: the two learners and the mixer as small
 objects that call the same compiled core functions as the batch engine's kernels, in the same
-order; each task's simulator role is in its folder (tasks/cartpole/sim.py, tasks/robot/sim.py).
+order; each task's simulator role is in its folder, found through the task registry (tasks/__init__.py).
 The nodes wrap these; the equivalence with the engine is tested here and over the graph."""
 import numpy as np
 from numba import njit
 
 from . import params as L
+from . import tasks
 from .core.critic import Extras, scratch_size
 from .core.ico import BEFORE_STEP, ico_output
 from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn, ico_learn_seen
@@ -219,13 +220,7 @@ class Handover:
 def input_scales(cfg, raw):
     """The divisors of a learner's inputs: the task kernel's own (1 for raw states; the cart-pole's
     input ranges; pi for the robot's bearings)."""
-    if cfg["mixer"]["task"] == "robot":
-        from .tasks.robot.kernel import input_scales as robot_scales
-        return robot_scales(raw)
-    from .tasks.cartpole.kernel import input_scales as cartpole_scales
-    out = np.empty(4)
-    cartpole_scales(pack(cfg, cartpole=False).P, raw, out)
-    return out
+    return tasks.of(cfg).input_scales(cfg, raw)
 
 
 class Mixer:
@@ -289,8 +284,4 @@ def run_in_process(cfg, roles=None):
 
 def make_sim(cfg):
     """The task's simulator role."""
-    if cfg["mixer"]["task"] == "robot":
-        from .tasks.robot.sim import RobotSim
-        return RobotSim(cfg)
-    from .tasks.cartpole.sim import CartPoleSim
-    return CartPoleSim(cfg)
+    return tasks.of(cfg).make_sim(cfg)

@@ -30,14 +30,12 @@ import numpy as np
 import yaml
 
 from . import config as config_mod
+from . import tasks
 from .config import ConfigError
-from .engine.sweep import LAST_SWEEP, atomic_json, atomic_save, atomic_write_text, batch_job, robot_job, run_jobs
+from .engine.sweep import LAST_SWEEP, atomic_json, atomic_save, atomic_write_text, run_jobs
 from .tasks.common import STATUS_NAMES, SUCCESS
 
 KEYS = ("base", "variants", "vary", "learners", "inits", "runs")
-WEIGHTS = {"cartpole": ("rho_x", "rho_xd", "rho_th", "rho_thd", "w_x", "w_xd", "w_th", "w_thd"),
-           "robot": ("rho_G", "rho_B", "w_G", "w_B")}
-CHUNK = {"cartpole": 200, "robot": 5}  # runs per task: a few seconds of one core each
 
 
 class Sweep:
@@ -72,7 +70,7 @@ def _fmt(v):
 
 
 def from_dict(doc, source, preset_paths):
-    from .tasks.cartpole.experiments import grid_axes
+    grid_axes = tasks.get("cartpole").load("experiments").grid_axes
     from .tasks.common import LEARNERS
     if not isinstance(doc, dict):
         _fail(source, "a sweep file is a mapping of " + ", ".join(KEYS))
@@ -130,7 +128,7 @@ def from_dict(doc, source, preset_paths):
     learners = doc.get("learners", list(LEARNERS))
     if not isinstance(learners, list) or not learners or any(ln not in LEARNERS for ln in learners):
         _fail(source, f"learners: a list of {', '.join(LEARNERS)}")
-    runs = doc.get("runs", 5 if task == "cartpole" else 50)
+    runs = doc.get("runs", tasks.get(task).runs)
     if not isinstance(runs, int) or isinstance(runs, bool) or runs < 1:
         _fail(source, "runs: a count of at least 1")
     if task == "robot":
@@ -164,18 +162,15 @@ def from_dict(doc, source, preset_paths):
 
 def _jobs(sw, out):
     from .tasks.common import learner_cfg
+    task = tasks.get(sw.task)
     chunk_dir = os.path.join(out, "chunks")
     jobs = []
     for i, (_, over, _) in enumerate(sw.variants):
         cfg = sw.base.with_overrides(over)
         for learner in sw.learners:
-            label = f"sweep {i + 1} {learner}"
-            if sw.task == "robot":
-                jobs.append(robot_job(learner_cfg(cfg, learner), np.arange(sw.runs), chunk=CHUNK["robot"],
-                                      label=label, chunk_dir=chunk_dir))
-            else:
-                jobs.append(batch_job(learner_cfg(cfg, learner), sw.run_inits, np.arange(len(sw.run_inits)),
-                                      chunk=CHUNK["cartpole"], label=label, chunk_dir=chunk_dir))
+            runs = np.arange(sw.runs if sw.run_inits is None else len(sw.run_inits))
+            jobs.append(task.load("batch").sweep_job(learner_cfg(cfg, learner), sw.run_inits, runs, chunk=task.chunk,
+                                                     label=f"sweep {i + 1} {learner}", chunk_dir=chunk_dir))
     return jobs
 
 
@@ -188,13 +183,13 @@ def run(sw, out, threads=None):
 
     from .provenance import now, provenance, write_params
     from .stats import share
-    from .tasks.cartpole.experiments import areas
-    from .tasks.robot.experiments import ratio_stats
+    areas = tasks.get("cartpole").load("experiments").areas
+    ratio_stats = tasks.get("robot").load("experiments").ratio_stats
     os.makedirs(out, exist_ok=True)
     started, t0 = now(), time.monotonic()
     done = run_jobs(_jobs(sw, out), threads, label="sweep")
     core_s, resumed = LAST_SWEEP["job_busy_s"], LAST_SWEEP["resumed_runs"]
-    weights = WEIGHTS[sw.task]
+    weights = tasks.get(sw.task).weights
     cols = {k: [] for k in ["variant", "overrides", *sw.names, "learner"]}
     if sw.task == "cartpole":
         cols.update({k: [] for k in ("x_m", "theta_deg", "point")})

@@ -27,7 +27,10 @@ def worker(repo, learner, reps):
     import numpy as np
 
     from dual_learner import config
-    from dual_learner.engine.sweep import run_batch
+    try:
+        from dual_learner.tasks.cartpole.batch import run_batch
+    except ImportError:  # a checkout from before the engine imported no task
+        from dual_learner.engine.sweep import run_batch
     from dual_learner.tasks.cartpole.experiments import grid_axes
     try:
         from dual_learner.tasks.common import learner_cfg

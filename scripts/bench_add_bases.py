@@ -31,7 +31,7 @@ def main():
     args = ap.parse_args()
     from dual_learner import config
     from dual_learner.cli import presets_paths
-    from dual_learner.engine.sweep import run_batch
+    from dual_learner.tasks.cartpole.batch import run_batch
     from dual_learner.tasks.cartpole.experiments import grid_axes
     from dual_learner.tasks.common import learner_cfg
     base = learner_cfg(config.load(presets_paths(["authors_code"])), args.learner)

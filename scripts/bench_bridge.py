@@ -134,9 +134,9 @@ def learning(args):
 
     from dual_learner import config
     from dual_learner.cli import presets_paths
-    from dual_learner.engine.sweep import run_robot_batch
     from dual_learner.stats import quartiles, share, two_shares
     from dual_learner.tasks.common import SUCCESS, learner_cfg
+    from dual_learner.tasks.robot.batch import run_robot_batch
     log_root = args.work or tempfile.mkdtemp(prefix="bridge_runs_")
     os.makedirs(log_root, exist_ok=True)
     print(f"runs kept in {log_root} (rerun with --work {log_root} to resume)", flush=True)

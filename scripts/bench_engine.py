@@ -15,7 +15,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 from dual_learner import config  # noqa: E402
-from dual_learner.engine.sweep import run_batch, warm_up  # noqa: E402
+from dual_learner.tasks.cartpole.batch import run_batch, warm_up  # noqa: E402
 from dual_learner.tasks.cartpole.experiments import FIG6_CHUNK  # noqa: E402
 
 
@@ -100,17 +100,18 @@ def sweep_rate(cfg, threads, chunk=25, n_theta=13, n_x=25, runs=2):
     runs by default), whole learning runs, chunks of `chunk` runs. Returns (steps/s summed over the
     threads, lanes busy, threads' utilisation)."""
     from dual_learner.engine import sweep
+    from dual_learner.tasks.cartpole import batch
     from dual_learner.tasks.cartpole.experiments import grid_axes
     from dual_learner.tasks.common import learner_cfg
     thetas, xs = grid_axes(n_theta, n_x)
     T, X = np.meshgrid(thetas, xs, indexing="ij")
     inits = np.repeat(np.column_stack([X.ravel(), T.ravel()]), runs, axis=0)
-    before = sweep.LANES_BUSY.copy()
+    before = batch.LANES_BUSY.copy()
     t = time.perf_counter()
     r = run_batch(learner_cfg(cfg, "combined"), inits, np.arange(len(inits)), threads=threads, chunk=chunk,
                   progress=False)
     el = time.perf_counter() - t
-    busy = sweep.LANES_BUSY - before
+    busy = batch.LANES_BUSY - before
     last = sweep.LAST_SWEEP
     return r["steps"].sum() / el, busy[0] / busy[1], last["busy_s"] / (last["threads"] * last["elapsed_s"])
 

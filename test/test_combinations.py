@@ -9,8 +9,8 @@ import pytest
 
 from dual_learner import config
 from dual_learner.core.mixer import SIGNAL_REFLEX, SIGNAL_REWARD, SIGNAL_TD, adapt_signal, adapt_zeta, ico_to_actor
-from dual_learner.engine.sweep import run_batch
 from dual_learner.roles import ActorCritic, Mixer, Observation, input_scales
+from dual_learner.tasks.cartpole.batch import run_batch
 from dual_learner.tasks.cartpole.experiments import FIG7_POINTS
 from dual_learner.tasks.cartpole.kernel import REC_RHO, REC_W, REC_ZETA
 from dual_learner.tasks.common import SUCCESS, learner_cfg

@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from dual_learner.engine.sweep import interleaved, run_batch
+from dual_learner.engine.sweep import interleaved
+from dual_learner.tasks.cartpole.batch import run_batch
 from dual_learner.tasks.cartpole.experiments import areas
 from dual_learner.tasks.common import DIVERGED, LEARNERS, SUCCESS, learner_cfg
 
@@ -90,14 +91,14 @@ def test_diverging_run_recorded_not_raised(paper_cfg):
 
 def test_divergence_reason(paper_cfg):
     from dual_learner.params import pack
-    from dual_learner.tasks.cartpole.kernel import REC_COLS, run_one
+    from dual_learner.tasks.cartpole.kernel import REC_COLS, Learned, run_one
     cfg = _small(paper_cfg)
     pk = pack(cfg)
     rho = np.full(4, 1e308)
     w = np.zeros(4)
     v = np.zeros(162)
-    st, tr, steps, bases = run_one(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, 1, 0,
-                                   0.0, 0.1, rho, w, v, np.zeros((0, REC_COLS)), 0)
+    st, tr, steps, bases = run_one(pk.P, pk.grid, pk.reflexes, 1, 0, 0.0, 0.1, Learned(rho, w, v, np.zeros(2)),
+                                   np.zeros((0, REC_COLS)), 0)
     assert st == DIVERGED and tr == 1 and bases == 162
 
 
@@ -161,17 +162,16 @@ def test_static_grid_shape_equals_runtime_shape(paper_cfg):
     same arithmetic: every output bitwise equal."""
     from dual_learner.params import pack
     from dual_learner.simd.borrow import shape_code
-    from dual_learner.tasks.cartpole.kernel import REC_COLS, run_many
+    from dual_learner.tasks.cartpole.kernel import REC_COLS, Results, run_many
     cfg = paper_cfg.with_overrides({"cartpole_sim.max_trials": 30})
     pk = pack(cfg)
     inits = np.radians(np.array([[0.0, 0.0], [0.0, 5.0], [0.0, -9.0]]))
     inits[:, 0] = [1.0, -1.8, 2.1]
     out = []
     for code in (shape_code(pk.counts), 0):
-        res = [np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros((3, 8)),
-               np.zeros((3, 30, REC_COLS)), np.zeros((3, 2)), np.zeros(3, np.int64)]
-        run_many(pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
-                 np.arange(3, dtype=np.int64), inits, *res, code)
+        res = Results(np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros((3, 8)),
+                      np.zeros((3, 30, REC_COLS)), np.zeros((3, 2)), np.zeros(3, np.int64))
+        run_many(pk.P, pk.grid, pk.reflexes, pk.seed, np.arange(3, dtype=np.int64), inits, res, code)
         out.append(res)
     assert out[0][2].sum() > 1000
     for a, b in zip(*out):

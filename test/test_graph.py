@@ -15,8 +15,8 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
 from dual_learner.cli import preset_paths  # noqa: E402
-from dual_learner.engine.sweep import run_batch  # noqa: E402
 from dual_learner.nodes.topics import STEP_QOS  # noqa: E402
+from dual_learner.tasks.cartpole.batch import run_batch  # noqa: E402
 from dual_learner.tools.harness import Graph, ros_graph  # noqa: E402,F401  (the fixture)
 
 from .conftest import CONFIG, ROOT  # noqa: E402

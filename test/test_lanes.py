@@ -8,12 +8,12 @@ from numba import njit
 
 from dual_learner import params as L
 from dual_learner.core import actor, ico, learners, mixer, td
-from dual_learner.engine.sweep import run_batch
 from dual_learner.params import pack
 from dual_learner.simd import generic, lanes
 from dual_learner.simd.borrow import shape_code
 from dual_learner.simd.lanes import WIDTH as W
 from dual_learner.tasks.cartpole import dynamics
+from dual_learner.tasks.cartpole.batch import run_batch
 from dual_learner.tasks.cartpole.lane_kernel import eligible
 from dual_learner.tasks.common import DIVERGED, SUCCESS, TRIAL_LIMIT, learner_cfg
 

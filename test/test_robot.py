@@ -11,11 +11,12 @@ import pytest
 from dual_learner import config
 from dual_learner.cli import preset_paths
 from dual_learner.config import ConfigError
-from dual_learner.engine.sweep import run_robot_batch
 from dual_learner.params import pack, pack_world
 from dual_learner.roles import run_in_process
+from dual_learner.tasks.common import Learned
 from dual_learner.tasks.robot import kernel as K
 from dual_learner.tasks.robot import world as R
+from dual_learner.tasks.robot.batch import run_robot_batch
 from dual_learner.tasks.robot.sim import RobotSim
 
 from .conftest import CONFIG
@@ -147,10 +148,10 @@ def test_pymunk_simulator_equals_engine(preset, combination):
     log, weights, summary = run_in_process(cfg)
     pk = pack(cfg, cartpole=False)
     W, checks = pack_world(cfg)
-    rho, w, v = np.zeros(2), np.zeros(2), np.zeros(pk.M)
+    rho, w = np.zeros(2), np.zeros(2)
     rec = np.zeros((10, K.R_COLS))
-    status, first, total, trials, _ = K.run_robot(pk.P, W, checks, pk.centres, pk.inv_widths, pk.offsets, pk.counts,
-                                                  pk.rho0, pk.mask, np.uint64(pk.seed), 3, rho, w, v, rec)
+    status, first, total, trials, _ = K.run_robot(pk.P, W, checks, pk.grid, pk.reflexes, np.uint64(pk.seed), 3,
+                                                  Learned(rho, w, np.zeros(pk.M), np.zeros(2)), rec)
     learning = [t for t in log if not t["check_trial"]]
     assert [t["steps"] for t in learning] == rec[:, K.R_STEPS].astype(int).tolist()
     assert summary["total_steps"] == total and summary["trials"] == trials == 10

@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState, LaserScan  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
 from dual_learner.cli import preset_paths  # noqa: E402
-from dual_learner.engine.sweep import run_robot_batch  # noqa: E402
+from dual_learner.tasks.robot.batch import run_robot_batch  # noqa: E402
 from dual_learner.tasks.robot.kernel import R_RHO, R_STEPS, R_W, R_ZETA  # noqa: E402
 from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
 

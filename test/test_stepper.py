@@ -3,8 +3,8 @@ weights after every trial, bitwise."""
 import numpy as np
 import pytest
 
-from dual_learner.engine.sweep import run_batch
 from dual_learner.roles import run_in_process
+from dual_learner.tasks.cartpole.batch import run_batch
 from dual_learner.tasks.cartpole.sim import CartPoleSim
 from dual_learner.tasks.common import STATUS_NAMES
 

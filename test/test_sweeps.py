@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from dual_learner import cli
-from dual_learner.engine.sweep import run_batch, run_robot_batch
+from dual_learner.tasks.cartpole.batch import run_batch
 from dual_learner.tasks.common import learner_cfg
+from dual_learner.tasks.robot.batch import run_robot_batch
 
 pq = pytest.importorskip("pyarrow.parquet")
 

@@ -384,6 +384,9 @@ def value(v, y):
 # Extras: c (K, D) the added centres; inv_w (D,) their 1/sigma; n (1,) how many are used; amax (1,)
 # the largest activation (not normalized) of the state observed last; act, td: the thresholds.
 Extras = namedtuple("Extras", "c inv_w n amax act td")
+# The critic's grid as the kernels take it: every dimension's centres and inverse widths end to
+# end, each dimension's offset into them and its count of centres.
+CriticGrid = namedtuple("CriticGrid", "centres inv_widths offsets counts")
 
 
 def with_extras(ext, u, inv_z, e, y, offsets, counts, prune):

@@ -2,9 +2,14 @@
 
 Several reflexes are supported; reflex r trains only the inputs with mask[r, k] = 1.
 """
+from collections import namedtuple
+
 from numba import njit
 
 from ..simd.generic import absolute, any_of, both, put_weight, select, weight, zero_like
+
+# The reflexes as the kernels take them: their weights rho0 and which inputs each trains (mask[r, k]).
+Reflexes = namedtuple("Reflexes", "rho0 mask")
 
 # Update rules (docs/OPEN_CHOICES.md §2 and the authors' program).
 RULE_LITERAL = 0  # only where dx0 > threshold (the paper's text read literally)

@@ -1,12 +1,11 @@
 """Many independent learning runs on all cores: compiled kernels (which release the GIL) on a
-thread pool, chunk by chunk; each finished chunk is written atomically, so an interrupted sweep
+thread pool, chunk by chunk (each task's batch.py makes its runs a Job); each finished chunk is written atomically, so an interrupted sweep
 resumes where it stopped and never leaves a half-written file."""
 import dataclasses
 import hashlib
 import logging
 import os
 import sys
-import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 
@@ -14,12 +13,6 @@ import numba
 import numpy as np
 
 from ..io import atomic_json, atomic_save, atomic_write_text  # noqa: F401  (re-exported)
-from ..params import ZETA, pack
-from ..simd.borrow import shape_code
-from ..tasks.cartpole.kernel import REC_COLS, run_many
-from ..tasks.cartpole.lane_kernel import eligible, run_lanes
-
-KERNELS = ("auto", "lanes", "scalar")
 
 
 class Progress:
@@ -54,52 +47,10 @@ class Progress:
         self.stream.flush()
 
 
-def _kernel_for(pk, kernel, static_shape):
-    """run_lanes where it covers the configuration (kernel "auto"), else run_many."""
-    if kernel not in KERNELS:
-        raise ValueError(f"kernel must be one of {KERNELS}, not {kernel!r}")
-    code = shape_code(pk.counts) if static_shape else 0
-    covered = eligible(pk.P, pk.counts, code, pk.rho0)
-    if kernel == "lanes" and not covered:
-        raise ValueError("the four-lane kernel does not cover this configuration (see tasks.cartpole.lane_kernel)")
-    return (run_lanes if covered and kernel != "scalar" else run_many), code
-
-
-def _kernel_call(pk, fn, code, runs, inits, n_rec):
-    n = len(runs)
-    status = np.zeros(n, np.int64)
-    trials = np.zeros(n, np.int64)
-    steps = np.zeros(n, np.int64)
-    weights = np.zeros((n, 8))
-    recs = np.zeros((n, n_rec, REC_COLS))
-    zetas = np.zeros((n, 2))
-    bases = np.full(n, pk.M, np.int64)  # the critic's bases at each run's end (more where it adds them)
-    args = (pk.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask, pk.seed,
-            np.ascontiguousarray(runs, dtype=np.int64), np.ascontiguousarray(inits, dtype=float),
-            status, trials, steps, weights, recs)
-    if fn is run_lanes:
-        busy = np.zeros(2, np.int64)
-        args = args + (busy, code)
-        _entry(fn, args)(*args)
-        with _BUSY_LOCK:
-            LANES_BUSY[:] += busy
-        zetas[:] = pk.P[ZETA]  # lanes run the parallel sum only
-    else:
-        args = args + (zetas, bases, code)
-        _entry(fn, args)(*args)
-    return dict(status=status, trials=trials, steps=steps, weights=weights, recs=recs, zetas=zetas, bases=bases)
-
-
-# The four-lane kernel's lane steps that stepped a run and those there were, summed over every
-# call of this process (make bench reads their ratio: the lanes' occupancy).
-LANES_BUSY = np.zeros(2, np.int64)
-_BUSY_LOCK = threading.Lock()
-
-
 _ENTRIES = {}
 
 
-def _entry(dispatcher, args):
+def entry(dispatcher, args):
     """The compiled function for these arguments, the last one a literal (the shape code).
     Numba's dispatcher resolves a literal argument on its slow path, about 25 ms a call; the
     entry point found once per signature is called directly."""
@@ -108,40 +59,6 @@ def _entry(dispatcher, args):
     if fn is None:
         fn = _ENTRIES.setdefault((dispatcher, sig), dispatcher.compile(sig))
     return fn
-
-
-def run_batch(cfg, inits_deg, runs, record_trials=False, threads=None, chunk=25, label="runs",
-              chunk_dir=None, progress=True, static_shape=True, kernel="auto"):
-    """Learning runs from inits_deg[i] = (x [m], theta [deg]) with run indices runs[i].
-
-    Returns arrays: status (see kernel.STATUS_NAMES), trials, steps, weights (n, 8: rho then w)
-    and, with record_trials, recs (n, max_trials, 9: steps, rho, w after each trial; rows past
-    the last trial are 0). chunk_dir keeps finished chunks so that a rerun resumes.
-    static_shape=False runs the kernel that reads the critic grid's shape at run time, and
-    kernel="scalar" the one-run-at-a-time kernel where the four-lane one would run (the same
-    results in every case; for tests and benchmarks)."""
-    job = batch_job(cfg, inits_deg, runs, record_trials, chunk, label, chunk_dir, static_shape, kernel)
-    return run_jobs([job], threads, progress)[0]
-
-
-def batch_job(cfg, inits_deg, runs, record_trials=False, chunk=25, label="runs", chunk_dir=None,
-              static_shape=True, kernel="auto"):
-    """run_batch's runs as a Job, for run_jobs to run beside others."""
-    inits_deg = np.asarray(inits_deg, dtype=float).reshape(-1, 2)
-    runs = np.asarray(runs, dtype=np.int64)
-    if len(inits_deg) != len(runs):
-        raise ValueError("one run index per initial condition is needed")
-    if len(runs) == 0:
-        raise ValueError("no runs requested: the grid is empty")
-    inits = np.column_stack([inits_deg[:, 0], np.radians(inits_deg[:, 1])])
-    pk = pack(cfg)
-    _kernel_for(pk, kernel, static_shape)  # a bad choice fails before any work
-    n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
-    key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
-           + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
-    order = interleaved(len(runs), chunk)
-    return Job(_CartpoleChunk(pk, kernel, static_shape, runs[order], inits[order], n_rec), len(runs), key, chunk,
-               label, chunk_dir, order)
 
 
 def interleaved(n, chunk):
@@ -154,7 +71,7 @@ def interleaved(n, chunk):
     return np.concatenate([np.arange(k, n, K) for k in range(K)])
 
 
-class _Chunk:
+class Chunk:
     """call(a, b): a kernel on runs a..b-1. Plain data and module-level classes, so that a Dask
     worker process can receive them; the kernel is looked up (compiled or loaded once) where it runs."""
 
@@ -165,24 +82,6 @@ class _Chunk:
             return np.array(v) if isinstance(v, np.ndarray) and not v.flags.writeable else v
         state["pk"] = dataclasses.replace(state["pk"], **{k: own(v) for k, v in vars(state["pk"]).items()})
         self.__dict__.update({k: own(v) for k, v in state.items()})
-
-
-class _CartpoleChunk(_Chunk):
-    def __init__(self, pk, kernel, static_shape, runs, inits, n_rec):
-        self.pk, self.kernel, self.static_shape = pk, kernel, static_shape
-        self.runs, self.inits, self.n_rec = runs, inits, n_rec
-
-    def __call__(self, a, b):
-        fn, code = _kernel_for(self.pk, self.kernel, self.static_shape)
-        return _kernel_call(self.pk, fn, code, self.runs[a:b], self.inits[a:b], self.n_rec)
-
-
-class _RobotChunk(_Chunk):
-    def __init__(self, pk, W, checks, runs, n_rec):
-        self.pk, self.W, self.checks, self.runs, self.n_rec = pk, W, checks, runs, n_rec
-
-    def __call__(self, a, b):
-        return _robot_kernel_call(self.pk, self.W, self.checks, self.runs[a:b], self.n_rec)
 
 
 # A Dask client the sweeps hand their chunks to (`use_dask`); None: this machine's threads.
@@ -206,45 +105,6 @@ def use_dask(spec, stream=None):
     print(f"dask: {len(client.scheduler_info()['workers'])} workers, dashboard {client.dashboard_link}",
           file=stream or sys.stderr, flush=True)
     return client
-
-
-def _robot_kernel_call(pk, W, checks, runs, n_rec):
-    from ..tasks.robot.kernel import R_COLS, run_many_robot
-    n = len(runs)
-    out = {k: np.zeros(n, np.int64) for k in ("status", "success_trial", "steps", "trials", "arrivals")}
-    out["weights"] = np.zeros((n, 4))
-    out["recs"] = np.zeros((n, n_rec, R_COLS))
-    out["zetas"] = np.zeros((n, 2))
-    run_many_robot(pk.P, W, checks, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask,
-                   np.uint64(pk.seed), np.ascontiguousarray(runs, dtype=np.int64), out["status"],
-                   out["success_trial"], out["steps"], out["trials"], out["arrivals"], out["weights"], out["recs"], out["zetas"])
-    return out
-
-
-def run_robot_batch(cfg, runs, record_trials=False, threads=None, chunk=5, label="runs", chunk_dir=None,
-                    progress=True):
-    """Robot learning runs (Sec. 5.2) with run indices runs[i]. Returns arrays: status, success_trial
-    (learning trials at the first passed success test, 0: none), steps, trials (learning trials
-    run), arrivals (goal arrivals), weights (n, 4: rho_G, rho_B, w_G, w_B) and, with record_trials,
-    recs (n, max_trials, robot_kernel.R_COLS)."""
-    return run_jobs([robot_job(cfg, runs, record_trials, chunk, label, chunk_dir)], threads, progress)[0]
-
-
-def robot_job(cfg, runs, record_trials=False, chunk=5, label="runs", chunk_dir=None):
-    """run_robot_batch's runs as a Job."""
-    from ..params import pack_world
-    runs = np.asarray(runs, dtype=np.int64).reshape(-1)
-    if len(runs) == 0:
-        raise ValueError("no runs requested")
-    pk = pack(cfg, cartpole=False)
-    if pk.rho0.size != 2 or cfg["ico_learner"]["n_inputs"] != 2 or cfg["actor_critic"]["n_inputs"] != 2:
-        raise ValueError("the robot task has 2 inputs (phi_G, phi_B) and 2 reflexes: ico_learner.n_inputs, "
-                         "ico_learner.rho0 and actor_critic.n_inputs must say so")
-    W, checks = pack_world(cfg)
-    n_rec = cfg["robot_sim"]["max_trials"] if record_trials else 0
-    key = (pk.P.tobytes() + W.tobytes() + checks.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes()
-           + pk.rho0.tobytes() + pk.mask.tobytes() + str(pk.seed).encode() + runs.tobytes() + str(n_rec).encode())
-    return Job(_RobotChunk(pk, W, checks, runs, n_rec), len(runs), key, chunk, label, chunk_dir)
 
 
 class Job:
@@ -297,7 +157,7 @@ def run_jobs(jobs, threads=None, progress=True, label=None):
 
     t0 = time.perf_counter()
     client = DASK["client"]
-    if client is not None and todo and all(isinstance(j.call, _Chunk) for j in jobs):
+    if client is not None and todo and all(isinstance(j.call, Chunk) for j in jobs):
         _on_dask(client, jobs, todo, keep)
         threads = None
     else:
@@ -375,11 +235,3 @@ def _run_remote(call, a, b):
 # The last sweep of this process: its threads, wall time, and the time its threads spent in
 # kernel calls (busy_s / (threads * elapsed_s) is the threads' utilisation; make bench prints it).
 LAST_SWEEP = {}
-
-
-def warm_up():
-    """Compile (or load from cache) the kernels once, before timing anything."""
-    from .. import config
-    cfg = config.defaults().with_overrides({"cartpole_sim.max_trials": 1, "cartpole_sim.max_trial_steps": 10})
-    for kernel in ("auto", "scalar"):
-        run_batch(cfg, [(0.0, 0.0)], [0], progress=False, kernel=kernel)

@@ -4,7 +4,7 @@ import os
 import signal
 import sys
 
-EXECUTABLES = ("cartpole_sim", "robot_sim", "base_bridge", "ico_learner", "actor_critic", "mixer", "recorder")
+EXECUTABLES = ("cartpole_sim", "robot_sim", "task_sim", "base_bridge", "ico_learner", "actor_critic", "mixer", "recorder")
 
 
 # Signals that arrived while the executable was still importing; run_node reads them.

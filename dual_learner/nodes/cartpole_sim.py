@@ -1,43 +1,11 @@
-"""cartpole_sim: the cart-pole of Sec. 5.1 as a node (the protocol in sim_node.py); its state
-goes out as joint_states (cart: x, x_dot, force; pole: theta, theta_dot)."""
+"""cartpole_sim: the cart-pole's simulator (tasks/cartpole/node.py), found through the task registry."""
 import sys
 
-from sensor_msgs.msg import JointState
-
-from ..params import DT
-from ..tasks.cartpole.sim import CartPoleSim
-from . import topics
-from .runtime import run_node
-from .sim_node import SimNode
-
-
-class CartPoleSimNode(SimNode):
-    section = "cartpole_sim"
-    task = "cartpole"
-
-    def make_sim(self):
-        return CartPoleSim(self.cfg)
-
-    def make_state_publishers(self):
-        self.js_pub = topics.publisher(self, "joint_states")
-
-    def trace_row(self):
-        x, xd, th, thd = self.sim.state
-        return [self.sim.steps * self.sim.P[DT], x, xd, th, thd, 0.0]
-
-    def applied(self, value):
-        return self.sim.force(value)
-
-    def publish_state(self, st):
-        x, xd, th, thd = self.sim.state
-        js = JointState(name=["cart", "pole"], position=[float(x), float(th)],
-                        velocity=[float(xd), float(thd)], effort=[float(self.sim.force(self.command)), 0.0])
-        js.header.stamp = st
-        self.js_pub.publish(js)
+from .task_sim import run_task_node
 
 
 def main(args=None):
-    return run_node(CartPoleSimNode, args)
+    return run_task_node("cartpole", "cartpole_sim", args)
 
 
 if __name__ == "__main__":

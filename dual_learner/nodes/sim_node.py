@@ -14,6 +14,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool, Trigger
 
+from .. import tasks
 from . import topics
 from .messages import json_msg, observation_msg, stamp_key
 from .parameters import SchemaNode
@@ -87,6 +88,10 @@ class SimNode(SchemaNode):
         if self.free:
             self.create_timer(c["dt"] / c["real_time_factor"], self.on_free_tick, clock=self._wall_clock())
 
+
+    def make_sim(self):
+        """The task's simulator role, found through the registry."""
+        return tasks.get(self.task).make_sim(self.cfg)
     def _wall_clock(self):
         from rclpy.clock import Clock as RClock
         from rclpy.clock import ClockType

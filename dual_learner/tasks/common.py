@@ -1,28 +1,20 @@
 """What every task shares: the observation a simulator role gives the learners, the run statuses,
-the learner variants, two array helpers for the compiled runs, and the simulator roles' run bookkeeping."""
+the learner variants, two array helpers for the compiled runs, and the simulator roles' run
+bookkeeping (the Task record and the learner variants are in task.py)."""
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
+from .task import LEARNERS, learner_cfg  # noqa: F401  (the learner variants, for the tasks' experiments)
+
 TRIAL_LIMIT, SUCCESS, DIVERGED = 0, 1, 2
 RUNNING = -1  # the run goes on
+# A run's learned weights, the starting ones in and the final ones out: ICO's rho, the actor's w,
+# the critic's v, and the combination's (zeta_ICO, zeta_RL).
+Learned = namedtuple("Learned", "rho w v zeta")
 STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diverged"}
-
-# The learner variants of every task: each learner's switches, set explicitly, so that a file that
-# switches a learner off still gives the three learners their own runs. A learner alone has
-# nothing to combine: its runs are the same whatever /**.combination says.
-LEARNERS = {
-    "combined": {"/**.use_ico": True, "/**.use_rl": True},
-    "actor_critic": {"/**.use_ico": False, "/**.use_rl": True, "/**.combination": "parallel"},
-    "ico": {"/**.use_ico": True, "/**.use_rl": False, "/**.combination": "parallel"},
-}
-
-
-def learner_cfg(cfg, learner):
-    """cfg with one learner variant's switches (LEARNERS)."""
-    return cfg.with_overrides(LEARNERS[learner])
-
 
 @njit(cache=True, inline="always")
 def pick(raw, scaled, use_raw, out):
@@ -67,3 +59,4 @@ class SimRole:
     def next_trial(self):
         if not self.done:
             self._start_trial()
+

@@ -12,6 +12,7 @@ import numpy as np
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
+from .. import tasks
 from .harness import Graph
 
 HEARTBEAT_S = 15.0
@@ -124,11 +125,9 @@ def main(argv=None):
     from ..provenance import footer, provenance, write_params
     note = footer(g.cfg, f"the node graph, run {g.cfg['mixer']['run']}")
     if sim == "robot_sim":
-        from ..tasks.robot.plots import plot_robot_demo
-        plot_robot_demo(g.cfg, rho, w, trials, tr, os.path.join(args.out, "robot_demo.png"), note)
+        tasks.get("robot").load("plots").plot_robot_demo(g.cfg, rho, w, trials, tr, os.path.join(args.out, "robot_demo.png"), note)
     else:
-        from ..tasks.cartpole.plots import plot_graph_demo
-        plot_graph_demo(rho, w, tr, os.path.join(args.out, "graph_demo.png"), note)
+        tasks.get("cartpole").load("plots").plot_graph_demo(rho, w, tr, os.path.join(args.out, "graph_demo.png"), note)
     from ..engine.sweep import atomic_json
     write_params(g.cfg, args.out)
     atomic_json(os.path.join(args.out, "summary.json"), {"run": summary, "trials": trials, "wall_time_s": wall,

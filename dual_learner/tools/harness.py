@@ -20,6 +20,8 @@ import time
 
 import yaml
 
+from .. import tasks
+
 LEARNER_NODES = ("ico_learner", "actor_critic", "mixer")
 DOMAIN_IDS = range(1, 101)  # 0 is every ROS process's default; ids above 101 collide with ports
 _LOCKS = os.path.join(tempfile.gettempdir(), "dual_learner_ros_domains")
@@ -128,10 +130,14 @@ class Graph:
 
     # -- processes ---------------------------------------------------------------------------
     def command(self, name):
+        task = tasks.of(self.cfg)
+        exe_name, extra = name, []
+        if name == self.sim and not task.executable:
+            exe_name, extra = "task_sim", [task.name]  # a task without an executable of its own
         if self.installed_prefix:
-            exe = [os.path.join(self.installed_prefix, "lib", "dual_learner", name)]
+            exe = [os.path.join(self.installed_prefix, "lib", "dual_learner", exe_name)] + extra
         else:
-            exe = [sys.executable, "-m", f"dual_learner.nodes.{name}"]
+            exe = [sys.executable, "-m", f"dual_learner.nodes.{exe_name}"] + extra
         args = ["--ros-args", "--params-file", self.params_file, "-r", f"__ns:={self.namespace}"]
         if name == "recorder":
             args += ["-p", f"output:={os.path.abspath(self.record_dir)}"]

@@ -54,7 +54,7 @@ def run_program(binary, x, theta, seed):
 
 
 def run_package(cfg, learner, x, theta, runs):
-    from dual_learner.engine.sweep import run_batch
+    from dual_learner.tasks.cartpole.batch import run_batch
     from dual_learner.tasks.cartpole.experiments import learner_cfg
     from dual_learner.tasks.common import SUCCESS
     r = run_batch(learner_cfg(cfg, learner), [(x, theta)] * runs, np.arange(runs), progress=False)

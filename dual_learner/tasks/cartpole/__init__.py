@@ -1,1 +1,10 @@
 """The cart-pole of Sec. 5.1 (Figs. 6-12)."""
+from ..task import Task
+
+TASK = Task(
+    name="cartpole", section="cartpole_sim", schema="dual_learner.tasks.cartpole.schema",
+    sim="dual_learner.tasks.cartpole.sim:CartPoleSim", node="dual_learner.tasks.cartpole.node:CartPoleSimNode",
+    batch="dual_learner.tasks.cartpole.batch", inputs="dual_learner.tasks.cartpole.sim:input_scales",
+    experiments="dual_learner.tasks.cartpole.experiments", plots="dual_learner.tasks.cartpole.plots",
+    weights=("rho_x", "rho_xd", "rho_th", "rho_thd", "w_x", "w_xd", "w_th", "w_thd"),
+    chunk=200, runs=5, executable="cartpole_sim", add_bases=True)

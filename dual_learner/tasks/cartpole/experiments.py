@@ -6,10 +6,11 @@ import time
 
 import numpy as np
 
-from ...engine.sweep import LAST_SWEEP, atomic_save, batch_job, run_batch, run_jobs
+from ...engine.sweep import LAST_SWEEP, atomic_save, run_jobs
 from ...params import pack
 from ...provenance import finish, footer, now
 from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
+from .batch import batch_job, run_batch
 from .kernel import REC_RHO, REC_STEPS, REC_W, rollout
 
 PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}

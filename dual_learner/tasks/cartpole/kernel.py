@@ -1,6 +1,7 @@
 """The compiled cart-pole learning run: trials from one initial condition until success or the
 trial limit (Sec. 5.1), built from the core's equations."""
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import literally, njit
@@ -15,7 +16,7 @@ from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key
 from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, combination_params, explore_params, mixer_params
 from ...simd.borrow import borrowed, static_counts, static_offsets
-from ..common import RUNNING, TRIAL_LIMIT, pick
+from ..common import RUNNING, TRIAL_LIMIT, Learned, pick
 from .dynamics import failed, plant_params, reflex, scale, step, trial_result
 
 # Columns of the per-trial record: steps, rho, w, and the combination's output weights.
@@ -47,17 +48,25 @@ def initial_velocities(P, seed, run, trial):
     return P[L.INIT_SD_XD] * normal(key, 2 * c), P[L.INIT_SD_THD] * normal(key, 2 * c + 1)
 
 
+# What run_many fills, a row per run: status, trials, steps, weights (rho, w), the per-trial
+# records (n, n_trials, REC_COLS; or 0 trials), zetas, and the critic's bases at the end.
+Results = namedtuple("Results", "status trials steps weights recs zetas bases")
+# The scalar run's scratch: the critic's factors (outer and inner blocks and the added bases'
+# activations) of the old and new state, the exponentials (old, new), the inputs (raw, scaled,
+# ICO's, the actor's, the critic's), the reflex now and next, and the one ICO saw last.
+Scratch = namedtuple("Scratch", "y_old y_new e_old e_new raw sc z ua uc x0 x0_n seen")
+
+
 @njit(cache=True, nogil=True)
-def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-            rho, w, v, rec, code, zeta=None):
-    """One learning run from (x_init [m], th_init [rad]); rho, w, v are the starting weights and
-    receive the final ones (v: the grid's M bases, then room for the bases added while learning,
-    `n_added(P, counts)`); zeta (2) receives the final (zeta_ICO, zeta_RL). rec (n_trials x
-    REC_COLS, or 0 rows) receives the per-trial record. Returns (status, trials, total_steps,
-    the critic's bases at the end). code: the grid's shape_code (simd.borrow), or 0."""
-    if zeta is None:
-        zeta = np.empty(2)
+def run_one(P, grid, refl, seed, run, x_init, th_init, learned, rec, code):
+    """One learning run from (x_init [m], th_init [rad]) with the weights `learned` (a Learned of
+    the starting weights, which receives the final ones; v has room for the bases added while
+    learning, `n_added(P, counts)`). rec (n_trials x REC_COLS, or 0 rows)
+    receives the per-trial record. Returns (status, trials, total_steps, the critic's bases at
+    the end). code: the grid's shape_code (simd.borrow), or 0."""
     literally(code)
+    centres, inv_widths, offsets, counts = grid
+    v = learned.v
     Mb = n_bases(counts)
     K = v.shape[0] - Mb
     n_e = centres.shape[0]
@@ -73,10 +82,9 @@ def run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_in
     # last seen. Allocated here and kept alive here, so that _run may use views of them without
     # an owner.
     n_f = scratch_size(counts, K)
-    scratch = (np.empty(n_f), np.empty(n_f), np.empty(n_e), np.empty(n_e), np.empty(4), np.empty(4), np.empty(4),
-               np.empty(4), np.empty(4), np.zeros(1), np.zeros(1), np.zeros(1))
-    status, trials, total = _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-                                 rho, w, v, rec, scratch, ext, zeta, code)
+    scratch = Scratch(np.empty(n_f), np.empty(n_f), np.empty(n_e), np.empty(n_e), np.empty(4), np.empty(4),
+                      np.empty(4), np.empty(4), np.empty(4), np.zeros(1), np.zeros(1), np.zeros(1))
+    status, trials, total = _run(P, grid, refl, seed, run, x_init, th_init, learned, rec, scratch, ext, code)
     return status, trials, total, Mb + ext.n[0]
 
 
@@ -93,12 +101,14 @@ def input_scales(P, raw, out):
 
 
 @njit(cache=True, nogil=True)
-def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init, th_init,
-         rho, w, v, rec, scratch, ext, zeta, code):
+def _run(P, grid, refl, seed, run, x_init, th_init, learned, rec, scratch, ext, code):
     # Every array as a view without an owner (simd.borrow): no atomic reference counting in
     # the step loop. The caller keeps each array alive. With a shape code, the grid's counts
     # and offsets are constants.
     literally(code)
+    centres, inv_widths, offsets, counts = grid
+    rho0, mask = refl
+    rho, w, v, zeta = learned
     offsets, counts = static_offsets(code, offsets), static_counts(code, counts)
     P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
     rho0, mask, rho, w, v, rec = (borrowed(rho0), borrowed(mask), borrowed(rho), borrowed(w),
@@ -217,20 +227,17 @@ def _run(P, centres, inv_widths, offsets, counts, rho0, mask, seed, run, x_init,
 
 
 @njit(cache=True, nogil=True)
-def run_many(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
-             status, trials, steps, weights, recs, zetas, bases, code):
-    """Runs i = 0..n-1 from inits[i] = (x, theta [rad]) with run index runs[i]; weights[i] receives
-    (rho, w), zetas[i] (zeta_ICO, zeta_RL), bases[i] the critic's bases at the end; recs is
-    (n, n_trials, REC_COLS) or (n, 0, REC_COLS). code: shape_code(counts)."""
+def run_many(P, grid, refl, seed, runs, inits, out, code):
+    """Runs i = 0..n-1 from inits[i] = (x, theta [rad]) with run index runs[i], into the row i of
+    each of out's arrays (a Results). code: shape_code(grid.counts)."""
     literally(code)
-    Mb = n_bases(counts) + n_added(P, counts)
+    # Written through names, not through the record's fields (see lane_kernel._lanes).
+    status, trials, steps, weights, recs, zetas, bases = out
+    Mb = n_bases(grid.counts) + n_added(P, grid.counts)
     for i in range(runs.shape[0]):
-        rho = np.zeros(4)
-        w = np.zeros(4)
-        v = np.zeros(Mb)
-        status[i], trials[i], steps[i], bases[i] = run_one(P, centres, inv_widths, offsets, counts, rho0, mask, seed,
-                                                           runs[i], inits[i, 0], inits[i, 1], rho, w, v, recs[i], code,
-                                                           zetas[i])
+        rho, w = np.zeros(4), np.zeros(4)
+        status[i], trials[i], steps[i], bases[i] = run_one(P, grid, refl, seed, runs[i], inits[i, 0], inits[i, 1],
+                                                           Learned(rho, w, np.zeros(Mb), zetas[i]), recs[i], code)
         weights[i, :4] = rho
         weights[i, 4:] = w
 

@@ -19,14 +19,15 @@ says whether a configuration is; the sweep runs the others (Fig. 12's late start
 `kernel.run_many`.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import literally, njit
 
 from ... import params as L
 from ...core.actor import actor_output
-from ...core.critic import critic_update, n_bases, scratch_size
-from ...core.ico import BEFORE_STEP, ico_output, ico_update
+from ...core.critic import CriticGrid, critic_update, n_bases, scratch_size
+from ...core.ico import BEFORE_STEP, Reflexes, ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, ac_learn_deferred, exploration_noise
 from ...core.mixer import mix
 from ...core.noise import STREAM_EXPLORATION, box_muller, stream_key, uniform_pair
@@ -37,7 +38,7 @@ from ...simd.borrow import borrowed, static_counts, static_offsets
 from ...simd.generic import put_weight, weight
 from ..common import RUNNING
 from .dynamics import plant_params, reflex, scale, step, trial_result
-from .kernel import REC_RHO, REC_STEPS, REC_W, REC_ZETA, initial_velocities
+from .kernel import REC_RHO, REC_STEPS, REC_W, REC_ZETA, Results, initial_velocities
 
 W = lanes.WIDTH
 
@@ -49,21 +50,36 @@ def eligible(P, counts, code, rho0):
             and P[L.ADD_BASES] == 0.0)  # per-run basis counts: one run at a time
 
 
+# The four lanes' scratch: the critic's weights (a row per basis, a lane per run), the
+# exponentials (old, new, of new trials' first states), the factors (old, new, of new trials'
+# first states, and those of the deferred update), ICO's and the actor's weights, the per-lane
+# integers (rows I_*) and the noise keys.
+LaneScratch = namedtuple("LaneScratch", "v e_old e_new e_tmp f_old f_new f_tmp f_pend rho w ist keys")
+# Per lane from step to step: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the
+# filtered noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0
+# for a lane with a run, the learned sigma's parameter s, the reflex ICO saw last (before_step).
+LaneState = namedtuple("LaneState", "x xd th thd s0 s1 s2 s3 x0 V inv_z e_filt explore notcheck active s_sig seen")
+# The run's constants the three stages read, from P once.
+LaneConsts = namedtuple("LaneConsts", "pl gain ref_x ref_th r_x r_xd r_th r_thd clip max_steps max_trials ico_on "
+                                      "ac_on ico_raw actor_raw critic_raw mu rule thresh before hp xp mx two_trial "
+                                      "for_good program deferred prune n_kept")
+
+
 @njit(cache=True, nogil=True)
-def run_lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits,
-              status, trials, steps, weights, recs, busy, code):
-    """`kernel.run_many` with the same arguments and results, four runs at a time; busy[0] gains
-    the lane steps that stepped a run, busy[1] the lane steps there were (WIDTH a step)."""
+def run_lanes(P, grid, refl, seed, runs, inits, out, busy, code):
+    """`kernel.run_many` with the same arguments and results (but zetas and bases, which the
+    parallel sum leaves as they are), four runs at a time; busy[0] gains the lane steps that
+    stepped a run, busy[1] the lane steps there were (WIDTH a step)."""
     literally(code)
-    Mb = n_bases(counts)
-    n_e = centres.shape[0]
-    n_f = scratch_size(counts, 0)
+    Mb = n_bases(grid.counts)
+    n_e = grid.centres.shape[0]
+    n_f = scratch_size(grid.counts, 0)
     # Per-entry arrays hold one row per entry, one lane per run. Scratch, allocated and kept alive
     # here so that _lanes may use views without an owner.
-    _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
-           steps, weights, recs, np.zeros((Mb, W)), np.zeros((n_e, W)), np.zeros((n_e, W)),
-           np.zeros((n_e, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)),
-           np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64), busy, code)
+    sc = LaneScratch(np.zeros((Mb, W)), np.zeros((n_e, W)), np.zeros((n_e, W)), np.zeros((n_e, W)),
+                     np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)),
+                     np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64))
+    _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code)
 
 
 # Rows of the per-lane integers.
@@ -78,226 +94,274 @@ def _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip):
     return scale(x, r_x, clip), scale(xd, r_xd, clip), scale(th, r_th, clip), scale(thd, r_thd, clip)
 
 
-@njit(cache=True, nogil=True)
-def _lanes(P, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, inits, status, trials,
-           steps, weights, recs, vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, f_pend, rhoA, wA, ist, keys, busy, code):
-    literally(code)
-    offsets, counts = static_offsets(code, offsets), static_counts(code, counts)
-    P, centres, inv_widths = borrowed(P), borrowed(centres), borrowed(inv_widths)
-    rho0, mask, runs, inits = borrowed(rho0), borrowed(mask), borrowed(runs), borrowed(inits)
-    status, trials, steps, weights, recs = (borrowed(status), borrowed(trials), borrowed(steps),
-                                            borrowed(weights), borrowed(recs))
-    vL, e_old, e_new, e_tmp = borrowed(vL), borrowed(e_old), borrowed(e_new), borrowed(e_tmp)
-    f_old, f_new, f_tmp, f_pend = borrowed(f_old), borrowed(f_new), borrowed(f_tmp), borrowed(f_pend)
-    rhoA, wA, ist, keys = borrowed(rhoA), borrowed(wA), borrowed(ist), borrowed(keys)
-    n_runs = runs.shape[0]
-    n_rec = recs.shape[1]
-    n_e = centres.shape[0]
-    Mb = vL.shape[0]
+@njit(cache=True, inline="always")
+def _consts(P, counts, Mb):
     prune = P[L.PRUNE]
+    hp = ac_params(P)
+    program = hp.timing == TIMING_PROGRAM
     # What value_of of a state leaves in f for the next step: the factors, or with pruning all M
     # activations.
     n_kept = Mb if prune > 0.0 else counts[0] * counts[1] + counts[2] * counts[3]
-    pl = plant_params(P)
-    gain, ref_x, ref_th = P[L.GAIN], P[L.REF_X], P[L.REF_TH]
-    r_x, r_xd, r_th, r_thd, clip = P[L.R_X], P[L.R_XD], P[L.R_TH], P[L.R_THD], P[L.CLIP] != 0.0
-    max_steps = int(P[L.MAX_STEPS])
-    max_trials = int(P[L.MAX_TRIALS])
-    ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
-    ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
-    mu, rule, thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
-    before = int(P[L.ICO_TIMING]) == BEFORE_STEP
-    hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
-    two_trial, for_good = P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
-    program = hp.timing == TIMING_PROGRAM
     # The paper's timing without pruning: the critic's update of each step waits (g_pend, the
     # factors in f_pend) until the next step's RK4, which it does not feed, and the factor
     # buffers are swapped rather than copied. It runs before v is next read: the next value of
     # x', or a new trial's first value, or a new run's v = 0.
     deferred = prune == 0.0 and not program
+    return LaneConsts(plant_params(P), P[L.GAIN], P[L.REF_X], P[L.REF_TH], P[L.R_X], P[L.R_XD], P[L.R_TH], P[L.R_THD],
+                      P[L.CLIP] != 0.0, int(P[L.MAX_STEPS]), int(P[L.MAX_TRIALS]), P[L.ICO_ON] != 0.0,
+                      P[L.AC_ON] != 0.0, P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0, P[L.MU],
+                      int(P[L.RULE]), P[L.THRESH], int(P[L.ICO_TIMING]) == BEFORE_STEP, hp, explore_params(P),
+                      mixer_params(P), P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS, program,
+                      deferred, prune, n_kept)
+
+
+@njit(cache=True, inline="always")
+def _refill(P, seed, runs, inits, c, st, vL, rhoA, wA, ist, keys, nxt, n_active):
+    """Free lanes take the next run; lanes between trials start one. Returns the lanes' state,
+    the lanes that start a trial, the next run to take and the lanes with a run."""
+    zero = lanes.splat(0.0)
+    starting = zero
+    x, xd, th, thd, x0, V, e_filt = st.x, st.xd, st.th, st.thd, st.x0, st.V, st.e_filt
+    explore, notcheck, active, s_sig, seen = st.explore, st.notcheck, st.active, st.s_sig, st.seen
+    n_runs = runs.shape[0]
+    Mb = vL.shape[0]
+    for k in range(W):
+        if ist[I_RUN, k] < 0 and nxt < n_runs:
+            i = nxt
+            nxt += 1
+            n_active += 1
+            ist[I_RUN, k] = i
+            ist[I_TRIAL, k] = 0
+            ist[I_TOTAL, k] = 0
+            ist[I_CHECK, k] = 0
+            ist[I_STEPS, k] = -1
+            keys[k] = stream_key(seed, runs[i], STREAM_EXPLORATION)
+            for q in range(4):
+                rhoA[q, k] = 0.0
+                wA[q, k] = 0.0
+            for j in range(Mb):
+                vL[j, k] = 0.0
+            s_sig = lanes.with_lane(s_sig, k, 0.0)
+            seen = lanes.with_lane(seen, k, 0.0)
+            active = lanes.with_lane(active, k, 1.0)
+        if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
+            i = ist[I_RUN, k]
+            xd0, thd0 = initial_velocities(P, seed, runs[i], ist[I_TRIAL, k])
+            x = lanes.with_lane(x, k, inits[i, 0])
+            xd = lanes.with_lane(xd, k, xd0)
+            th = lanes.with_lane(th, k, inits[i, 1])
+            thd = lanes.with_lane(thd, k, thd0)
+            x0 = lanes.with_lane(x0, k, reflex(inits[i, 0], inits[i, 1], c.ref_x, c.ref_th))
+            V = lanes.with_lane(V, k, 0.0)
+            e_filt = lanes.with_lane(e_filt, k, 0.0)
+            check = ist[I_CHECK, k] != 0
+            explore = lanes.with_lane(explore, k, 0.0 if check else 1.0)
+            notcheck = lanes.with_lane(notcheck, k, 0.0 if check else 1.0)
+            ist[I_STEPS, k] = 0
+            starting = lanes.with_lane(starting, k, 1.0)
+    st = LaneState(x, xd, th, thd, st.s0, st.s1, st.s2, st.s3, x0, V, st.inv_z, e_filt, explore, notcheck, active,
+                   s_sig, seen)
+    return st, starting, nxt, n_active
+
+
+@njit(cache=True, inline="always")
+def _retire(st, c, stepping, fail, fin, rhoA, wA, ist, out):
+    """Ends of trials and runs, lane by lane: the trial's record, the run's result; a lane whose
+    run ended is parked. Returns the lanes' state, whether a trial ended, and the lanes with a run
+    less those that ended."""
+    x, xd, th, thd, active = st.x, st.xd, st.th, st.thd, st.active
+    status, trials, steps, weights, recs = out.status, out.trials, out.steps, out.weights, out.recs
+    n_rec = recs.shape[1]
+    ended = False
+    retired = 0
+    for k in range(W):
+        if ist[I_RUN, k] < 0:
+            continue
+        if lanes.lane(stepping, k) == 0.0:
+            ends = ENDS_DIVERGED
+        else:
+            ist[I_TOTAL, k] += 1
+            ist[I_STEPS, k] += 1
+            if lanes.lane(fin, k) == 0.0:
+                ends = ENDS_DIVERGED
+            elif lanes.lane(fail, k) != 0.0:
+                ends = ENDS_FAILED
+            elif ist[I_STEPS, k] >= c.max_steps:
+                ends = ENDS_LIMIT
+            else:
+                continue
+        ended = True
+        i = ist[I_RUN, k]
+        trial = ist[I_TRIAL, k]
+        if trial < n_rec:
+            recs[i, trial, REC_STEPS] = ist[I_STEPS, k]
+            for q in range(4):
+                recs[i, trial, REC_RHO + q] = rhoA[q, k]
+                recs[i, trial, REC_W + q] = wA[q, k]
+            recs[i, trial, REC_ZETA] = recs[i, trial, REC_ZETA + 1] = c.mx[0]  # the parallel sum's zeta
+        trial += 1
+        ist[I_TRIAL, k] = trial
+        ist[I_STEPS, k] = -1
+        diverged = ends == ENDS_DIVERGED
+        for q in range(4):
+            if not (math.isfinite(rhoA[q, k]) and math.isfinite(wA[q, k])):
+                diverged = True
+        result, chk = trial_result(diverged, ends == ENDS_LIMIT, ist[I_CHECK, k] != 0, c.two_trial, c.for_good,
+                                   trial, c.max_trials)
+        ist[I_CHECK, k] = 1 if chk else 0
+        if result != RUNNING:
+            status[i] = result
+            trials[i] = trial
+            steps[i] = ist[I_TOTAL, k]
+            for q in range(4):
+                weights[i, q] = rhoA[q, k]
+                weights[i, 4 + q] = wA[q, k]
+            ist[I_RUN, k] = -1
+            retired += 1
+            active = lanes.with_lane(active, k, 0.0)
+            x, xd = lanes.with_lane(x, k, PARK[0]), lanes.with_lane(xd, k, PARK[1])
+            th, thd = lanes.with_lane(th, k, PARK[2]), lanes.with_lane(thd, k, PARK[3])
+    st = LaneState(x, xd, th, thd, st.s0, st.s1, st.s2, st.s3, st.x0, st.V, st.inv_z, st.e_filt, st.explore,
+                   st.notcheck, active, st.s_sig, st.seen)
+    return st, ended, retired
+
+
+@njit(cache=True, inline="always")
+def _step(c, grid, refl, sc, st, starting, pending, g_pend):
+    """One step of every lane: a new trial's first value (ac_begin), O_ICO, the exploration, O_RL
+    and O_COM, the plant's step, the learners' updates. Returns the scratch (the deferred update's
+    buffers swapped), the lanes' state, the lanes that stepped, failed and stayed finite, and the
+    deferred critic update (pending, g_pend)."""
+    centres, inv_widths, offsets, counts = grid
+    rho0, mask = refl
+    vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, f_pend, rhoA, wA, ist, keys = sc
+    hp, xp, mx, prune = c.hp, c.xp, c.mx, c.prune
+    zero, one, quarter = lanes.splat(0.0), lanes.splat(1.0), lanes.splat(0.25)
+    x, xd, th, thd, s0, s1, s2, s3 = st.x, st.xd, st.th, st.thd, st.s0, st.s1, st.s2, st.s3
+    x0, V, inv_z, e_filt, s_sig, seen = st.x0, st.V, st.inv_z, st.e_filt, st.s_sig, st.seen
+    explore, notcheck, active = st.explore, st.notcheck, st.active
+    if lanes.any_set(starting):
+        s0, s1, s2, s3 = _observe(x, xd, th, thd, c.r_x, c.r_xd, c.r_th, c.r_thd, c.clip)
+        if c.ac_on:
+            # ac_begin of the new trials' first states, kept only in their lanes.
+            uc = (x, xd, th, thd) if c.critic_raw else (s0, s1, s2, s3)
+            iz, Vs = ac_begin(vL, uc, centres, inv_widths, offsets, counts, prune, e_tmp, f_tmp, hp.timing)
+            for j in range(centres.shape[0]):
+                put_weight(e_old, j, lanes.where(starting, weight(e_tmp, j), weight(e_old, j)))
+            for j in range(c.n_kept):
+                put_weight(f_old, j, lanes.where(starting, weight(f_tmp, j), weight(f_old, j)))
+            inv_z = lanes.where(starting, iz, inv_z)
+            V = lanes.where(starting, Vs, V)
+    # Inputs of ICO (z) and of the actor (ua).
+    z0, z1 = (x, xd) if c.ico_raw else (s0, s1)
+    z2, z3 = (th, thd) if c.ico_raw else (s2, s3)
+    a0, a1 = (x, xd) if c.actor_raw else (s0, s1)
+    a2, a3 = (th, thd) if c.actor_raw else (s2, s3)
+    # O_ICO (Eq. 1), exploration (Eq. 4) and O_RL (Eq. 3), O_COM (Eq. 10): ico.ico_output,
+    # learners.ac_act (the draw lane by lane), mixer.mix.
+    o_ico = zero
+    if c.ico_on:
+        o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
+        if c.before:  # Eq. 2 at this state, before its step, after O_ICO (learners.ico_learn_seen)
+            ico_update(rhoA, (z0, z1, z2, z3), (seen,), (x0,), mask, c.mu, c.rule, c.thresh,
+                       lanes.where(notcheck, active, 0.0))
+            seen = x0
+    o_rl = zero
+    eps = sigma = zero
+    if c.ac_on:
+        # The draws' uniforms lane by lane (idle lanes: arguments inside log's and cos's inline
+        # ranges), Box-Muller on the four at once.
+        u1, u2 = one, quarter
+        for k in range(W):
+            if ist[I_RUN, k] >= 0:
+                a, b = uniform_pair(keys[k], ist[I_TOTAL, k])
+                u1, u2 = lanes.with_lane(u1, k, a), lanes.with_lane(u2, k, b)
+        n = box_muller(u1, u2)
+        applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
+        o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
+    F = c.gain * mix(o_ico, o_rl, c.ico_on, c.ac_on, mx[0], mx[1])  # the parallel sum only
+    # A lane whose F is not finite ends its run before the step (as kernel._run).
+    stepping = lanes.where(active, lanes.finite(F), 0.0)
+    F = lanes.where(stepping, F, 0.0)
+    x, xd, th, thd, R, fail, fin = step(x, xd, th, thd, F, c.pl, stepping)
+    if pending:
+        critic_update(vL, g_pend, f_pend, counts, prune)
+        pending = False
+    s0, s1, s2, s3 = _observe(x, xd, th, thd, c.r_x, c.r_xd, c.r_th, c.r_thd, c.clip)
+    if c.ac_on:
+        # Factors of x', TD error (Eq. 9), actor (Eq. 5, in the lanes that stepped), critic (Eq. 8).
+        uc = (x, xd, th, thd) if c.critic_raw else (s0, s1, s2, s3)
+        ua = (a0, a1, a2, a3)
+        if c.program:  # the actor learns with the inputs of x'
+            ua = (x, xd, th, thd) if c.actor_raw else (s0, s1, s2, s3)
+        if c.deferred:
+            _, V, s_sig, inv_z, g_pend = ac_learn_deferred(vL, wA, e_old, inv_z, e_new, f_new, uc, centres,
+                                                           inv_widths, offsets, counts, ua, R, fail, V, eps,
+                                                           sigma, s_sig, stepping, hp)
+            pending = True
+            f_pend, f_old, f_new = f_old, f_new, f_pend
+            e_old, e_new = e_new, e_old
+        else:
+            _, V, s_sig, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths,
+                                          offsets, counts, prune, ua, R, fail, V, eps, sigma, s_sig, True,
+                                          stepping, hp)
+    x0n = reflex(x, th, c.ref_x, c.ref_th)
+    if c.ico_on and not c.before:
+        # Eq. 2 where the rule lets it learn, outside two-trial checks.
+        ico_update(rhoA, (z0, z1, z2, z3), (x0,), (x0n,), mask, c.mu, c.rule, c.thresh,
+                   lanes.where(notcheck, stepping, 0.0))
+    sc = LaneScratch(vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, f_pend, rhoA, wA, ist, keys)
+    st = LaneState(x, xd, th, thd, s0, s1, s2, s3, x0n, V, inv_z, e_filt, explore, notcheck, active, s_sig, seen)
+    return sc, st, stepping, fail, fin, pending, g_pend
+
+
+@njit(cache=True, nogil=True)
+def _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code):
+    literally(code)
+    # Every array as a view without an owner (simd.borrow); with a shape code, the grid's counts
+    # and offsets are constants.
+    centres, inv_widths, offsets, counts = grid
+    grid = CriticGrid(borrowed(centres), borrowed(inv_widths), static_offsets(code, offsets),
+                      static_counts(code, counts))
+    refl = Reflexes(borrowed(refl.rho0), borrowed(refl.mask))
+    P, runs, inits = borrowed(P), borrowed(runs), borrowed(inits)
+    out = Results(borrowed(out.status), borrowed(out.trials), borrowed(out.steps), borrowed(out.weights),
+                  borrowed(out.recs), out.zetas, out.bases)
+    sc = LaneScratch(borrowed(sc.v), borrowed(sc.e_old), borrowed(sc.e_new), borrowed(sc.e_tmp), borrowed(sc.f_old),
+                     borrowed(sc.f_new), borrowed(sc.f_tmp), borrowed(sc.f_pend), borrowed(sc.rho), borrowed(sc.w),
+                     borrowed(sc.ist), borrowed(sc.keys))
+    # The arrays written here are bound to names: a store through the record's field
+    # (`sc.ist[i, k] = x`) was lost in this function as compiled (the lanes never started).
+    vL, rhoA, wA, ist, keys = sc.v, sc.rho, sc.w, sc.ist, sc.keys
+    c = _consts(P, grid.counts, vL.shape[0])
     pending = False
     ended = True  # a lane has ended a trial (or has no run yet): lanes to start or refill
     g_pend = lanes.splat(0.0)
-    zero, one, quarter = lanes.splat(0.0), lanes.splat(1.0), lanes.splat(0.25)
-    # Per lane: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the filtered
-    # noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0 for
-    # a lane with a run. Idle lanes keep a parked state (not stepped; its values avoid the
-    # arguments, such as sin(0) and exp(-0), that send exp, sin and cos to libm).
-    x, xd, th, thd = lanes.splat(PARK[0]), lanes.splat(PARK[1]), lanes.splat(PARK[2]), lanes.splat(PARK[3])
-    s0, s1, s2, s3 = zero, zero, zero, zero
-    x0, V, inv_z, e_filt, explore, notcheck, active = zero, zero, zero, zero, zero, zero, zero
-    s_sig = zero  # the learned sigma's parameter s, per run
-    seen = zero  # the reflex ICO saw last (reflex_timing before_step), per run
+    zero = lanes.splat(0.0)
+    # Idle lanes keep a parked state (not stepped; its values avoid the arguments, such as sin(0)
+    # and exp(-0), that send exp, sin and cos to libm).
+    st = LaneState(lanes.splat(PARK[0]), lanes.splat(PARK[1]), lanes.splat(PARK[2]), lanes.splat(PARK[3]),
+                   zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero)
     nxt = 0
     n_active = 0
     lane_steps = loops = 0
     for k in range(W):
         ist[I_RUN, k] = -1
     while True:
-        # Free lanes take the next run; lanes between trials start one (after the pending update:
-        # a new trial's first value reads v, a new run sets it to 0).
         starting = zero
         if ended:
+            # Refill, after the pending update: a new trial's first value reads v, a new run sets it to 0.
             if pending:
-                critic_update(vL, g_pend, f_pend, counts, prune)
+                critic_update(vL, g_pend, sc.f_pend, grid.counts, c.prune)
                 pending = False
-            for k in range(W):
-                if ist[I_RUN, k] < 0 and nxt < n_runs:
-                    i = nxt
-                    nxt += 1
-                    n_active += 1
-                    ist[I_RUN, k] = i
-                    ist[I_TRIAL, k] = 0
-                    ist[I_TOTAL, k] = 0
-                    ist[I_CHECK, k] = 0
-                    ist[I_STEPS, k] = -1
-                    keys[k] = stream_key(seed, runs[i], STREAM_EXPLORATION)
-                    for q in range(4):
-                        rhoA[q, k] = 0.0
-                        wA[q, k] = 0.0
-                    for j in range(Mb):
-                        vL[j, k] = 0.0
-                    s_sig = lanes.with_lane(s_sig, k, 0.0)
-                    seen = lanes.with_lane(seen, k, 0.0)
-                    active = lanes.with_lane(active, k, 1.0)
-                if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
-                    i = ist[I_RUN, k]
-                    xd0, thd0 = initial_velocities(P, seed, runs[i], ist[I_TRIAL, k])
-                    x = lanes.with_lane(x, k, inits[i, 0])
-                    xd = lanes.with_lane(xd, k, xd0)
-                    th = lanes.with_lane(th, k, inits[i, 1])
-                    thd = lanes.with_lane(thd, k, thd0)
-                    x0 = lanes.with_lane(x0, k, reflex(inits[i, 0], inits[i, 1], ref_x, ref_th))
-                    V = lanes.with_lane(V, k, 0.0)
-                    e_filt = lanes.with_lane(e_filt, k, 0.0)
-                    check = ist[I_CHECK, k] != 0
-                    explore = lanes.with_lane(explore, k, 0.0 if check else 1.0)
-                    notcheck = lanes.with_lane(notcheck, k, 0.0 if check else 1.0)
-                    ist[I_STEPS, k] = 0
-                    starting = lanes.with_lane(starting, k, 1.0)
+            st, starting, nxt, n_active = _refill(P, seed, runs, inits, c, st, vL, rhoA, wA, ist, keys, nxt, n_active)
             ended = False
         if n_active == 0:
             break
         lane_steps += n_active
         loops += 1
-        if lanes.any_set(starting):
-            s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
-            if ac_on:
-                # ac_begin of the new trials' first states, kept only in their lanes.
-                uc = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
-                iz, Vs = ac_begin(vL, uc, centres, inv_widths, offsets, counts, prune, e_tmp, f_tmp, hp.timing)
-                for j in range(n_e):
-                    put_weight(e_old, j, lanes.where(starting, weight(e_tmp, j), weight(e_old, j)))
-                for j in range(n_kept):
-                    put_weight(f_old, j, lanes.where(starting, weight(f_tmp, j), weight(f_old, j)))
-                inv_z = lanes.where(starting, iz, inv_z)
-                V = lanes.where(starting, Vs, V)
-        # Inputs of ICO (z) and of the actor (ua).
-        z0, z1 = (x, xd) if ico_raw else (s0, s1)
-        z2, z3 = (th, thd) if ico_raw else (s2, s3)
-        a0, a1 = (x, xd) if actor_raw else (s0, s1)
-        a2, a3 = (th, thd) if actor_raw else (s2, s3)
-        # O_ICO (Eq. 1), exploration (Eq. 4) and O_RL (Eq. 3), O_COM (Eq. 10): ico.ico_output,
-        # learners.ac_act (the draw lane by lane), mixer.mix.
-        o_ico = zero
-        if ico_on:
-            o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
-            if before:  # Eq. 2 at this state, before its step, after O_ICO (learners.ico_learn_seen)
-                ico_update(rhoA, (z0, z1, z2, z3), (seen,), (x0,), mask, mu, rule, thresh,
-                           lanes.where(notcheck, active, 0.0))
-                seen = x0
-        o_rl = zero
-        eps = sigma = zero
-        if ac_on:
-            # The draws' uniforms lane by lane (idle lanes: arguments inside log's and cos's
-            # inline ranges), Box-Muller on the four at once.
-            u1, u2 = one, quarter
-            for k in range(W):
-                if ist[I_RUN, k] >= 0:
-                    a, b = uniform_pair(keys[k], ist[I_TOTAL, k])
-                    u1, u2 = lanes.with_lane(u1, k, a), lanes.with_lane(u2, k, b)
-            n = box_muller(u1, u2)
-            applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
-            o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
-        F = gain * mix(o_ico, o_rl, ico_on, ac_on, mx[0], mx[1])  # the parallel sum only
-        # A lane whose F is not finite ends its run before the step (as kernel._run).
-        stepping = lanes.where(active, lanes.finite(F), 0.0)
-        F = lanes.where(stepping, F, 0.0)
-        x, xd, th, thd, R, fail, fin = step(x, xd, th, thd, F, pl, stepping)
-        if pending:
-            critic_update(vL, g_pend, f_pend, counts, prune)
-            pending = False
-        s0, s1, s2, s3 = _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip)
-        if ac_on:
-            # Factors of x', TD error (Eq. 9), actor (Eq. 5, in the lanes that stepped), critic (Eq. 8).
-            uc = (x, xd, th, thd) if critic_raw else (s0, s1, s2, s3)
-            ua = (a0, a1, a2, a3)
-            if program:  # the actor learns with the inputs of x'
-                ua = (x, xd, th, thd) if actor_raw else (s0, s1, s2, s3)
-            if deferred:
-                _, V, s_sig, inv_z, g_pend = ac_learn_deferred(vL, wA, e_old, inv_z, e_new, f_new, uc, centres,
-                                                               inv_widths, offsets, counts, ua, R, fail, V, eps,
-                                                               sigma, s_sig, stepping, hp)
-                pending = True
-                f_pend, f_old, f_new = f_old, f_new, f_pend
-                e_old, e_new = e_new, e_old
-            else:
-                _, V, s_sig, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths,
-                                              offsets, counts, prune, ua, R, fail, V, eps, sigma, s_sig, True,
-                                              stepping, hp)
-        x0n = reflex(x, th, ref_x, ref_th)
-        if ico_on and not before:
-            # Eq. 2 where the rule lets it learn, outside two-trial checks.
-            ico_update(rhoA, (z0, z1, z2, z3), (x0,), (x0n,), mask, mu, rule, thresh,
-                       lanes.where(notcheck, stepping, 0.0))
-        x0 = x0n
-        # Ends of trials and runs (per lane).
-        for k in range(W):
-            if ist[I_RUN, k] < 0:
-                continue
-            if lanes.lane(stepping, k) == 0.0:
-                ends = ENDS_DIVERGED
-            else:
-                ist[I_TOTAL, k] += 1
-                ist[I_STEPS, k] += 1
-                if lanes.lane(fin, k) == 0.0:
-                    ends = ENDS_DIVERGED
-                elif lanes.lane(fail, k) != 0.0:
-                    ends = ENDS_FAILED
-                elif ist[I_STEPS, k] >= max_steps:
-                    ends = ENDS_LIMIT
-                else:
-                    continue
-            ended = True
-            i = ist[I_RUN, k]
-            trial = ist[I_TRIAL, k]
-            if trial < n_rec:
-                recs[i, trial, REC_STEPS] = ist[I_STEPS, k]
-                for q in range(4):
-                    recs[i, trial, REC_RHO + q] = rhoA[q, k]
-                    recs[i, trial, REC_W + q] = wA[q, k]
-                recs[i, trial, REC_ZETA] = recs[i, trial, REC_ZETA + 1] = mx[0]  # the parallel sum's zeta
-            trial += 1
-            ist[I_TRIAL, k] = trial
-            ist[I_STEPS, k] = -1
-            diverged = ends == ENDS_DIVERGED
-            for q in range(4):
-                if not (math.isfinite(rhoA[q, k]) and math.isfinite(wA[q, k])):
-                    diverged = True
-            result, chk = trial_result(diverged, ends == ENDS_LIMIT, ist[I_CHECK, k] != 0, two_trial, for_good,
-                                       trial, max_trials)
-            ist[I_CHECK, k] = 1 if chk else 0
-            if result != RUNNING:
-                status[i] = result
-                trials[i] = trial
-                steps[i] = ist[I_TOTAL, k]
-                for q in range(4):
-                    weights[i, q] = rhoA[q, k]
-                    weights[i, 4 + q] = wA[q, k]
-                ist[I_RUN, k] = -1
-                n_active -= 1
-                active = lanes.with_lane(active, k, 0.0)
-                x, xd = lanes.with_lane(x, k, PARK[0]), lanes.with_lane(xd, k, PARK[1])
-                th, thd = lanes.with_lane(th, k, PARK[2]), lanes.with_lane(thd, k, PARK[3])
+        sc, st, stepping, fail, fin, pending, g_pend = _step(c, grid, refl, sc, st, starting, pending, g_pend)
+        st, ended, retired = _retire(st, c, stepping, fail, fin, rhoA, wA, ist, out)
+        n_active -= retired
     busy[0] += lane_steps
     busy[1] += W * loops

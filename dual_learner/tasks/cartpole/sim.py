@@ -8,6 +8,7 @@ from ...params import pack
 from ..common import Observation, SimRole
 from .dynamics import plant_params, reflex, step, trial_result
 from .kernel import initial_velocities, observe
+from .kernel import input_scales as _scales
 
 
 class CartPoleSim(SimRole):
@@ -92,3 +93,10 @@ class CartPoleSim(SimRole):
 
     def run_summary(self):
         return {"status": self.status, "trials": self.trial, "total_steps": self.total}
+
+
+def input_scales(cfg, raw):
+    """The divisors of a learner's inputs: 1 for raw states, else the scaling ranges."""
+    out = np.empty(4)
+    _scales(pack(cfg, cartpole=False).P, raw, out)
+    return out

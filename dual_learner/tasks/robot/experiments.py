@@ -6,11 +6,12 @@ import time
 
 import numpy as np
 
-from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, robot_job, run_jobs, run_robot_batch
+from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, run_jobs
 from ...params import W_MAX_STEPS, pack, pack_world
 from ...provenance import finish, footer, now, provenance, write_params
 from ...stats import orderings, quartiles, share
 from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
+from .batch import robot_job, run_robot_batch
 from .kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
 from .world import END_GOAL, END_NAMES
 
@@ -159,8 +160,7 @@ def trajectories(cfg, rho, w, headings_deg, use_ico=True, use_rl=True):
     out = []
     for h in headings_deg:
         tr = np.zeros((n, T_COLS))
-        end, steps = rollout_robot(pk.P, W, pk.centres, pk.inv_widths, pk.offsets, pk.counts, pk.rho0, pk.mask,
-                                   np.asarray(rho, float), np.asarray(w, float),
+        end, steps = rollout_robot(pk.P, W, pk.grid, pk.reflexes, np.asarray(rho, float), np.asarray(w, float),
                                    math.radians(cfg["robot_sim"]["start_heading_deg"] + h), use_ico, use_rl, tr)
         out.append((END_NAMES[int(end)], tr[:steps + 1]))
     return out

@@ -2,6 +2,7 @@
 random heading, each followed (by the rule check_after) by the success test, trials at fixed
 headings with exploration and learning off that must all reach the goal."""
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -14,7 +15,7 @@ from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
 from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, combination_params, explore_params, mixer_params
-from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, copy, pick
+from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, Learned, copy, pick
 from .world import (
     END_GOAL,
     END_INVALID,
@@ -35,6 +36,9 @@ from .world import (
 # Columns of the per-learning-trial record (R_ZETA: the combination's output weights).
 R_STEPS, R_END, R_TOTAL, R_CHECKS, R_RHO, R_W, R_ZETA = 0, 1, 2, 3, 4, 6, 8
 R_COLS = 10
+# What run_many_robot fills, a row per run: status, the learning trials at the first passed
+# success test, steps, learning trials, goal arrivals, weights (rho, w), records, zetas.
+RobotResults = namedtuple("RobotResults", "status success_trial steps trials arrivals weights recs zetas")
 # Columns of a trajectory trace.
 T_T, T_X, T_Y, T_A, T_PHI_G, T_PHI_B, T_U = range(7)
 T_COLS = 7
@@ -77,13 +81,16 @@ def start_heading(W, seed, run, trial):
 
 
 @njit(cache=True, nogil=True)
-def robot_trial(P, W, centres, inv_widths, offsets, counts, rho0, mask, key, heading, rho, w, v,
-                total, arrivals, s_sig, ico_act, ac_active, check, scratch, trace, zeta):
+def robot_trial(P, W, grid, refl, key, heading, learned, total, arrivals, s_sig, ico_act, ac_active, check, scratch,
+                trace):
     """One trial from the start point at `heading`. check: exploration and ICO learning off, and the
     actor-critic learns only if learn_in_check. trace (steps x T_COLS, or 0 rows) receives the path.
     Returns (end, steps, total, s_sig, arrived): arrived if the trial ended at a terminal step with
     positive reward (a goal arrival, which lowers the exploration). zeta: (zeta_ICO, zeta_RL) of the
     adaptive combination, learned in place outside check trials."""
+    centres, inv_widths, offsets, counts = grid
+    rho0, mask = refl
+    rho, w, v, zeta = learned
     y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, seen = scratch
     before = int(P[L.ICO_TIMING]) == BEFORE_STEP
     dt = P[L.DT]
@@ -164,13 +171,13 @@ def make_scratch(n_centres, counts):
 
 
 @njit(cache=True, nogil=True)
-def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, run, rho, w, v, rec, zeta=None):
-    """One learning run. rec (max_trials x R_COLS, or 0 rows) receives the per-learning-trial record.
-    Returns (status, learning trials at the first passed success test (0: none), total steps,
-    learning trials, goal arrivals); zeta (2) receives the final (zeta_ICO, zeta_RL)."""
-    if zeta is None:
-        zeta = np.empty(2)
-    scratch = make_scratch(centres.shape[0], counts)
+def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
+    """One learning run from the weights `learned` (a Learned, which receives the final ones). rec
+    (max_trials x R_COLS, or 0 rows) receives the per-learning-trial record. Returns (status,
+    learning trials at the first passed success test (0: none), total steps, learning trials, goal
+    arrivals)."""
+    rho, w, zeta = learned.rho, learned.w, learned.zeta
+    scratch = make_scratch(grid.centres.shape[0], grid.counts)
     no_trace = np.empty((0, 7))
     key = stream_key(seed, run, STREAM_EXPLORATION)
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
@@ -198,8 +205,8 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
             ico_act = ico_act and not switched
             ac_active = ac_active and switched
         end, steps, total, s_sig, arrived = robot_trial(
-            P, W, centres, inv_widths, offsets, counts, rho0, mask, key, start_heading(W, seed, run, trial), rho, w,
-            v, total, arrivals, s_sig, ico_act, ac_active, False, scratch, no_trace, zeta)
+            P, W, grid, refl, key, start_heading(W, seed, run, trial), learned, total, arrivals, s_sig, ico_act,
+            ac_active, False, scratch, no_trace)
         trial += 1
         n_all += 1
         if ac_active and arrived:
@@ -215,8 +222,8 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
                 ico_act = ico_on and n_all >= P[L.ICO_START] and not (comb == SEQUENTIAL and switched)
                 ac_active = ac_on and n_all >= P[L.AC_START] and not (comb == SEQUENTIAL and not switched)
                 c_end, _, total, s_sig, _ = robot_trial(
-                    P, W, centres, inv_widths, offsets, counts, rho0, mask, key, W[L.W_HEAD] + checks[j], rho, w, v,
-                    total, arrivals, s_sig, ico_act, ac_active, True, scratch, no_trace, zeta)
+                    P, W, grid, refl, key, W[L.W_HEAD] + checks[j], learned, total, arrivals, s_sig, ico_act,
+                    ac_active, True, scratch, no_trace)
                 n_all += 1
                 if c_end != END_GOAL:
                     break
@@ -242,30 +249,26 @@ def run_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, se
 
 
 @njit(cache=True, nogil=True)
-def run_many_robot(P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs, status,
-                   first, steps, trials, arrivals, weights, recs, zetas):
-    """Runs runs[i] into row i; weights[i] receives (rho, w), zetas[i] (zeta_ICO, zeta_RL); recs is
-    (n, max_trials or 0, R_COLS)."""
-    Mb = n_bases(counts)
+def run_many_robot(P, W, checks, grid, refl, seed, runs, out):
+    """Runs runs[i] into row i of each of out's arrays (a RobotResults)."""
+    # Written through names, not through the record's fields (see cartpole/lane_kernel._lanes).
+    status, first, steps, trials, arrivals, weights, recs, zetas = out
+    Mb = n_bases(grid.counts)
     for i in range(runs.shape[0]):
-        rho = np.zeros(2)
-        w = np.zeros(2)
-        v = np.zeros(Mb)
+        rho, w = np.zeros(2), np.zeros(2)
         status[i], first[i], steps[i], trials[i], arrivals[i] = run_robot(
-            P, W, checks, centres, inv_widths, offsets, counts, rho0, mask, seed, runs[i], rho, w, v, recs[i], zetas[i])
+            P, W, checks, grid, refl, seed, runs[i], Learned(rho, w, np.zeros(Mb), zetas[i]), recs[i])
         weights[i, :2] = rho
         weights[i, 2:] = w
 
 
 @njit(cache=True)
-def rollout_robot(P, W, centres, inv_widths, offsets, counts, rho0, mask, rho, w, heading, use_ico, use_rl,
-                  trace):
+def rollout_robot(P, W, grid, refl, rho, w, heading, use_ico, use_rl, trace):
     """Fixed weights, no exploration, no learning (Figs. 17-20): one trial from the start at
     `heading` [rad]; trace receives the path. Returns (end, steps)."""
-    Mb = n_bases(counts)
     Q = P.copy()
     Q[L.LEARN_CHECK] = 0.0
-    end, steps, _, _, _ = robot_trial(Q, W, centres, inv_widths, offsets, counts, rho0, mask, np.uint64(0), heading,
-                                   rho.copy(), w.copy(), np.zeros(Mb), 0, 0, 0.0, use_ico, use_rl, True,
-                                   make_scratch(centres.shape[0], counts), trace, np.full(2, P[L.ZETA]))
+    learned = Learned(rho.copy(), w.copy(), np.zeros(n_bases(grid.counts)), np.full(2, P[L.ZETA]))
+    end, steps, _, _, _ = robot_trial(Q, W, grid, refl, np.uint64(0), heading, learned, 0, 0, 0.0, use_ico, use_rl,
+                                   True, make_scratch(grid.centres.shape[0], grid.counts), trace)
     return end, steps

@@ -157,3 +157,9 @@ class RobotSim:
 
     def run_summary(self):
         return self.trials.run_summary(self.total)
+
+
+def input_scales(cfg, raw):
+    """The divisors of a learner's inputs (the kernel's rule)."""
+    from .kernel import input_scales as scales
+    return scales(raw)

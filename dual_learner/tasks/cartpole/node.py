@@ -1,0 +1,30 @@
+"""cartpole_sim: the cart-pole of Sec. 5.1 as a node (the protocol in nodes/sim_node.py); its state
+goes out as joint_states (cart: x, x_dot, force; pole: theta, theta_dot)."""
+from sensor_msgs.msg import JointState
+
+from ...nodes import topics
+from ...nodes.sim_node import SimNode
+from ...params import DT
+
+
+class CartPoleSimNode(SimNode):
+    section = "cartpole_sim"
+    task = "cartpole"
+
+    def make_state_publishers(self):
+        self.js_pub = topics.publisher(self, "joint_states")
+
+    def trace_row(self):
+        x, xd, th, thd = self.sim.state
+        return [self.sim.steps * self.sim.P[DT], x, xd, th, thd, 0.0]
+
+    def applied(self, value):
+        return self.sim.force(value)
+
+    def publish_state(self, st):
+        x, xd, th, thd = self.sim.state
+        js = JointState(name=["cart", "pole"], position=[float(x), float(th)],
+                        velocity=[float(xd), float(thd)], effort=[float(self.sim.force(self.command)), 0.0])
+        js.header.stamp = st
+        self.js_pub.publish(js)
+

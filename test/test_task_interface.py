@@ -1,0 +1,74 @@
+"""The Task interface: a task from outside the package (test/point_task, a point mass between two
+walls) is one folder and one registry entry (DUAL_LEARNER_TASKS), and it runs on the batch
+engine, through the in-process roles, and as a graph of separate processes, with no file of the
+package naming it."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from .conftest import ROOT
+
+POINT = os.path.join(ROOT, "test", "data", "point.yaml")
+
+
+def _env(**extra):
+    return {**os.environ, "DUAL_LEARNER_TASKS": "point=test.point_task", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
+            "PYTHONPATH": os.pathsep.join(p for p in (ROOT, os.environ.get("PYTHONPATH")) if p), **extra}
+
+
+@pytest.fixture(scope="module")
+def point_runs():
+    pytest.importorskip("rclpy")
+    r = subprocess.run([sys.executable, "-m", "test.point_task.run_all", POINT, "1"], capture_output=True, text=True,
+                       env=_env(), cwd=ROOT, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def test_the_third_task_is_registered_and_its_section_is_in_the_schema(point_runs):
+    assert point_runs["tasks"] == ["cartpole", "robot", "point"]
+    assert point_runs["section"] == "point_sim"
+
+
+def test_the_engine_runs_the_third_task_and_resumes_its_kept_chunks(point_runs):
+    for learner, runs in point_runs["roles"].items():
+        e = point_runs["engine"][learner]
+        assert e["trials"] == [len(r["steps"]) for r in runs], learner
+        assert e["steps"] == [r["total_steps"] for r in runs], learner
+        assert e["weights"] == [r["weights"][-1][:4] for r in runs], learner
+        assert e["resumed"] == 3 and e["rerun_equal"], learner  # the rerun read every run back
+
+
+def test_the_third_task_learns_as_the_paper_says_its_learners_do(point_runs):
+    # The reflex alone lets the mass hit the wall (the first trial fails in every run); ICO learns
+    # to push back before the reflex fires and holds the mass within a few trials; the
+    # actor-critic alone, with its reward only at the wall, is slower.
+    roles = point_runs["roles"]
+    for learner in roles:
+        assert all(r["steps"][0] < 150 for r in roles[learner]), learner
+    for learner in ("combined", "ico"):
+        assert all(r["status"] == "success" and len(r["steps"]) <= 5 for r in roles[learner]), learner
+    assert sum(len(r["steps"]) for r in roles["actor_critic"]) > sum(len(r["steps"]) for r in roles["ico"])
+    # Exploration differs from run to run: the combined runs' actor weights are not all alike.
+    assert len({tuple(r["weights"][-1][2:4]) for r in roles["combined"]}) == 3
+
+
+def test_the_third_task_runs_as_a_graph_bit_for_bit_equal_to_its_roles(point_runs):
+    g, run = point_runs["graph"], point_runs["roles"]["combined"][1]
+    assert g["nodes"] == ["actor_critic", "ico_learner", "mixer", "point_sim"]
+    assert g["summary"]["status"] == run["status"] and g["summary"]["total_steps"] == run["total_steps"]
+    assert g["steps"] == run["steps"]
+    assert g["weights"] == [w[:4] for w in run["weights"]]  # bitwise: JSON keeps every float's digits
+
+
+def test_an_unknown_or_malformed_task_registration_is_one_clear_line():
+    code = "import dual_learner.config"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                       env=_env(DUAL_LEARNER_TASKS="point"), timeout=120)
+    assert r.returncode != 0 and "DUAL_LEARNER_TASKS: 'point' is not name=module" in r.stderr
+    r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.task_sim", "nope"], capture_output=True, text=True,
+                       cwd=ROOT, env=_env(), timeout=120)
+    assert r.returncode == 2 and "no task 'nope'; the tasks are cartpole, robot, point" in r.stderr
