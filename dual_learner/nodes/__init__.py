@@ -1,5 +1,8 @@
 """ROS 2 nodes: thin wrappers around the roles (dual_learner.roles, tasks/<task>/sim.py):
-parameters in, messages in, a core call, messages out."""
+parameters in, messages in, a core call, messages out. Here: the learners, the mixer, the
+recorder, what every node shares (parameters, messages, topics, runtime, the simulator protocol in
+sim_node), and the executables; each task's own nodes are in its folder (tasks/<task>/node.py),
+reached through the task registry."""
 import os
 import signal
 import sys
