@@ -68,7 +68,11 @@ def test_an_unknown_or_malformed_task_registration_is_one_clear_line():
     code = "import dual_learner.config"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
                        env=_env(DUAL_LEARNER_TASKS="point"), timeout=120)
-    assert r.returncode != 0 and "DUAL_LEARNER_TASKS: 'point' is not name=module" in r.stderr
+    assert r.returncode != 0 and r.stderr == "DUAL_LEARNER_TASKS: 'point' is not name=module\n"
+    r = subprocess.run([sys.executable, "-m", "dual_learner.cli", "--help"], capture_output=True, text=True, cwd=ROOT,
+                       env=_env(DUAL_LEARNER_TASKS="point=test.no_such_task"), timeout=120)
+    assert r.returncode != 0 and r.stderr.startswith("DUAL_LEARNER_TASKS: task 'point': test.no_such_task gives no TASK")
+    assert r.stderr.count("\n") == 1
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.task_sim", "nope"], capture_output=True, text=True,
                        cwd=ROOT, env=_env(), timeout=120)
     assert r.returncode == 2 and "no task 'nope'; the tasks are cartpole, robot, point" in r.stderr

@@ -19,7 +19,8 @@ def _modules():
     for item in filter(None, (s.strip() for s in os.environ.get(ENV, "").split(","))):
         name, sep, module = (s.strip() for s in item.partition("="))
         if not (sep and name and module):
-            raise ValueError(f"{ENV}: {item!r} is not name=module")
+            # Every import of the package reads the registry: a bad entry is one line, not a traceback.
+            raise SystemExit(f"{ENV}: {item!r} is not name=module")
         out[name] = module
     return out
 
@@ -39,7 +40,12 @@ def get(name):
     if task is None:
         if name not in MODULES:
             raise LookupError(f"no task {name!r}; the tasks are {', '.join(MODULES)}")
-        task = importlib.import_module(MODULES[name]).TASK
+        try:
+            task = importlib.import_module(MODULES[name]).TASK
+        except (ImportError, AttributeError) as exc:
+            if name in BUILTIN:
+                raise
+            raise SystemExit(f"{ENV}: task {name!r}: {MODULES[name]} gives no TASK ({exc})") from None
         if task.name != name:
             raise ValueError(f"{MODULES[name]}.TASK is named {task.name!r}, registered as {name!r}")
         _LOADED[name] = task
