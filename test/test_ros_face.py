@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -27,9 +28,24 @@ PAPER = os.path.join(CONFIG, "paper.yaml")
 ICO_RUN = {"/**.use_rl": False, "cartpole_sim.max_trials": 200, "cartpole_sim.max_trial_steps": 400}
 
 
-def _done(g, future, what, timeout=60):
-    g.wait_for(future.done, timeout, what)
-    return future.result()
+# Fast DDS drops a service's response when the client's response reader has not matched the
+# server yet ("failed to send response (timeout): client will not receive response"), although
+# the request arrived: a client that got no answer asks again (seen once in a clean-clone CI run).
+RESEND_S = 5.0
+
+
+def _done(g, ask, what, timeout=60, resend=True):
+    """The answer to a request that ask() sends, sent again every RESEND_S while none came."""
+    deadline = time.monotonic() + timeout
+    future = ask()
+    while True:
+        try:
+            g.wait_for(future.done, min(RESEND_S, deadline - time.monotonic()) if resend else timeout, what)
+            return future.result()
+        except TimeoutError:
+            if not resend or time.monotonic() >= deadline:
+                raise
+            future = ask()
 
 
 def _params(g, node):
@@ -38,10 +54,10 @@ def _params(g, node):
     return c
 
 
-def _call(g, srv_type, name, request, what):
+def _call(g, srv_type, name, request, what, resend=True):
     cli = g.node.create_client(srv_type, f"{g.namespace}/{name}")
     g.wait_for(cli.service_is_ready, 60, f"service {name}")
-    return _done(g, cli.call_async(request), what)
+    return _done(g, lambda: cli.call_async(request), what, resend=resend)
 
 
 def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
@@ -54,7 +70,7 @@ def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
     r = _call(g, SetBool, "cartpole_sim/pause", SetBool.Request(data=True), "pause")
     T = int(r.message.split("(trial ")[1].rstrip(")"))
     ico = _params(g, "ico_learner")
-    res = _done(g, ico.set_parameters([Parameter("mu", value=0.0)]), "set mu").results[0]
+    res = _done(g, lambda: ico.set_parameters([Parameter("mu", value=0.0)]), "set mu").results[0]
     assert res.successful, res.reason
     assert _call(g, Trigger, "cartpole_sim/resume", Trigger.Request(), "resume").success
     g.wait_for(lambda: len(rho) >= T + 4, 120, "four more trials")
@@ -62,19 +78,19 @@ def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
     assert len(after) == 1, after
     assert rho[T - 1].position[0] > rho[T - 2].position[0]  # it was learning until then
     assert "set mu = 0.0" in g.log("ico_learner")
-    got = _done(g, ico.get_parameters(["mu"]), "get mu").values[0]
+    got = _done(g, lambda: ico.get_parameters(["mu"]), "get mu").values[0]
     assert got.type == ParameterType.PARAMETER_DOUBLE and got.double_value == 0.0
     # An integer for a float is taken as the float; out of range and read-only are refused with a reason.
-    res = _done(g, ico.set_parameters([Parameter("mu", value=0)]), "set mu 0").results[0]
+    res = _done(g, lambda: ico.set_parameters([Parameter("mu", value=0)]), "set mu 0").results[0]
     assert res.successful, res.reason
-    res = _done(g, ico.set_parameters([Parameter("mu", value=-5)]), "set mu -5").results[0]
+    res = _done(g, lambda: ico.set_parameters([Parameter("mu", value=-5)]), "set mu -5").results[0]
     assert not res.successful and "mu" in res.reason and "range" in res.reason
-    res = _done(g, ico.set_parameters([Parameter("n_inputs", value=3)]), "set n_inputs").results[0]
+    res = _done(g, lambda: ico.set_parameters([Parameter("n_inputs", value=3)]), "set n_inputs").results[0]
     assert not res.successful and "read-only" in res.reason
     sim = _params(g, "cartpole_sim")
-    res = _done(g, sim.set_parameters([Parameter("dt", value=0.02)]), "set dt").results[0]
+    res = _done(g, lambda: sim.set_parameters([Parameter("dt", value=0.02)]), "set dt").results[0]
     assert not res.successful and "read-only" in res.reason
-    got = _done(g, sim.get_parameters(["dt"]), "get dt").values[0]
+    got = _done(g, lambda: sim.get_parameters(["dt"]), "get dt").values[0]
     assert got.double_value == 0.01
 
 
@@ -85,10 +101,10 @@ def test_every_parameter_has_a_value(ros_graph, node):
     g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 2, "cartpole_sim.max_trial_steps": 50,
                                     "cartpole_sim.shutdown_on_done": False})
     c = _params(g, node)
-    names = _done(g, c.list_parameters([], 10), "list").result.names
+    names = _done(g, lambda: c.list_parameters([], 10), "list").result.names
     expected = set(config.params_of(node))
     assert expected <= set(names)
-    values = _done(g, c.get_parameters(names), "get").values
+    values = _done(g, lambda: c.get_parameters(names), "get").values
     missing = [n for n, v in zip(names, values) if v.type == ParameterType.PARAMETER_NOT_SET]
     assert not missing
     if node == "ico_learner":
@@ -220,7 +236,7 @@ def test_services_pause_resume_reset_and_save(ros_graph, tmp_path):
     assert r.success
     g.wait_for(lambda: max(step_of(m) for m in obs) > paused_at + 20, 60, "steps after resume")
     k = len(g.trials)
-    r = _call(g, Trigger, "cartpole_sim/reset_run", Trigger.Request(), "reset_run")
+    r = _call(g, Trigger, "cartpole_sim/reset_run", Trigger.Request(), "reset_run", resend=False)  # not idempotent
     assert r.success
     # The run starts again at trial 0 (the old run was past trial 1).
     g.wait_for(lambda: any(json.loads(m.data)["trial"] == 0 for m in g.trials[k:]), 120, "trial 0 again")

@@ -26,6 +26,9 @@ from ...nodes.sim_node import LEAVE_ACK_S, WAIT_NOTE_S, trial_stats_msg
 from .bridge import DONE, RESET, RUN, TURN, BaseBridge
 
 STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
+# A reset request unanswered this long is sent again: Fast DDS drops a service's response when the
+# client's response reader has not matched yet ("client will not receive response").
+RESET_RESEND_S = 5.0
 
 
 def yaw_of(q):
@@ -49,6 +52,7 @@ class BaseBridgeNode(SchemaNode):
         self.stopped_at = 0.0    # the last zero Twist while blind (wall clock)
         self.reset_future = None
         self.reset_asked = 0.0
+        self.reset_sent = 0.0
         self.pending = None      # stamp of the observation awaiting its command
         self.latency = []        # odom in -> cmd_vel out [s], per command (bench_bridge.py)
         self.ticks = self.late = 0  # observations that wanted a command, and those whose command came late
@@ -176,8 +180,12 @@ class BaseBridgeNode(SchemaNode):
                         "behaviour's service)")
                 return
             self.reset_future = self.reset_client.call_async(self.reset_type.Request())
+            self.reset_sent = time.monotonic()
             return
         if not self.reset_future.done():
+            if time.monotonic() - self.reset_sent > RESET_RESEND_S:
+                self.get_logger().warning(f"no answer from the reset service in {RESET_RESEND_S:.0f} s: asking again")
+                self.reset_future = None
             return
         if br.at_start(self.pose):
             self.reset_future = None
