@@ -165,10 +165,10 @@ def _jobs(sw, out):
     task = tasks.get(sw.task)
     chunk_dir = os.path.join(out, "chunks")
     jobs = []
+    runs = np.arange(sw.runs if sw.run_inits is None else len(sw.run_inits))
     for i, (_, over, _) in enumerate(sw.variants):
         cfg = sw.base.with_overrides(over)
         for learner in sw.learners:
-            runs = np.arange(sw.runs if sw.run_inits is None else len(sw.run_inits))
             jobs.append(task.load("batch").sweep_job(learner_cfg(cfg, learner), sw.run_inits, runs, chunk=task.chunk,
                                                      label=f"sweep {i + 1} {learner}", chunk_dir=chunk_dir))
     return jobs

@@ -37,7 +37,6 @@ class Task:
     runs: int = 5         # a sweep file's runs per learner and point when it names none
     executable: str = ""  # its installed simulator executable; empty: `task_sim <name>`
     add_bases: bool = False  # its kernel runs actor_critic.add_bases
-    learners: dict = field(default_factory=lambda: dict(LEARNERS))
     nodes: dict = field(default_factory=dict)  # its other nodes: executable -> "module:name"
 
     def load(self, part):

@@ -12,12 +12,12 @@ def main(path, graph_run):
     from dual_learner import config, tasks
     from dual_learner.engine.sweep import LAST_SWEEP
     from dual_learner.roles import run_in_process
-    from dual_learner.tasks.task import learner_cfg
+    from dual_learner.tasks.task import LEARNERS, learner_cfg
 
     from .batch import run_point_batch
     cfg = config.load(path)
     out = {"tasks": list(tasks.names()), "section": config.sim_section(cfg), "roles": {}, "engine": {}}
-    for learner in tasks.of(cfg).learners:
+    for learner in LEARNERS:
         c = learner_cfg(cfg, learner)
         runs = []
         for r in range(3):

@@ -77,10 +77,7 @@ def run_one(P, grid, refl, seed, run, x_init, th_init, learned, rec, code):
     for d in range(D):
         inv_w[d] = inv_widths[offsets[d]] / P[L.ADD_WIDTH]
     ext = Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), P[L.ADD_ACT], P[L.ADD_TD])
-    # Scratch for the critic's factors (outer and inner blocks, and the added bases' activations),
-    # old and new state; the inputs (raw, scaled, ICO, actor, critic); the reflex now, next and
-    # last seen. Allocated here and kept alive here, so that _run may use views of them without
-    # an owner.
+    # Allocated and kept alive here, so that _run may use views of them without an owner.
     n_f = scratch_size(counts, K)
     scratch = Scratch(np.empty(n_f), np.empty(n_f), np.empty(n_e), np.empty(n_e), np.empty(4), np.empty(4),
                       np.empty(4), np.empty(4), np.empty(4), np.zeros(1), np.zeros(1), np.zeros(1))
