@@ -1,7 +1,20 @@
-"""Lockstep rate of the four-process cart-pole graph (not a test), beside a bare rclpy chain of
-the same hops measured in the same run: source -> two echoes -> joiner -> source."""
+"""Lockstep rate of the four-process graphs (not a test), each beside a bare rclpy chain of the
+same hops measured in the same run: source -> two echoes -> joiner -> source, with the graph's
+message types, QoS and contents (dual_learner/tools/bare_chain.py). The machine's speed drifts by
+tens of percent within minutes, so the measurements are interleaved in rounds and every ratio is
+of a graph and the chain measured next to it.
+
+    python scripts/bench_graph.py [--seconds 15] [--rounds 3]
+    python scripts/bench_graph.py --ab ../other-checkout [--rounds 4]   # this code / other, paired
+
+--ab runs the cart-pole graph of this checkout and of another one alternately (A B B A ...) on
+both executors and prints this / other per pair: the measure of one change to the nodes.
+--set / --other-set give parameters to this side or the other (`--ab . --other-set
+cartpole_sim.state_every=1000000`: the cost of joint_states each step).
+"""
 import argparse
 import os
+import statistics
 import subprocess
 import sys
 import time
@@ -11,67 +24,116 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from dual_learner.tools.harness import Graph, held_domain  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+TASKS = {  # the experiment file and what keeps its run going for the whole window
+    "cartpole": ("paper.yaml", {"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
+                                "cartpole_sim.init_theta_deg": 0.0}),
+    "robot": ("robot.yaml", {"robot_sim.max_trials": 100000, "robot_sim.stop_on_success": False}),
+}
 
 
-def graph_rate(seconds, extra=None, executor="events"):
+def graph_rate(seconds, task="cartpole", executor="events", extra=None, tree=None):
     """Steps per second from /clock (the simulator's time, published every clock_every steps), so
-    that the measurement neither depends on trials ending (from (0, 0) one trial can last 50,000
-    steps) nor adds a per-step subscriber to the graph."""
+    that the measurement neither depends on trials ending nor adds a per-step subscriber to the
+    graph. tree: another checkout whose nodes to run (its package first on the path)."""
     from rosgraph_msgs.msg import Clock
+    file, keep = TASKS[task]
+    saved = dict(os.environ)
     os.environ["DUAL_LEARNER_EXECUTOR"] = executor
-    with Graph(os.path.join(ROOT, "config", "paper.yaml"),
-               overrides={"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
-                          "cartpole_sim.init_theta_deg": 0.0, **(extra or {})}) as g:
-        dt = g.cfg["cartpole_sim"]["dt"]
-        marks = []
-        g.node.create_subscription(Clock, "/clock", lambda m: marks.append(
-            (time.monotonic(), m.clock.sec + 1e-9 * m.clock.nanosec)), 100)
-        g.wait_for(lambda: len(marks) >= 20, 90, "graph running")
-        t0, s0 = marks[-1]
-        g.wait_for(lambda: marks[-1][0] - t0 >= seconds, seconds + 60, "the measuring window")
-        t1, s1 = marks[-1]
-        return (s1 - s0) / dt / (t1 - t0)
-
-
-def bare_rate(seconds, executor="default"):
-    with held_domain() as dom:
-        return _bare_rate(seconds, executor, dom)
-
-
-def _bare_rate(seconds, executor, dom):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    mod = [sys.executable, "-m", "dual_learner.tools.bare_chain"]
-    kind = ["--executor", executor]
-    others = [subprocess.Popen(mod + [r] + kind, env=env, cwd=ROOT) for r in ("echo_a", "echo_b", "join")]
+    if tree:
+        os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (os.path.abspath(tree), saved.get("PYTHONPATH")) if p)
     try:
-        out = subprocess.run(mod + ["source", str(seconds)] + kind, env=env, cwd=ROOT, capture_output=True, text=True,
-                             timeout=seconds + 60).stdout
+        with Graph(os.path.join(tree or ROOT, "config", file), overrides={**keep, **(extra or {})}) as g:
+            dt = g.cfg[f"{task}_sim"]["dt"]
+            marks = []
+            g.node.create_subscription(Clock, "/clock", lambda m: marks.append(
+                (time.monotonic(), m.clock.sec + 1e-9 * m.clock.nanosec)), 100)
+            g.wait_for(lambda: len(marks) >= 20, 120, "graph running")
+            t0, s0 = marks[-1]
+            g.wait_for(lambda: marks[-1][0] - t0 >= seconds, seconds + 60, "the measuring window")
+            t1, s1 = marks[-1]
+            return (s1 - s0) / dt / (t1 - t0)
     finally:
-        for p in others:
-            p.terminate()
-            p.wait(10)
+        os.environ.clear()
+        os.environ.update(saved)
+
+
+def bare_rate(seconds, executor="default", shape="graph"):
+    with held_domain() as dom:
+        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+        mod = [sys.executable, "-m", "dual_learner.tools.bare_chain"]
+        kind = ["--executor", executor, "--shape", shape]
+        others = [subprocess.Popen(mod + [r] + kind, env=env, cwd=ROOT) for r in ("echo_a", "echo_b", "join")]
+        try:
+            out = subprocess.run(mod + ["source", str(seconds)] + kind, env=env, cwd=ROOT, capture_output=True,
+                                 text=True, timeout=seconds + 60).stdout
+        finally:
+            for p in others:
+                p.terminate()
+                p.wait(10)
     n, t = out.split()[2], out.split()[6]
     return int(n) / float(t)
 
 
+EXECUTORS = (("events", "events", "EventsExecutor"), ("single", "default", "default executor"))
+
+
+def stats(xs):
+    return f"median {statistics.median(xs):.2f} (range {min(xs):.2f}-{max(xs):.2f}, {len(xs)} rounds)"
+
+
+def against_bare(args):
+    rates = {}
+    for r in range(args.rounds):
+        for g_exe, b_exe, _ in EXECUTORS:
+            runs = [(("bare", b_exe), lambda: bare_rate(args.seconds, b_exe)),
+                    (("bare one", b_exe), lambda: bare_rate(args.seconds, b_exe, "one"))]
+            runs += [((t, g_exe), lambda t=t: graph_rate(args.seconds, t, g_exe)) for t in args.tasks]
+            for key, fn in runs:
+                rates.setdefault(key, []).append(fn())
+        print(f"round {r + 1}: " + ", ".join(f"{k[0]} {k[1]} {v[-1]:.0f}" for k, v in rates.items()), flush=True)
+    print()
+    for g_exe, b_exe, label in EXECUTORS:
+        bare, one = rates[("bare", b_exe)], rates[("bare one", b_exe)]
+        print(f"{label}: bare chain, the graph's messages   {statistics.median(bare):6.0f} round trips/s")
+        print(f"{label}: bare chain, one number a message {statistics.median(one):6.0f} round trips/s")
+        for task in args.tasks:
+            g = rates[(task, g_exe)]
+            print(f"{label}: {task} graph {statistics.median(g):6.0f} steps/s; graph / bare chain "
+                  f"{stats([a / b for a, b in zip(g, bare)])} (goal >= 0.9)")
+
+
+def ab(args):
+    ratios = {}
+    for r in range(args.rounds):
+        order = (None, args.ab) if r % 2 == 0 else (args.ab, None)
+        for exe, _, label in EXECUTORS:
+            got = {tree: graph_rate(args.seconds, "cartpole", exe, extra=args.set if tree is None else args.other_set,
+                                    tree=tree) for tree in order}
+            ratios.setdefault(label, []).append(got[None] / got[args.ab])
+            print(f"round {r + 1}, {label}: this {got[None]:.0f}, other {got[args.ab]:.0f} steps/s, "
+                  f"this / other {ratios[label][-1]:.3f}", flush=True)
+    for label, xs in ratios.items():
+        print(f"{label}: this / other {stats(xs)}")
+
+
 def main():
-    ap = argparse.ArgumentParser(description=__doc__)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seconds", type=float, default=15.0)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--tasks", nargs="+", default=["cartpole", "robot"], choices=sorted(TASKS))
+    ap.add_argument("--ab", metavar="CHECKOUT", help="compare this checkout's cart-pole graph with another's")
+    ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", help="parameters of this side (--ab)")
+    ap.add_argument("--other-set", nargs="+", default=[], metavar="KEY=VALUE", help="parameters of the other side")
     args = ap.parse_args()
-    bare = bare_rate(args.seconds)
-    bare_ev = bare_rate(args.seconds, "events")
-    graph = graph_rate(args.seconds)
-    lean = graph_rate(args.seconds, {"cartpole_sim.state_every": 10})
-    single = graph_rate(args.seconds, executor="single")
-    print(f"bare 4-process rclpy chain, rclpy.spin (default executor): {bare:6.0f} round trips/s")
-    print(f"bare 4-process rclpy chain, EventsExecutor               : {bare_ev:6.0f} round trips/s")
-    print(f"lockstep graph (EventsExecutor), joint_states each step  : {graph:6.0f} steps/s "
-          f"({graph / 100:.1f}x real time), graph / bare = {graph / bare:.2f} (goal >= 1.0), "
-          f"graph / bare on EventsExecutor = {graph / bare_ev:.2f}")
-    print(f"lockstep graph (EventsExecutor), joint_states every 10   : {lean:6.0f} steps/s, "
-          f"graph / bare = {lean / bare:.2f}")
-    print(f"lockstep graph (SingleThreadedExecutor), each step       : {single:6.0f} steps/s, "
-          f"graph / bare = {single / bare:.2f}")
+    import yaml
+    for k in ("set", "other_set"):
+        setattr(args, k, {a.partition("=")[0]: yaml.safe_load(a.partition("=")[2]) for a in getattr(args, k)})
+    if args.ab:
+        if not os.path.isdir(os.path.join(args.ab, "dual_learner")):
+            ap.error(f"{args.ab}: not a checkout of dual_learner")
+        ab(args)
+    else:
+        against_bare(args)
 
 
 if __name__ == "__main__":

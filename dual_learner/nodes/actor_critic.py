@@ -7,7 +7,7 @@ import sys
 from ..roles import ActorCritic
 from . import topics
 from .learner import LearnerNode
-from .messages import labelled, stamp_key
+from .messages import stamp_key
 from .runtime import run_node
 
 
@@ -17,21 +17,20 @@ class ActorCriticNode(LearnerNode):
 
     def __init__(self, args, context=None):
         super().__init__("actor_critic", args, context)
-        self.adaptive = self.cfg["mixer"]["combination"] == "adaptive"
         self.trial_end = None   # stamp key of the last trial-end observation
         self.ico_rho = {}       # stamp key -> ICO's weights at that trial end
         self.pending = None     # the switch's observation, until ICO's weights arrive
         if self.learner.handover.sequential:
             topics.subscription(self, "ico_weights", self.on_ico_weights)
 
-    def ready(self, obs, msg):
+    def ready(self, obs, key, raw):
         if obs.last:
-            self.trial_end = stamp_key(msg.header.stamp)
+            self.trial_end = key
         if not self.learner.takes_over(obs):
             return True
         rho = self.ico_rho.get(self.trial_end)
         if rho is None:
-            self.pending = msg
+            self.pending = raw
             return False
         self.learner.take_ico_weights(rho)
         self.ico_rho.clear()
@@ -45,13 +44,17 @@ class ActorCriticNode(LearnerNode):
             m, self.pending = self.pending, None
             self.on_observation(m)
 
-    def output_message(self, msg, o, obs):
-        if not self.adaptive:
-            return super().output_message(msg, o, obs)
-        return labelled(msg.header.stamp, ["o_rl", "active", "delta"], [o, float(self.active(obs)), self.learner.delta])
+    def output_names(self):
+        self.adaptive = self.cfg["mixer"]["combination"] == "adaptive"
+        return ["o_rl", "active", "delta"] if self.adaptive else ["o_rl", "active"]
 
-    def last_output(self, msg, obs):
-        return self.output_message(msg, 0.0, obs) if self.adaptive else None
+    def output_bytes(self, key, o, obs):
+        if not self.adaptive:
+            return super().output_bytes(key, o, obs)
+        return self.out_layout.encode(key, (o, float(self.active(obs)), self.learner.delta))
+
+    def last_output(self, key, obs):
+        return self.output_bytes(key, 0.0, obs) if self.adaptive else None
 
     def make_learner(self, saved):
         n = self.cfg[self.section]["n_inputs"]

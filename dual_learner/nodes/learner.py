@@ -6,7 +6,7 @@ from std_srvs.srv import Trigger
 
 from ..io import atomic_save
 from . import topics
-from .messages import labelled, load_npz, parse_observation, stamp_key
+from .messages import ObservationReader, labelled, layout, load_npz, stamp_of
 from .parameters import ParamError, SchemaNode
 
 
@@ -28,7 +28,9 @@ class LearnerNode(SchemaNode):
             self.get_logger().info(f"weights loaded from {self.path}")
         self.out_pub = topics.publisher(self, self.output)
         self.w_pub = topics.publisher(self, self.output.replace("o_", "") + "_weights")
-        topics.subscription(self, "observation", self.on_observation)
+        self.reader = ObservationReader(self.n_inputs)
+        self.out_layout = layout(self.output_names())
+        topics.subscription(self, "observation", self.on_observation, raw=True)
         self.last_key = None
         self.last_out = None
         self.create_service(Trigger, "~/save_weights", self.on_save_weights)
@@ -42,40 +44,44 @@ class LearnerNode(SchemaNode):
         resp.success, resp.message = True, f"weights saved to {self.path}"
         return resp
 
-    def on_observation(self, msg):
-        key = stamp_key(msg.header.stamp)
+    def on_observation(self, raw):
+        """raw: the serialised observation (messages.ObservationReader)."""
+        try:
+            key, obs = self.reader.read(raw)
+        except ValueError as exc:
+            self.get_logger().error(f"malformed observation dropped: {exc}")
+            return
         if key == self.last_key:
             # A re-sent observation: answer again, do not learn twice.
             if self.last_out is not None:
                 self.out_pub.publish(self.last_out)
             return
-        try:
-            obs = parse_observation(msg, self.n_inputs)
-        except ValueError as exc:
-            self.get_logger().error(f"malformed observation dropped: {exc}")
-            return
-        if not self.ready(obs, msg):
+        if not self.ready(obs, key, raw):
             return  # held until what the step needs has arrived (ready() resumes it)
         self.last_key = key
         o = self.learner.on_observation(obs)
         if obs.last:
-            self.last_out = self.last_output(msg, obs)
+            self.last_out = self.last_output(key, obs)
             if self.last_out is not None:
                 self.out_pub.publish(self.last_out)
             self.save()
-            self.w_pub.publish(labelled(msg.header.stamp, self.weight_names, self.weights()))
+            self.w_pub.publish(labelled(stamp_of(key), self.weight_names, self.weights()))
             return
-        self.last_out = self.output_message(msg, o, obs)
+        self.last_out = self.output_bytes(key, o, obs)
         self.out_pub.publish(self.last_out)
 
-    def ready(self, obs, msg):
+    def ready(self, obs, key, raw):
         return True
 
-    def output_message(self, msg, o, obs):
-        return labelled(msg.header.stamp, [self.output, "active"], [o, float(self.active(obs))])
+    def output_names(self):
+        return [self.output, "active"]
 
-    def last_output(self, msg, obs):
-        """A message for a trial's last observation (which needs no command), or None."""
+    def output_bytes(self, key, o, obs):
+        """The step's output, serialised (messages.Layout), stamped like its observation."""
+        return self.out_layout.encode(key, (o, float(self.active(obs))))
+
+    def last_output(self, key, obs):
+        """The output for a trial's last observation (which needs no command), or None."""
         return None
 
     def retune(self):

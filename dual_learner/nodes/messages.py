@@ -1,9 +1,20 @@
 """The per-step messages: the labelled observation (sensor_msgs/JointState, one name per number),
-the learners' outputs and the command, and the JSON summaries."""
+the learners' outputs and the command, and the JSON summaries.
+
+The per-step JointStates go over the wire as their serialised bytes (`Layout`): built once for
+their names, each step's stamp and numbers written into the bytes, and read back by offset. A
+rclpy message object costs far more than the bytes: making and converting one (`JointState()`,
+its properties' checks, and the C conversion at publish and at take) was most of a node's own
+Python per step. The bytes are the standard CDR a rclpy publisher sends (padding zeroed), so
+every tool reads them as the same JointState; what does not match the layout byte for byte (a
+foreign publisher's padding, other names) is deserialised the ordinary way."""
 import json
+import struct
 from array import array
 
 import numpy as np
+from builtin_interfaces.msg import Time
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
@@ -24,12 +35,142 @@ def stamp_key(stamp):
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+def stamp_of(key):
+    """The builtin_interfaces/Time of a stamp key (ns)."""
+    sec, ns = divmod(key, 1_000_000_000)
+    return Time(sec=sec, nanosec=ns)
+
+
+_CDR_LE = b"\x00\x01\x00\x00"  # the encapsulation rmw_fastrtps writes: plain CDR, little endian
+
+
+class Layout:
+    """A sensor_msgs/JointState with fixed names and positions only, as serialised bytes."""
+
+    def __init__(self, names):
+        self.names = list(names)
+        b = bytearray(struct.pack("<iII", 0, 0, 1)) + b"\0"  # stamp, frame_id "" (length 1: its NUL)
+        b += bytes(-len(b) % 4) + struct.pack("<I", len(self.names))
+        for name in self.names:
+            e = name.encode()
+            b += bytes(-len(b) % 4) + struct.pack("<I", len(e) + 1) + e + b"\0"
+        b += bytes(-len(b) % 4) + struct.pack("<I", len(self.names))
+        b += bytes(-len(b) % 8)  # (CDR aligns to the payload's start, after the encapsulation)
+        self.at = 4 + len(b)  # where the numbers start
+        b += bytes(8 * len(self.names)) + struct.pack("<II", 0, 0)  # positions, no velocity, no effort
+        self.buf = bytearray(_CDR_LE + b)
+        self.size = len(self.buf)
+        self.values = np.frombuffer(self.buf, dtype="<f8", count=len(self.names), offset=self.at)
+        self.head = bytes(self.buf[12:self.at])  # everything between the stamp and the numbers
+
+    def encode(self, key, values):
+        """The message's bytes, stamped `key` (ns), with `values` (one per name)."""
+        struct.pack_into("<iI", self.buf, 4, *divmod(key, 1_000_000_000))
+        self.values[:] = values
+        return bytes(self.buf)
+
+    def decode(self, raw):
+        """(stamp key, the numbers as a new array) of bytes in this layout, else None."""
+        if len(raw) < self.size or raw[:4] != _CDR_LE or raw[12:self.at] != self.head:
+            return None
+        sec, ns = struct.unpack_from("<iI", raw, 4)
+        return sec * 1_000_000_000 + ns, np.frombuffer(raw, dtype="<f8", count=len(self.names), offset=self.at).copy()
+
+    def message(self, key, values):
+        """The same as a rclpy message (for code that wants one)."""
+        return labelled(stamp_of(key), self.names, values)
+
+
+_BY_NAMES = {}
+
+
+def layout(names):
+    """The one Layout of these names."""
+    names = tuple(names)
+    lay = _BY_NAMES.get(names)
+    if lay is None:
+        lay = _BY_NAMES[names] = Layout(names)
+    return lay
+
+
+def read_labelled(raw, lay):
+    """(stamp key, names, numbers) of a serialised JointState: by offset if it is in the layout
+    `lay`, else deserialised (any names; ValueError if the bytes are no JointState, or names and
+    positions differ in number)."""
+    got = lay.decode(raw)
+    if got is not None:
+        return got[0], lay.names, got[1]
+    try:
+        msg = deserialize_message(raw, JointState)
+    except Exception as exc:  # rclpy raises its own error types for bad bytes
+        raise ValueError(f"not a JointState: {exc}") from None
+    if msg.name and len(msg.name) != len(msg.position):
+        raise ValueError(f"{len(msg.name)} names but {len(msg.position)} values")
+    return stamp_key(msg.header.stamp), list(msg.name), np.array(msg.position, dtype=float)
+
+
 def observation_names(n_inputs, n_reflexes):
     return ([f"x_{k + 1}" for k in range(n_inputs)] + [f"z_{k + 1}" for k in range(n_inputs)]
             + [f"reflex_{r + 1}" for r in range(n_reflexes)] + list(OBS_SCALARS))
 
 
 _LAYOUTS = {}
+
+
+def observation_layout(n_inputs, n_reflexes):
+    return layout(_LAYOUTS.get((n_inputs, n_reflexes))
+                  or _LAYOUTS.setdefault((n_inputs, n_reflexes), observation_names(n_inputs, n_reflexes)))
+
+
+class ObservationReader:
+    """The learners' and the mixer's reading of the serialised observation: by offset when it is
+    in the layout of the last one read (every step of a graph), else deserialised and checked
+    name by name (parse_observation)."""
+
+    def __init__(self, n_inputs):
+        self.n_inputs = n_inputs
+        self.lay = None
+
+    def read(self, raw):
+        """(stamp key, Observation); ValueError naming what is wrong."""
+        got = self.lay.decode(raw) if self.lay is not None else None
+        if got is not None:
+            return got[0], observation_from(got[1], self.n_inputs, self.n_ref)
+        try:
+            msg = deserialize_message(raw, JointState)
+        except Exception as exc:
+            raise ValueError(f"not a JointState: {exc}") from None
+        obs = parse_observation(msg, self.n_inputs)
+        self.n_ref = len(obs.reflex)
+        self.lay = observation_layout(self.n_inputs, self.n_ref)
+        return stamp_key(msg.header.stamp), obs
+
+
+def observation_from(p, n_inputs, n_ref):
+    """An Observation of the numbers in the observation's order (views of p, which is the
+    Observation's own)."""
+    k = 2 * n_inputs + n_ref
+    reward, first, terminal, last, check, trial, step = p[k:].tolist()
+    return Observation(p[:n_inputs], p[n_inputs:2 * n_inputs], p[2 * n_inputs:k], reward, bool(first),
+                       bool(terminal), bool(last), bool(check), int(trial), int(step))
+
+
+def observation_values(obs, out):
+    """The observation's numbers in its order, written into out."""
+    n, r = len(obs.raw), len(obs.reflex)
+    out[:n] = obs.raw
+    out[n:2 * n] = obs.scaled
+    out[2 * n:2 * n + r] = obs.reflex
+    out[2 * n + r:] = (obs.reward, obs.first, obs.terminal, obs.last, obs.check, obs.trial, obs.step)
+    return out
+
+
+def observation_bytes(key, obs):
+    """The serialised observation stamped `key` (ns)."""
+    lay = observation_layout(len(obs.raw), len(obs.reflex))
+    struct.pack_into("<iI", lay.buf, 4, *divmod(key, 1_000_000_000))
+    observation_values(obs, lay.values)
+    return bytes(lay.buf)
 
 
 def parse_observation(msg, n_inputs):

@@ -6,7 +6,7 @@ import sys
 
 from ..roles import Mixer
 from . import topics
-from .messages import labelled, parse_observation, stamp_key
+from .messages import ObservationReader, labelled, layout, read_labelled, stamp_of
 from .parameters import SchemaNode
 from .runtime import run_node
 
@@ -23,12 +23,16 @@ class MixerNode(SchemaNode):
         self.sent = {}       # stamp -> the command message (None: a trial's end), for re-sends
         self.checked = False
         self.cmd_pub = topics.publisher(self, "command")
+        self.cmd_layout = layout(["o_com"])
+        # The layouts the learners send (messages.Layout); another is read by its names.
+        self.layouts = {"o_ico": layout(["o_ico", "active"]),
+                        "o_rl": layout(["o_rl", "active", "delta"] if self.mixer.adaptive else ["o_rl", "active"])}
         for topic in self.need:
-            topics.subscription(self, topic, lambda m, t=topic: self.on_output(t, m))
+            topics.subscription(self, topic, lambda m, t=topic: self.on_output(t, m), raw=True)
         if self.mixer.adaptive:
-            self.n_inputs = self.cfg["ico_learner"]["n_inputs"]
+            self.reader = ObservationReader(self.cfg["ico_learner"]["n_inputs"])
             self.z_pub = topics.publisher(self, "mixer_weights")
-            topics.subscription(self, "observation", lambda m: self.on_output("observation", m))
+            topics.subscription(self, "observation", lambda m: self.on_output("observation", m), raw=True)
         self.follow_run_end()
 
     def retune(self):
@@ -45,27 +49,28 @@ class MixerNode(SchemaNode):
                     f"node of the graph needs the same {flag} (-p {flag}:=false on each, a /** entry in a "
                     f"--params-file given to each, or the launch argument {flag}:=false)")
 
-    def on_output(self, topic, msg):
+    def on_output(self, topic, raw):
+        """raw: a learner's serialised output or the observation (messages.Layout)."""
         if not self.checked:
             self.check_switches()
-        key = stamp_key(msg.header.stamp)
+        try:
+            if topic == "observation":
+                key, got = self.reader.read(raw)
+            else:
+                key, names, values = read_labelled(raw, self.layouts[topic])
+                d = dict(zip(names, values.tolist()))
+                if topic not in d:
+                    raise ValueError(f"no entry {topic}")
+                got = (d[topic], bool(d.get("active", 1.0)), d.get("delta", 0.0))
+        except ValueError as exc:
+            self.get_logger().error(f"malformed {topic} dropped: {exc}")
+            return
         if key in self.sent:
             if self.sent[key] is not None:
                 self.cmd_pub.publish(self.sent[key])  # a re-sent output: the same command again
             return
         slot = self.held.setdefault(key, {})
-        if topic == "observation":
-            try:
-                slot[topic] = parse_observation(msg, self.n_inputs)
-            except ValueError as exc:
-                self.get_logger().error(f"malformed observation dropped: {exc}")
-                return
-        else:
-            d = dict(zip(msg.name, msg.position))
-            if topic not in d:
-                self.get_logger().error(f"malformed {topic} dropped")
-                return
-            slot[topic] = (d[topic], bool(d.get("active", 1.0)), d.get("delta", 0.0))
+        slot[topic] = got
         obs = slot.get("observation")
         if self.mixer.adaptive:
             # The update from this observation (and the TD error of the step into it) comes before
@@ -74,15 +79,14 @@ class MixerNode(SchemaNode):
                 return
             self.mixer.adapt(obs, slot["o_rl"][2])
             if obs.last:
-                self.z_pub.publish(labelled(msg.header.stamp, ["zeta_ico", "zeta_rl"], self.mixer.zeta))
+                self.z_pub.publish(labelled(stamp_of(key), ["zeta_ico", "zeta_rl"], self.mixer.zeta))
                 self._done(key, None)
                 return
         elif len(slot) < len(self.need):
             return
         o_ico, a_ico, _ = slot.get("o_ico", (0.0, False, 0.0))
         o_rl, a_rl, _ = slot.get("o_rl", (0.0, False, 0.0))
-        cmd = labelled(msg.header.stamp, ["o_com"],
-                       [self.mixer.combine(o_ico, o_rl, a_ico, a_rl, obs is not None and obs.check)])
+        cmd = self.cmd_layout.encode(key, (self.mixer.combine(o_ico, o_rl, a_ico, a_rl, obs is not None and obs.check),))
         self.cmd_pub.publish(cmd)
         self._done(key, cmd)
 

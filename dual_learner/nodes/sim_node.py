@@ -16,7 +16,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from .. import tasks
 from . import topics
-from .messages import json_msg, observation_msg, stamp_key
+from .messages import json_msg, layout, observation_bytes, read_labelled
 from .parameters import SchemaNode
 from .runtime import wait_acked
 
@@ -67,11 +67,12 @@ class SimNode(SchemaNode):
                                                                   ("o_rl", self.cfg["mixer"]["use_rl"])) if on]
         self.clock_pub = topics.publisher(self, "/clock")
         self.obs_pub = topics.publisher(self, "observation")
-        self.make_state_publishers()
+        self.state_pubs = self.make_state_publishers()
         self.trial_pub = topics.publisher(self, "trial_summary")
         self.stats_pub = topics.publisher(self, "trial_stats")
         self.run_pub = topics.publisher(self, "run_summary")
-        topics.subscription(self, "command", self.on_command)
+        self.cmd_layout = layout(["o_com"])
+        topics.subscription(self, "command", self.on_command, raw=True)
         self.pending = None  # stamp of the observation awaiting its command
         self.sent_at = 0.0
         self.started = False
@@ -167,24 +168,32 @@ class SimNode(SchemaNode):
         return resp
 
     def publish_step(self):
-        st = self.stamp()
+        key = self.tick * self.dt_ns
         obs = self.sim.observation()
         # The observation first: the learners start on it while the rest is published.
-        self.obs_pub.publish(observation_msg(st, obs))
-        if self.tick % self.clock_every == 0 or obs.last:
-            self.clock_pub.publish(Clock(clock=st))
+        self.obs_pub.publish(observation_bytes(key, obs))
+        clock = self.tick % self.clock_every == 0 or obs.last
+        # The plant's state only to a subscriber: nobody is lost nothing, and building and sending
+        # it would take a core from the learners (two cores, four processes).
+        state = (self.tick % self.state_every == 0 or obs.last) and self.state_subscribed()
+        if clock or state:
+            st = self.stamp()
+            if clock:
+                self.clock_pub.publish(Clock(clock=st))
+            if state:
+                self.publish_state(st)
         if self.trace_file:
             if obs.first and not self.trace_all_trials:
                 self.trace = []
             self.trace.append(self.trace_row())
-        if self.tick % self.state_every == 0 or obs.last:
-            self.publish_state(st)
-        return self._pending(st, obs)
-
-    def _pending(self, st, obs):
-        self.pending = None if obs.last else stamp_key(st)
+        self.pending = None if obs.last else key
         self.sent_at = time.monotonic()
         return obs
+
+    def state_subscribed(self):
+        """Whether any state topic has a subscriber (make_state_publishers returns the state's
+        publishers; a task's that returns None publishes its state regardless)."""
+        return True  # (lever A alone)
 
     def advance(self):
         """Publish observations until one needs a command (a trial's last needs none)."""
@@ -222,21 +231,27 @@ class SimNode(SchemaNode):
         wait_acked((self.trial_pub, self.stats_pub, self.run_pub), LEAVE_ACK_S)
         self.request_exit()
 
-    def on_command(self, msg):
-        if len(msg.position) != 1:
-            self.get_logger().warning(f"command with {len(msg.position)} values (expected 1) ignored",
+    def on_command(self, raw):
+        try:
+            key, _, values = read_labelled(raw, self.cmd_layout)
+        except ValueError as exc:
+            self.get_logger().warning(f"malformed command ignored: {exc}", throttle_duration_sec=5.0)
+            return
+        if len(values) != 1:
+            self.get_logger().warning(f"command with {len(values)} values (expected 1) ignored",
                                       throttle_duration_sec=5.0)
             return
+        value = float(values[0])
         if self.free:
-            self.command = msg.position[0]
+            self.command = value
             return
-        if self.pending is None or stamp_key(msg.header.stamp) != self.pending:
+        if self.pending is None or key != self.pending:
             # A re-sent command (its step is done) is expected; a stamp never sent is foreign.
-            if self.pending is not None and stamp_key(msg.header.stamp) > self.pending:
-                self.get_logger().warning(f"command stamped {msg.header.stamp.sec}.{msg.header.stamp.nanosec:09d} "
-                                          "does not match the awaited step: ignored", throttle_duration_sec=5.0)
+            if self.pending is not None and key > self.pending:
+                sec, ns = divmod(key, 1_000_000_000)
+                self.get_logger().warning(f"command stamped {sec}.{ns:09d} does not match the awaited step: ignored",
+                                          throttle_duration_sec=5.0)
             return
-        value = msg.position[0]
         self.command = value
         if self.paused:
             self.held = value
@@ -287,6 +302,5 @@ class SimNode(SchemaNode):
             self.tick_resend()
 
     def tick_resend(self):
-        st = self.stamp()
-        self.obs_pub.publish(observation_msg(st, self.sim.observation()))
+        self.obs_pub.publish(observation_bytes(self.tick * self.dt_ns, self.sim.observation()))
         self.sent_at = time.monotonic()

@@ -147,9 +147,10 @@ def publisher(node, name, topic=None):
     return node.create_publisher(msg_class(t.type), topic or name, QOS[t.qos])
 
 
-def subscription(node, name, callback, topic=None):
+def subscription(node, name, callback, topic=None, raw=False):
+    """raw: the callback gets the serialised bytes (messages.Layout reads them)."""
     t = _row(name)
-    return node.create_subscription(msg_class(t.type), topic or name, callback, QOS[t.qos])
+    return node.create_subscription(msg_class(t.type), topic or name, callback, QOS[t.qos], raw=raw)
 
 
 def graph_of(cfg):

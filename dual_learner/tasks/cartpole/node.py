@@ -13,6 +13,7 @@ class CartPoleSimNode(SimNode):
 
     def make_state_publishers(self):
         self.js_pub = topics.publisher(self, "joint_states")
+        return [self.js_pub]
 
     def trace_row(self):
         x, xd, th, thd = self.sim.state

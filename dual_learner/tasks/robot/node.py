@@ -36,6 +36,7 @@ class RobotSimNode(SimNode):
     def make_state_publishers(self):
         self.odom_pub = topics.publisher(self, "odom")
         self.ir_pub = topics.publisher(self, "ir")
+        return [self.odom_pub, self.ir_pub]
 
     def trace_row(self):
         """(trial, check trial, t, x, y, heading, phi_G, phi_B, u) of every step of every trial."""
