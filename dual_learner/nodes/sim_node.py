@@ -193,7 +193,7 @@ class SimNode(SchemaNode):
     def state_subscribed(self):
         """Whether any state topic has a subscriber (make_state_publishers returns the state's
         publishers; a task's that returns None publishes its state regardless)."""
-        return True  # (lever A alone)
+        return self.state_pubs is None or any(p.get_subscription_count() for p in self.state_pubs)
 
     def advance(self):
         """Publish observations until one needs a command (a trial's last needs none)."""
