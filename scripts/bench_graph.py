@@ -37,10 +37,11 @@ def graph_rate(seconds, task="cartpole", executor="events", extra=None, tree=Non
     graph. tree: another checkout whose nodes to run (its package first on the path)."""
     from rosgraph_msgs.msg import Clock
     file, keep = TASKS[task]
-    saved = dict(os.environ)
+    saved, cwd = dict(os.environ), os.getcwd()
     os.environ["DUAL_LEARNER_EXECUTOR"] = executor
     if tree:
         os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (os.path.abspath(tree), saved.get("PYTHONPATH")) if p)
+        os.chdir(tree)  # (`python -m` puts the working directory first on the nodes' path)
     try:
         with Graph(os.path.join(tree or ROOT, "config", file), overrides={**keep, **(extra or {})}) as g:
             dt = g.cfg[f"{task}_sim"]["dt"]
@@ -53,6 +54,7 @@ def graph_rate(seconds, task="cartpole", executor="events", extra=None, tree=Non
             t1, s1 = marks[-1]
             return (s1 - s0) / dt / (t1 - t0)
     finally:
+        os.chdir(cwd)
         os.environ.clear()
         os.environ.update(saved)
 

@@ -1,8 +1,12 @@
 """Where each node of the lockstep cart-pole graph spends a step (not a test). While the graph
-runs, py-spy samples every node process (its Python and native frames, only while it holds the
-GIL: its thread is working, not waiting) and /proc gives each process's CPU time; each sample is
-put in one category by its innermost frame that names one. Prints, per node, microseconds per
-step: CPU (all threads, from /proc) and, of the main thread's GIL-held time, each category.
+runs, py-spy samples every node process without stopping it (its Python frames, only while it
+holds the GIL: its thread is working, not waiting) and /proc gives each process's CPU time; each
+sample is put in one category by its innermost frame that names one. Prints, per node,
+microseconds per step: CPU (all threads, from /proc) and, of the main thread's GIL-held time, each
+category. Time in C++ shows under the Python frame that called it: rclpy's deserialisation runs
+inside the executor's C++, and is seen only by the message classes' Python it calls (JointState,
+Header, Time outside any callback of the node: "read"); the rest of it stays under "executor".
+(py-spy's native sampling stops each process per sample, which slowed the graph twentyfold.)
 
     python scripts/profile_graph.py [--seconds 10] [--executor events|single] [--tree CHECKOUT]
 
@@ -23,6 +27,8 @@ from dual_learner.tools.harness import Graph  # noqa: E402
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 # (category, substrings of a frame); the innermost frame with a match decides.
 RULES = [
+    ("executor (wait set, take, dispatch)", ("nodes/runtime.py", "Context.ok", "rclpy/executors.py",
+                                             "events_executor")),
     ("read (deserialise, parse)", ("convert_to_py", "deserialize", "rmw_take", "_take", "take_message",
                                    "read_labelled", "ObservationReader.read", "Layout.decode", "parse_observation")),
     ("encode (convert, serialise)", ("convert_from_py", "cdr_serialize", "serializeROSmessage", "Layout.encode",
@@ -38,10 +44,19 @@ RULES = [
 TCK = os.sysconf("SC_CLK_TCK")
 
 
+def in_callback(outer):
+    """Whether the frames outside one include a callback of the node (not just its spin loop)."""
+    return any("dual_learner/" in f and not any(k in f for k in ("runtime.py", "main (", "<module>", "run_task_node"))
+               for f in outer)
+
+
 def classify(stack):
-    for frame in reversed(stack.split(";")):
+    frames = stack.split(";")
+    for i in range(len(frames) - 1, -1, -1):
         for cat, keys in RULES:
-            if any(k in frame for k in keys):
+            if any(k in frames[i] for k in keys):
+                if cat == "message building" and not in_callback(frames[:i]):
+                    return "read (deserialise, parse)"  # rclpy making the taken message
                 return cat
     return "executor (wait set, take, dispatch)"
 
@@ -56,14 +71,16 @@ def main():
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--executor", default="events", choices=("events", "single"))
     ap.add_argument("--tree", help="another checkout whose nodes to profile")
-    ap.add_argument("--rate", type=int, default=500, help="py-spy samples per second")
+    ap.add_argument("--rate", type=int, default=400, help="py-spy samples per second")
     ap.add_argument("--out", default="profile_graph", help="folder of the raw samples")
     args = ap.parse_args()
     from rosgraph_msgs.msg import Clock
     os.environ["DUAL_LEARNER_EXECUTOR"] = args.executor
     if args.tree:
         os.environ["PYTHONPATH"] = os.path.abspath(args.tree)
+        os.chdir(args.tree)  # (`python -m` puts the working directory first on the nodes' path)
     spy = os.path.join(os.path.dirname(sys.executable), "py-spy")
+    args.out = os.path.abspath(args.out)
     os.makedirs(args.out, exist_ok=True)
     with Graph(os.path.join(ROOT, "config", "paper.yaml"),
                overrides={"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
@@ -73,7 +90,7 @@ def main():
         g.node.create_subscription(Clock, "/clock", lambda m: marks.append(
             (time.monotonic(), m.clock.sec + 1e-9 * m.clock.nanosec)), 100)
         g.wait_for(lambda: len(marks) >= 20, 120, "graph running")
-        spies = {n: subprocess.Popen([spy, "record", "--native", "--gil", "-r", str(args.rate), "-d",
+        spies = {n: subprocess.Popen([spy, "record", "--nonblocking", "--gil", "-r", str(args.rate), "-d",
                                       str(int(args.seconds)), "-f", "raw", "-o", os.path.join(args.out, f"{n}.txt"),
                                       "-p", str(p.pid)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
                  for n, p in g.procs.items()}
@@ -87,7 +104,7 @@ def main():
           + (f", nodes of {args.tree}" if args.tree else "") + "); microseconds per step:")
     for n in spies:
         cats = collections.Counter()
-        with open(os.path.join(args.out, f"{n}.txt")) as f:
+        with open(os.path.join(args.out, f"{n}.txt")) as f:  # lines: frame;frame;... count
             for line in f:
                 stack, _, count = line.rstrip().rpartition(" ")
                 if "_arm_watchdog" in stack or "Thread._bootstrap" in stack:
