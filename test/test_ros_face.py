@@ -180,6 +180,32 @@ def _moment_cases():
 
 @pytest.mark.parametrize("kind,at", _moment_cases())
 def test_sigint_at_any_moment_exits_cleanly(ros_graph, tmp_path, kind, at):
+    _sigint_at(ros_graph, tmp_path, kind, at)
+
+
+@pytest.mark.parametrize("kind,at", [("start", 2), ("steps", 60), ("trial_end", 2), ("resend", 1)])
+def test_sigint_on_the_single_threaded_executor(ros_graph, tmp_path, monkeypatch, kind, at):
+    """Its wait has no timeout (runtime.run_node): the signal's watchdog thread wakes it."""
+    monkeypatch.setenv("DUAL_LEARNER_EXECUTOR", "single")
+    _sigint_at(ros_graph, tmp_path, kind, at)
+
+
+@pytest.mark.parametrize("executor", ["events", "single"])
+def test_sigint_of_an_idle_node_is_prompt(ros_graph, monkeypatch, executor):
+    """A node that nothing wakes (no message, no timer) leaves at once, not at the watchdog's bound."""
+    from dual_learner.nodes.runtime import LEAVE_BOUND_S
+    monkeypatch.setenv("DUAL_LEARNER_EXECUTOR", executor)
+    g = ros_graph(PAPER, nodes=["ico_learner"])
+    g.wait_for(lambda: g.count_subscribers("observation") >= 1, 60, "ico subscribed")
+    p = g.procs["ico_learner"]
+    t0 = time.monotonic()
+    os.killpg(p.pid, signal.SIGINT)
+    p.wait(30)
+    assert p.returncode == 0 and time.monotonic() - t0 < LEAVE_BOUND_S / 2, g.log("ico_learner")[-2000:]
+    assert "did not leave within" not in g.log("ico_learner")
+
+
+def _sigint_at(ros_graph, tmp_path, kind, at):
     wi, wa = str(tmp_path / "ico.npz"), str(tmp_path / "ac.npz")
     g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 40, "cartpole_sim.max_trial_steps": 400,
                                     "ico_learner.weights_file": wi,
@@ -204,6 +230,8 @@ def test_sigint_at_any_moment_exits_cleanly(ros_graph, tmp_path, kind, at):
             os.kill(p.pid, signal.SIGCONT)
     for name, p in g.procs.items():
         p.wait(30)
+    # The spin loop itself left, not the watchdog at its bound (runtime._arm_watchdog).
+    assert not [n for n in g.procs if "did not leave within" in g.log(n)], {n: g.log(n)[-2000:] for n in g.procs}
     codes = {n: p.returncode for n, p in g.procs.items()}
     assert all(c == 0 for c in codes.values()), (codes, {n: g.log(n)[-2000:] for n in codes if codes[n]})
     for path, keys in ((wi, {"rho"}), (wa, {"w", "v", "s", "arrivals"})):

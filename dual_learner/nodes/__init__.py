@@ -10,6 +10,15 @@ import sys
 EXECUTABLES = ("cartpole_sim", "robot_sim", "task_sim", "base_bridge", "ico_learner", "actor_critic", "mixer", "recorder")
 
 
+EXECUTORS = ("events", "single")
+
+
+def executor_kind():
+    """The executor the nodes spin (DUAL_LEARNER_EXECUTOR, runtime.make_executor): events (rclpy's
+    EventsExecutor, the default) or single (the SingleThreadedExecutor)."""
+    return os.environ.get("DUAL_LEARNER_EXECUTOR", "events")
+
+
 # Signals that arrived while the executable was still importing; run_node reads them.
 EARLY_STOP = []
 

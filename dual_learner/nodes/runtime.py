@@ -13,10 +13,8 @@ import rclpy.executors
 from rclpy.signals import SignalHandlerOptions
 
 from ..config import ConfigError
-from . import EARLY_STOP
+from . import EARLY_STOP, EXECUTORS, executor_kind
 from .parameters import ParamError, load_node_config, ros_names
-
-EXECUTORS = ("events", "single")
 
 
 def make_executor(ctx, kind=None):
@@ -24,7 +22,7 @@ def make_executor(ctx, kind=None):
     C++; the lockstep graph's rate is set by per-message overhead, and this one carries the graph
     past a bare chain on the default executor), or the SingleThreadedExecutor with
     DUAL_LEARNER_EXECUTOR=single (or where rclpy has no EventsExecutor)."""
-    kind = kind or os.environ.get("DUAL_LEARNER_EXECUTOR", "events")
+    kind = kind or executor_kind()
     if kind not in EXECUTORS:
         raise ParamError(f"DUAL_LEARNER_EXECUTOR={kind!r}: expected one of {', '.join(EXECUTORS)}")
     if kind == "events":
@@ -82,10 +80,17 @@ def run_node(factory, args=None):
             return 2
         executor.add_node(node)
         save = _once(getattr(node, "on_shutdown", lambda: None))
-        _arm_watchdog(save)
+        # rclpy's SingleThreadedExecutor makes a timer for each timed wait (about 11 us, every
+        # message): it waits untimed here, woken on a signal by a guard condition the watchdog
+        # thread triggers. The EventsExecutor's timed wait is C++ and costs nothing extra.
+        wake = None
+        if isinstance(executor, rclpy.executors.SingleThreadedExecutor):
+            wake = node.create_guard_condition(lambda: None)
+        _arm_watchdog(save, wake)
+        timeout = 0.1 if wake is None else None
         try:
             while not stop and ctx.ok() and getattr(node, "leave_with", None) is None:
-                executor.spin_once(timeout_sec=0.1)
+                executor.spin_once(timeout_sec=timeout)
         except SystemExit as exc:
             node.leave_with = exc.code or 0
         except rclpy.executors.ExternalShutdownException:
@@ -161,18 +166,28 @@ def _once(fn):
 LEAVE_BOUND_S = 10.0  # after SIGINT/SIGTERM, the longest a node may take to leave
 
 
-def _arm_watchdog(save):
+def _arm_watchdog(save, wake=None):
     """A node leaves within LEAVE_BOUND_S of SIGINT or SIGTERM even if the middleware's wait or
     teardown hangs: a thread, woken by the signal itself (Python's wakeup fd is written by the C
     handler, while the main thread may be blocked in C++), waits out the bound, runs the save
-    hook if the main thread has not, prints where the main thread is, and exits 0."""
+    hook if the main thread has not, prints where the main thread is, and exits 0. Meanwhile it
+    triggers `wake` (a guard condition of an untimed wait) every 50 ms, so that the spin loop
+    returns to see the signal's flag (once is not enough: the flag may be set just after the
+    loop looked)."""
     r, w = os.pipe()
     os.set_blocking(w, False)
     signal.set_wakeup_fd(w)
 
     def watch():
         os.read(r, 1)
-        time.sleep(LEAVE_BOUND_S)
+        deadline = time.monotonic() + LEAVE_BOUND_S
+        while wake is not None and time.monotonic() < deadline:
+            try:
+                wake.trigger()
+            except Exception:  # the node is gone: nothing left to wake
+                break
+            time.sleep(0.05)
+        time.sleep(max(0.0, deadline - time.monotonic()))
         save()
         print(f"{os.path.basename(sys.argv[0])}: did not leave within {LEAVE_BOUND_S:.0f} s of the signal; "
               "leaving now. Where it was:", file=sys.stderr, flush=True)

@@ -5,7 +5,10 @@ recorder records from it, and the topic tables of docs/INTERFACE.md are generate
 import importlib
 from dataclasses import dataclass
 
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from . import executor_kind
 
 # Per-step topics: reliable, so lockstep never loses a step; a few messages of depth cover the
 # one or two in flight (re-sends included).
@@ -141,16 +144,28 @@ def msg_class(type_name):
     return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
 
+def _events(kind):
+    """rclpy's default event handlers (a warning when an endpoint with incompatible QoS or type
+    appears), except on the SingleThreadedExecutor: there each is a waitable that every wait
+    adds to its wait set in Python, two for each of a node's dozen endpoints, which was most of
+    the executor's time per step. The EventsExecutor runs them only when such an event comes."""
+    if executor_kind() != "single":
+        return None
+    return kind(use_default_callbacks=False)
+
+
 def publisher(node, name, topic=None):
     """node's publisher of the table's topic `name` (on `topic`, a remapped name, if given)."""
     t = _row(name)
-    return node.create_publisher(msg_class(t.type), topic or name, QOS[t.qos])
+    return node.create_publisher(msg_class(t.type), topic or name, QOS[t.qos],
+                                 event_callbacks=_events(PublisherEventCallbacks))
 
 
 def subscription(node, name, callback, topic=None, raw=False):
     """raw: the callback gets the serialised bytes (messages.Layout reads them)."""
     t = _row(name)
-    return node.create_subscription(msg_class(t.type), topic or name, callback, QOS[t.qos], raw=raw)
+    return node.create_subscription(msg_class(t.type), topic or name, callback, QOS[t.qos], raw=raw,
+                                    event_callbacks=_events(SubscriptionEventCallbacks))
 
 
 def graph_of(cfg):
