@@ -21,9 +21,13 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
+from dual_learner.nodes.topics import TYPES, msg_class, qos_for  # noqa: E402
 from dual_learner.tools.harness import Graph, held_domain  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+# What is measured beside the chain: (label, task, topics listened to).
+GRAPHS = [("cart-pole graph", "cartpole", ()), ("cart-pole graph, joint_states listened to", "cartpole", ("joint_states",)),
+          ("robot graph", "robot", ()), ("robot graph, odom and ir listened to", "robot", ("odom", "ir"))]
 TASKS = {  # the experiment file and what keeps its run going for the whole window
     "cartpole": ("paper.yaml", {"cartpole_sim.max_trials": 100000, "cartpole_sim.init_x": 0.0,
                                 "cartpole_sim.init_theta_deg": 0.0}),
@@ -31,10 +35,12 @@ TASKS = {  # the experiment file and what keeps its run going for the whole wind
 }
 
 
-def graph_rate(seconds, task="cartpole", executor="events", extra=None, tree=None):
+def graph_rate(seconds, task="cartpole", executor="events", extra=None, tree=None, listen=()):
     """Steps per second from /clock (the simulator's time, published every clock_every steps), so
     that the measurement neither depends on trials ending nor adds a per-step subscriber to the
-    graph. tree: another checkout whose nodes to run (its package first on the path)."""
+    graph. tree: another checkout whose nodes to run (its package first on the path). listen:
+    topics this process subscribes to (as a tool would; the simulator sends its state messages
+    only to a subscriber)."""
     from rosgraph_msgs.msg import Clock
     file, keep = TASKS[task]
     saved, cwd = dict(os.environ), os.getcwd()
@@ -48,10 +54,17 @@ def graph_rate(seconds, task="cartpole", executor="events", extra=None, tree=Non
             marks = []
             g.node.create_subscription(Clock, "/clock", lambda m: marks.append(
                 (time.monotonic(), m.clock.sec + 1e-9 * m.clock.nanosec)), 100)
+            heard = {t: [0] for t in listen}
+            for t in listen:
+                def count(_raw, n=heard[t]):
+                    n[0] += 1
+                g.node.create_subscription(msg_class(TYPES[t]), t, count, qos_for(t), raw=True)
             g.wait_for(lambda: len(marks) >= 20, 120, "graph running")
             t0, s0 = marks[-1]
             g.wait_for(lambda: marks[-1][0] - t0 >= seconds, seconds + 60, "the measuring window")
             t1, s1 = marks[-1]
+            if any(n[0] < (s1 - s0) / dt / 2 for n in heard.values()):
+                raise RuntimeError(f"the listened topics were not sent every step: {heard}")
             return (s1 - s0) / dt / (t1 - t0)
     finally:
         os.chdir(cwd)
@@ -86,22 +99,24 @@ def stats(xs):
 def against_bare(args):
     rates = {}
     for r in range(args.rounds):
-        for g_exe, b_exe, _ in EXECUTORS:
-            runs = [(("bare", b_exe), lambda: bare_rate(args.seconds, b_exe)),
-                    (("bare one", b_exe), lambda: bare_rate(args.seconds, b_exe, "one"))]
-            runs += [((t, g_exe), lambda t=t: graph_rate(args.seconds, t, g_exe)) for t in args.tasks]
+        for g_exe, b_exe, exe in EXECUTORS:
+            runs = [(("bare chain", exe), lambda: bare_rate(args.seconds, b_exe))]
+            runs += [((label, exe), lambda t=task, ls=listen: graph_rate(args.seconds, t, g_exe, listen=ls))
+                     for label, task, listen in GRAPHS if task in args.tasks]
+            if args.shape_one:
+                runs.append((("bare chain, one number a message", exe), lambda: bare_rate(args.seconds, b_exe, "one")))
             for key, fn in runs:
                 rates.setdefault(key, []).append(fn())
-        print(f"round {r + 1}: " + ", ".join(f"{k[0]} {k[1]} {v[-1]:.0f}" for k, v in rates.items()), flush=True)
+        print(f"round {r + 1}: " + ", ".join(f"{k[0]} ({k[1]}) {v[-1]:.0f}" for k, v in rates.items()), flush=True)
     print()
-    for g_exe, b_exe, label in EXECUTORS:
-        bare, one = rates[("bare", b_exe)], rates[("bare one", b_exe)]
-        print(f"{label}: bare chain, the graph's messages   {statistics.median(bare):6.0f} round trips/s")
-        print(f"{label}: bare chain, one number a message {statistics.median(one):6.0f} round trips/s")
-        for task in args.tasks:
-            g = rates[(task, g_exe)]
-            print(f"{label}: {task} graph {statistics.median(g):6.0f} steps/s; graph / bare chain "
-                  f"{stats([a / b for a, b in zip(g, bare)])} (goal >= 0.9)")
+    for _, _, exe in EXECUTORS:
+        bare = rates[("bare chain", exe)]
+        print(f"{exe}: bare chain, the graph's messages {statistics.median(bare):6.0f} round trips/s")
+        for key, xs in rates.items():
+            if key[1] == exe and key[0] != "bare chain":
+                unit = "round trips/s" if key[0].startswith("bare") else "steps/s"
+                print(f"{exe}: {key[0]} {statistics.median(xs):6.0f} {unit}; / bare chain "
+                      f"{stats([a / b for a, b in zip(xs, bare)])}")
 
 
 def ab(args):
@@ -123,6 +138,7 @@ def main():
     ap.add_argument("--seconds", type=float, default=15.0)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--tasks", nargs="+", default=["cartpole", "robot"], choices=sorted(TASKS))
+    ap.add_argument("--shape-one", action="store_true", help="also the chain with one number in each message")
     ap.add_argument("--ab", metavar="CHECKOUT", help="compare this checkout's cart-pole graph with another's")
     ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", help="parameters of this side (--ab)")
     ap.add_argument("--other-set", nargs="+", default=[], metavar="KEY=VALUE", help="parameters of the other side")
