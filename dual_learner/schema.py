@@ -42,8 +42,7 @@ SIM_PROTOCOL = [
         _p("trace_file", "str", "", "At the end of the run, the last trial's states and commands (per step) are "
            "written here (npz, atomically); empty: not kept."),
         _p("state_every", "int", 1, "Publish the plant's state (joint_states; odom and ir for the robot) every this many "
-           "steps (and at every trial's last "
-           "step).", lo=1, hi=100000),
+           "steps (and at every trial's last step), while the topic has a subscriber.", lo=1, hi=100000),
         _p("wait_subscribers", "int", 0, "Before its first step the simulator waits until trial_summary has this many "
            "matched subscribers (a recorder, the test harness): nothing of the run is missed.", lo=0, hi=1000),
         _p("run_summary_file", "str", "", "The run summary is also written here (JSON, atomically) when the run ends; "

@@ -8,6 +8,7 @@ from sensor_msgs.msg import JointState
 from dual_learner import config, tasks
 from dual_learner.nodes.messages import (
     ObservationReader,
+    Template,
     labelled,
     layout,
     observation_bytes,
@@ -88,3 +89,32 @@ def test_bags_read_the_bytes():
     m = store.deserialize_cdr(layout(["o_ico", "active"]).encode(KEY, [0.25, 1.0]), "sensor_msgs/msg/JointState")
     assert (m.header.stamp.sec, m.header.stamp.nanosec) == (12, 340_000_000)
     assert list(m.name) == ["o_ico", "active"] and m.position.tolist() == [0.25, 1.0]
+
+
+def test_state_templates_are_the_messages():
+    """joint_states, odom and the IR scan as bytes (messages.Template) equal the messages the nodes
+    built before, as any subscriber reads them."""
+    from builtin_interfaces.msg import Time
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import LaserScan
+
+    from dual_learner.tasks.cartpole.node import JOINTS
+    from dual_learner.tasks.robot.node import StateBytes, odom_msg, scan_msg
+    from dual_learner.tasks.robot.sim import RobotSim
+
+    def wire(msg):
+        return deserialize_message(serialize_message(msg), type(msg))
+    st = stamp_of(KEY)
+    js = deserialize_message(JOINTS.encode(KEY, (1.5, -0.1), (0.25, 0.5), (-3.0, 0.0)), JointState)
+    assert js == wire(JointState(header=js.header, name=["cart", "pole"], position=[1.5, -0.1], velocity=[0.25, 0.5],
+                                 effort=[-3.0, 0.0])) and js.header.stamp == st
+    sim = RobotSim(config.load([f"{CONFIG}/robot.yaml"]))
+    sb = StateBytes(sim)
+    for u in (0.0, 0.7, -0.4):
+        v, om = sim.velocity(u)
+        assert deserialize_message(sb.odom(KEY, sim.pose, v, om), Odometry) == wire(odom_msg(st, sim.pose, v, om))
+        scan = deserialize_message(sb.scan(KEY, sim), LaserScan)
+        assert scan == wire(scan_msg(Time(sec=st.sec, nanosec=st.nanosec), sim))
+        sim.step(u)
+    with pytest.raises(ValueError, match="not found exactly once"):  # the second overwrote the first
+        Template(JointState(name=["a"]), [("position", 1, "<f8"), ("position", 1, "<f8")])

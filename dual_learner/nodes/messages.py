@@ -14,7 +14,7 @@ from array import array
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from rclpy.serialization import deserialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
@@ -79,6 +79,40 @@ class Layout:
     def message(self, key, values):
         """The same as a rclpy message (for code that wants one)."""
         return labelled(stamp_of(key), self.names, values)
+
+
+class Template:
+    """A message of a fixed shape (its strings and its sequences' lengths never change; it begins
+    with a std_msgs/Header) as serialised bytes, for the plant's state messages: serialised once
+    from `msg`, with the offsets of the numbers that change found by writing sentinels into them.
+    fields: (attribute path, None for a scalar or a sequence's length, numpy dtype "<f8" or "<f4");
+    `encode` takes one value (or sequence) per field."""
+
+    def __init__(self, msg, fields):
+        marks = []
+        for i, (path, n, dtype) in enumerate(fields):
+            base = 7777.0 if dtype == "<f4" else 987654.321  # exact in float32; unlikely in a message
+            vals = [base + 32 * i + k for k in range(n or 1)]
+            *outer, last = path.split(".")
+            obj = msg
+            for a in outer:
+                obj = getattr(obj, a)
+            setattr(obj, last, vals[0] if n is None else vals)
+            marks.append((np.array(vals, dtype=dtype).tobytes(), n or 1, dtype))
+        raw = serialize_message(msg)
+        self.buf = bytearray(raw)
+        self.views = []
+        for mark, n, dtype in marks:
+            at = raw.find(mark)
+            if at < 0 or raw.find(mark, at + 1) >= 0:
+                raise ValueError(f"Template: a field's place in the bytes is not found exactly once ({fields})")
+            self.views.append(np.frombuffer(self.buf, dtype=dtype, count=n, offset=at))
+
+    def encode(self, key, *values):
+        struct.pack_into("<iI", self.buf, 4, *divmod(key, 1_000_000_000))
+        for view, v in zip(self.views, values):
+            view[:] = v
+        return bytes(self.buf)
 
 
 _BY_NAMES = {}

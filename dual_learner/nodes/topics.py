@@ -76,7 +76,7 @@ TOPICS = (
            record=False),
      Topic("joint_states", _JS, "step", "cartpole_sim", "tools",
            "joints `cart` (x, ẋ; effort: the force of the step that led here) and `pole` (θ, θ̇); every "
-           "`state_every` steps", "cartpole"),
+           "`state_every` steps while it has a subscriber", "cartpole"),
      Topic("command", _JS, "step", "mixer", "cartpole_sim", "`o_com` (F = force_gain · o_com)", "cartpole")]
     + _learner_rows("cartpole", "cartpole_sim", _OBS, "JSON: trial, steps, success, reason",
                     "JSON: status, trials, total_steps", "`rho_k`", "`w_k`")
@@ -84,11 +84,11 @@ TOPICS = (
              record=False),
        Topic("odom", "nav_msgs/msg/Odometry", "step", "robot_sim", "tools",
              "pose in frame `odom` (x, y, yaw as a quaternion), twist in `base_link` (forward speed, yaw rate); "
-             "every `state_every` steps", "robot"),
+             "every `state_every` steps while it has a subscriber", "robot"),
        Topic("ir", "sensor_msgs/msg/LaserScan", "step", "robot_sim", "tools",
              "the 8 IR rays from the front, clockwise every 45°: frame `base_link`, `ranges` from its origin = the "
              "body's radius + the distance beyond the body [m] (inf: nothing within `ir_range`), `intensities` = "
-             "the reading on [−1, 1] (−1 nothing, +1 touching)", "robot"),
+             "the reading on [−1, 1] (−1 nothing, +1 touching); sent with odom, while either has a subscriber", "robot"),
        Topic("command", _JS, "step", "mixer", "robot_sim", "`o_com` (the steering u, positive = turn right)", "robot")]
     + _learner_rows("robot", "robot_sim", _ROBOT_OBS, _ROBOT_SUMMARY, _ROBOT_RUN, "`rho_1`, `rho_2`",
                     "`w_1`, `w_2`")

@@ -3,6 +3,7 @@ goes out as joint_states (cart: x, x_dot, force; pole: theta, theta_dot)."""
 from sensor_msgs.msg import JointState
 
 from ...nodes import topics
+from ...nodes.messages import Template, stamp_key
 from ...nodes.sim_node import SimNode
 from ...params import DT
 
@@ -24,8 +25,10 @@ class CartPoleSimNode(SimNode):
 
     def publish_state(self, st):
         x, xd, th, thd = self.sim.state
-        js = JointState(name=["cart", "pole"], position=[float(x), float(th)],
-                        velocity=[float(xd), float(thd)], effort=[float(self.sim.force(self.command)), 0.0])
-        js.header.stamp = st
-        self.js_pub.publish(js)
+        self.js_pub.publish(JOINTS.encode(stamp_key(st), (x, th), (xd, thd), (self.sim.force(self.command), 0.0)))
+
+
+# joint_states as serialised bytes (messages.Template): cart and pole, positions, velocities, efforts.
+JOINTS = Template(JointState(name=["cart", "pole"]), [("position", 2, "<f8"), ("velocity", 2, "<f8"),
+                                                      ("effort", 2, "<f8")])
 

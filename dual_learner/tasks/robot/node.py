@@ -12,6 +12,7 @@ and offers ~/reset (std_srvs/Trigger: back at `start`, the heading drawn within 
 base_bridge runs the trials on it. The executable is nodes/robot_sim.py."""
 import math
 
+import numpy as np
 from builtin_interfaces.msg import Time
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock as RClock
@@ -22,6 +23,7 @@ from std_srvs.srv import Trigger
 
 from ... import params as L
 from ...nodes import topics
+from ...nodes.messages import Template, stamp_key
 from ...nodes.parameters import ParamError, SchemaNode
 from ...nodes.sim_node import SimNode
 from .kernel import start_heading
@@ -49,8 +51,35 @@ class RobotSimNode(SimNode):
 
     def publish_state(self, st):
         v, om = self.sim.velocity(self.command) if math.isfinite(self.command) else (0.0, 0.0)
-        self.odom_pub.publish(odom_msg(st, self.sim.pose, v, om))
-        self.ir_pub.publish(scan_msg(st, self.sim))
+        if self.state_bytes is None:
+            self.state_bytes = StateBytes(self.sim)
+        key = stamp_key(st)
+        self.odom_pub.publish(self.state_bytes.odom(key, self.sim.pose, v, om))
+        self.ir_pub.publish(self.state_bytes.scan(key, self.sim))
+
+    state_bytes = None
+
+
+class StateBytes:
+    """odom and the IR scan as serialised bytes (messages.Template): the same messages as
+    odom_msg and scan_msg make, at a fraction of their cost per step."""
+
+    def __init__(self, sim):
+        self.odom_t = Template(odom_msg(Time(), (0.0, 0.0, 0.0), 0.0, 0.0), [
+            ("pose.pose.position.x", None, "<f8"), ("pose.pose.position.y", None, "<f8"),
+            ("pose.pose.orientation.z", None, "<f8"), ("pose.pose.orientation.w", None, "<f8"),
+            ("twist.twist.linear.x", None, "<f8"), ("twist.twist.angular.z", None, "<f8")])
+        n = len(sim.ir()[0])
+        self.scan_t = Template(scan_msg(Time(), sim), [("ranges", n, "<f4"), ("intensities", n, "<f4")])
+        self.r = float(sim.shape.radius)
+
+    def odom(self, key, pose, v, om):
+        x, y, a = pose
+        return self.odom_t.encode(key, x, y, math.sin(0.5 * a), math.cos(0.5 * a), v, om)
+
+    def scan(self, key, sim):
+        readings, dists = sim.ir()
+        return self.scan_t.encode(key, self.r + np.asarray(dists, dtype=float), readings)
 
 
 def odom_msg(st, pose, v, om):
@@ -140,8 +169,12 @@ class RobotBaseNode(SchemaNode):
         if self.tick % c["clock_every"] == 0:
             self.clock_pub.publish(Clock(clock=st))
         if self.tick % c["state_every"] == 0:
-            self.odom_pub.publish(odom_msg(st, self.sim.pose, self.v, self.om))
-            self.scan_pub.publish(scan_msg(st, self.sim))
+            if self.state_bytes is None:
+                self.state_bytes = StateBytes(self.sim)
+            self.odom_pub.publish(self.state_bytes.odom(ns, self.sim.pose, self.v, self.om))
+            self.scan_pub.publish(self.state_bytes.scan(ns, self.sim))
+
+    state_bytes = None
 
 
 def make(args):
