@@ -44,10 +44,6 @@ class ActorCriticNode(LearnerNode):
             m, self.pending = self.pending, None
             self.on_observation(m)
 
-    def output_names(self):
-        self.adaptive = self.cfg["mixer"]["combination"] == "adaptive"
-        return ["o_rl", "active", "delta"] if self.adaptive else ["o_rl", "active"]
-
     def output_bytes(self, key, o, obs):
         if not self.adaptive:
             return super().output_bytes(key, o, obs)

@@ -6,7 +6,7 @@ from std_srvs.srv import Trigger
 
 from ..io import atomic_save
 from . import topics
-from .messages import ObservationReader, labelled, layout, load_npz, stamp_of
+from .messages import ObservationReader, labelled, layout, load_npz, output_names, stamp_of
 from .parameters import ParamError, SchemaNode
 
 
@@ -29,7 +29,8 @@ class LearnerNode(SchemaNode):
         self.out_pub = topics.publisher(self, self.output)
         self.w_pub = topics.publisher(self, self.output.replace("o_", "") + "_weights")
         self.reader = ObservationReader(self.n_inputs)
-        self.out_layout = layout(self.output_names())
+        self.adaptive = self.cfg["mixer"]["combination"] == "adaptive"
+        self.out_layout = layout(output_names(self.output, self.adaptive))
         topics.subscription(self, "observation", self.on_observation, raw=True)
         self.last_key = None
         self.last_out = None
@@ -72,9 +73,6 @@ class LearnerNode(SchemaNode):
 
     def ready(self, obs, key, raw):
         return True
-
-    def output_names(self):
-        return [self.output, "active"]
 
     def output_bytes(self, key, o, obs):
         """The step's output, serialised (messages.Layout), stamped like its observation."""

@@ -65,9 +65,8 @@ class Layout:
 
     def encode(self, key, values):
         """The message's bytes, stamped `key` (ns), with `values` (one per name)."""
-        struct.pack_into("<iI", self.buf, 4, *divmod(key, 1_000_000_000))
         self.values[:] = values
-        return bytes(self.buf)
+        return _stamped(self.buf, key)
 
     def decode(self, raw):
         """(stamp key, the numbers as a new array) of bytes in this layout, else None."""
@@ -76,9 +75,18 @@ class Layout:
         sec, ns = struct.unpack_from("<iI", raw, 4)
         return sec * 1_000_000_000 + ns, np.frombuffer(raw, dtype="<f8", count=len(self.names), offset=self.at).copy()
 
-    def message(self, key, values):
-        """The same as a rclpy message (for code that wants one)."""
-        return labelled(stamp_of(key), self.names, values)
+
+def _stamped(buf, key):
+    """The bytes of a serialised message that begins with a std_msgs/Header, stamped `key` (ns)."""
+    struct.pack_into("<iI", buf, 4, *divmod(key, 1_000_000_000))
+    return bytes(buf)
+
+
+def _deserialized(raw):
+    try:
+        return deserialize_message(raw, JointState)
+    except Exception as exc:  # rclpy raises its own error types for bad bytes
+        raise ValueError(f"not a JointState: {exc}") from None
 
 
 class Template:
@@ -109,10 +117,9 @@ class Template:
             self.views.append(np.frombuffer(self.buf, dtype=dtype, count=n, offset=at))
 
     def encode(self, key, *values):
-        struct.pack_into("<iI", self.buf, 4, *divmod(key, 1_000_000_000))
         for view, v in zip(self.views, values):
             view[:] = v
-        return bytes(self.buf)
+        return _stamped(self.buf, key)
 
 
 _BY_NAMES = {}
@@ -127,6 +134,15 @@ def layout(names):
     return lay
 
 
+COMMAND = ("o_com",)
+
+
+def output_names(topic, adaptive):
+    """The entries of a learner's output: its value and `active`; o_rl of the adaptive
+    combination also `delta`, the TD error."""
+    return (topic, "active", "delta") if adaptive and topic == "o_rl" else (topic, "active")
+
+
 def read_labelled(raw, lay):
     """(stamp key, names, numbers) of a serialised JointState: by offset if it is in the layout
     `lay`, else deserialised (any names; ValueError if the bytes are no JointState, or names and
@@ -134,10 +150,7 @@ def read_labelled(raw, lay):
     got = lay.decode(raw)
     if got is not None:
         return got[0], lay.names, got[1]
-    try:
-        msg = deserialize_message(raw, JointState)
-    except Exception as exc:  # rclpy raises its own error types for bad bytes
-        raise ValueError(f"not a JointState: {exc}") from None
+    msg = _deserialized(raw)
     if msg.name and len(msg.name) != len(msg.position):
         raise ValueError(f"{len(msg.name)} names but {len(msg.position)} values")
     return stamp_key(msg.header.stamp), list(msg.name), np.array(msg.position, dtype=float)
@@ -148,12 +161,15 @@ def observation_names(n_inputs, n_reflexes):
             + [f"reflex_{r + 1}" for r in range(n_reflexes)] + list(OBS_SCALARS))
 
 
-_LAYOUTS = {}
+_OBS_LAYOUTS = {}
 
 
 def observation_layout(n_inputs, n_reflexes):
-    return layout(_LAYOUTS.get((n_inputs, n_reflexes))
-                  or _LAYOUTS.setdefault((n_inputs, n_reflexes), observation_names(n_inputs, n_reflexes)))
+    """The Layout of the observation (cached: the simulator asks each step)."""
+    lay = _OBS_LAYOUTS.get((n_inputs, n_reflexes))
+    if lay is None:
+        lay = _OBS_LAYOUTS[n_inputs, n_reflexes] = layout(observation_names(n_inputs, n_reflexes))
+    return lay
 
 
 class ObservationReader:
@@ -170,10 +186,7 @@ class ObservationReader:
         got = self.lay.decode(raw) if self.lay is not None else None
         if got is not None:
             return got[0], observation_from(got[1], self.n_inputs, self.n_ref)
-        try:
-            msg = deserialize_message(raw, JointState)
-        except Exception as exc:
-            raise ValueError(f"not a JointState: {exc}") from None
+        msg = _deserialized(raw)
         obs = parse_observation(msg, self.n_inputs)
         self.n_ref = len(obs.reflex)
         self.lay = observation_layout(self.n_inputs, self.n_ref)
@@ -202,9 +215,8 @@ def observation_values(obs, out):
 def observation_bytes(key, obs):
     """The serialised observation stamped `key` (ns)."""
     lay = observation_layout(len(obs.raw), len(obs.reflex))
-    struct.pack_into("<iI", lay.buf, 4, *divmod(key, 1_000_000_000))
     observation_values(obs, lay.values)
-    return bytes(lay.buf)
+    return _stamped(lay.buf, key)
 
 
 def parse_observation(msg, n_inputs):
@@ -213,27 +225,18 @@ def parse_observation(msg, n_inputs):
     if len(names) != len(msg.position):
         raise ValueError(f"{len(names)} names but {len(msg.position)} values")
     n_ref = len(names) - 2 * n_inputs - len(OBS_SCALARS)
-    layout = _LAYOUTS.get((n_inputs, n_ref))
-    if layout is None and n_ref >= 1:
-        layout = _LAYOUTS.setdefault((n_inputs, n_ref), observation_names(n_inputs, n_ref))
-    if layout is None or names != layout:
+    if n_ref < 1 or names != observation_layout(n_inputs, n_ref).names:
         raise ValueError(f"expected the entries {', '.join(observation_names(n_inputs, max(1, n_ref)))}; "
                          f"got {len(names)} entries")
-    p = np.asarray(msg.position, dtype=float)
-    k = 2 * n_inputs + n_ref
-    reward, first, terminal, last, check, trial, step = p[k:].tolist()
-    return Observation(p[:n_inputs].copy(), p[n_inputs:2 * n_inputs].copy(), p[2 * n_inputs:k].copy(), reward,
-                       bool(first), bool(terminal), bool(last), bool(check), int(trial), int(step))
+    return observation_from(np.array(msg.position, dtype=float), n_inputs, n_ref)
 
 
 def observation_msg(stamp, obs):
-    n, r = len(obs.raw), len(obs.reflex)
-    names = _LAYOUTS.get((n, r)) or _LAYOUTS.setdefault((n, r), observation_names(n, r))
+    names = observation_layout(len(obs.raw), len(obs.reflex)).names
     m = JointState()
     m.header.stamp = stamp
     m.name = names
-    m.position = array("d", np.concatenate([obs.raw, obs.scaled, obs.reflex, [
-        obs.reward, obs.first, obs.terminal, obs.last, obs.check, obs.trial, obs.step]]).tobytes())
+    m.position = array("d", observation_values(obs, np.empty(len(names))).tobytes())
     return m
 
 

@@ -6,7 +6,7 @@ import sys
 
 from ..roles import Mixer
 from . import topics
-from .messages import ObservationReader, labelled, layout, read_labelled, stamp_of
+from .messages import COMMAND, ObservationReader, labelled, layout, output_names, read_labelled, stamp_of
 from .parameters import SchemaNode
 from .runtime import run_node
 
@@ -23,10 +23,9 @@ class MixerNode(SchemaNode):
         self.sent = {}       # stamp -> the command message (None: a trial's end), for re-sends
         self.checked = False
         self.cmd_pub = topics.publisher(self, "command")
-        self.cmd_layout = layout(["o_com"])
+        self.cmd_layout = layout(COMMAND)
         # The layouts the learners send (messages.Layout); another is read by its names.
-        self.layouts = {"o_ico": layout(["o_ico", "active"]),
-                        "o_rl": layout(["o_rl", "active", "delta"] if self.mixer.adaptive else ["o_rl", "active"])}
+        self.layouts = {t: layout(output_names(t, self.mixer.adaptive)) for t in ("o_ico", "o_rl")}
         for topic in self.need:
             topics.subscription(self, topic, lambda m, t=topic: self.on_output(t, m), raw=True)
         if self.mixer.adaptive:

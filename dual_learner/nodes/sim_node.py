@@ -16,7 +16,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from .. import tasks
 from . import topics
-from .messages import json_msg, layout, observation_bytes, read_labelled
+from .messages import COMMAND, json_msg, layout, observation_bytes, read_labelled
 from .parameters import SchemaNode
 from .runtime import wait_acked
 
@@ -71,7 +71,7 @@ class SimNode(SchemaNode):
         self.trial_pub = topics.publisher(self, "trial_summary")
         self.stats_pub = topics.publisher(self, "trial_stats")
         self.run_pub = topics.publisher(self, "run_summary")
-        self.cmd_layout = layout(["o_com"])
+        self.cmd_layout = layout(COMMAND)
         topics.subscription(self, "command", self.on_command, raw=True)
         self.pending = None  # stamp of the observation awaiting its command
         self.sent_at = 0.0
@@ -176,12 +176,10 @@ class SimNode(SchemaNode):
         # The plant's state only to a subscriber: nobody is lost nothing, and building and sending
         # it would take a core from the learners (two cores, four processes).
         state = (self.tick % self.state_every == 0 or obs.last) and self.state_subscribed()
-        if clock or state:
-            st = self.stamp()
-            if clock:
-                self.clock_pub.publish(Clock(clock=st))
-            if state:
-                self.publish_state(st)
+        if clock:
+            self.clock_pub.publish(Clock(clock=self.stamp()))
+        if state:
+            self.publish_state(key)
         if self.trace_file:
             if obs.first and not self.trace_all_trials:
                 self.trace = []

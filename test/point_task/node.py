@@ -3,6 +3,7 @@ joint_states (position x, velocity v, effort F)."""
 from sensor_msgs.msg import JointState
 
 from dual_learner.nodes import topics
+from dual_learner.nodes.messages import stamp_of
 from dual_learner.nodes.sim_node import SimNode
 
 
@@ -20,9 +21,9 @@ class PointSimNode(SimNode):
     def applied(self, value):
         return self.sim.force(value)
 
-    def publish_state(self, st):
+    def publish_state(self, key):
         x, v = self.sim.state
         js = JointState(name=["mass"], position=[float(x)], velocity=[float(v)],
                         effort=[float(self.sim.force(self.command))])
-        js.header.stamp = st
+        js.header.stamp = stamp_of(key)
         self.js_pub.publish(js)

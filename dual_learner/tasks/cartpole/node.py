@@ -3,7 +3,7 @@ goes out as joint_states (cart: x, x_dot, force; pole: theta, theta_dot)."""
 from sensor_msgs.msg import JointState
 
 from ...nodes import topics
-from ...nodes.messages import Template, stamp_key
+from ...nodes.messages import Template
 from ...nodes.sim_node import SimNode
 from ...params import DT
 
@@ -23,9 +23,9 @@ class CartPoleSimNode(SimNode):
     def applied(self, value):
         return self.sim.force(value)
 
-    def publish_state(self, st):
+    def publish_state(self, key):
         x, xd, th, thd = self.sim.state
-        self.js_pub.publish(JOINTS.encode(stamp_key(st), (x, th), (xd, thd), (self.sim.force(self.command), 0.0)))
+        self.js_pub.publish(JOINTS.encode(key, (x, th), (xd, thd), (self.sim.force(self.command), 0.0)))
 
 
 # joint_states as serialised bytes (messages.Template): cart and pole, positions, velocities, efforts.

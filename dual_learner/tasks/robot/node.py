@@ -23,7 +23,7 @@ from std_srvs.srv import Trigger
 
 from ... import params as L
 from ...nodes import topics
-from ...nodes.messages import Template, stamp_key
+from ...nodes.messages import Template
 from ...nodes.parameters import ParamError, SchemaNode
 from ...nodes.sim_node import SimNode
 from .kernel import start_heading
@@ -38,6 +38,7 @@ class RobotSimNode(SimNode):
     def make_state_publishers(self):
         self.odom_pub = topics.publisher(self, "odom")
         self.ir_pub = topics.publisher(self, "ir")
+        self.state_bytes = StateBytes(self.sim)
         return [self.odom_pub, self.ir_pub]
 
     def trace_row(self):
@@ -49,15 +50,10 @@ class RobotSimNode(SimNode):
     def applied(self, value):
         return value
 
-    def publish_state(self, st):
+    def publish_state(self, key):
         v, om = self.sim.velocity(self.command) if math.isfinite(self.command) else (0.0, 0.0)
-        if self.state_bytes is None:
-            self.state_bytes = StateBytes(self.sim)
-        key = stamp_key(st)
         self.odom_pub.publish(self.state_bytes.odom(key, self.sim.pose, v, om))
         self.ir_pub.publish(self.state_bytes.scan(key, self.sim))
-
-    state_bytes = None
 
 
 class StateBytes:
@@ -134,6 +130,7 @@ class RobotBaseNode(SchemaNode):
         self.clock_pub = topics.publisher(self, "/clock")
         self.odom_pub = topics.publisher(self, "odom")
         self.scan_pub = topics.publisher(self, "scan")
+        self.state_bytes = StateBytes(self.sim)
         topics.subscription(self, "cmd_vel", self.on_cmd_vel)
         self.create_service(Trigger, "~/reset", self.on_reset)
         self.create_timer(c["dt"] / c["real_time_factor"], self.on_step,
@@ -169,12 +166,8 @@ class RobotBaseNode(SchemaNode):
         if self.tick % c["clock_every"] == 0:
             self.clock_pub.publish(Clock(clock=st))
         if self.tick % c["state_every"] == 0:
-            if self.state_bytes is None:
-                self.state_bytes = StateBytes(self.sim)
             self.odom_pub.publish(self.state_bytes.odom(ns, self.sim.pose, self.v, self.om))
             self.scan_pub.publish(self.state_bytes.scan(ns, self.sim))
-
-    state_bytes = None
 
 
 def make(args):
