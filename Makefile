@@ -5,7 +5,7 @@ STAMP := $(VENV)/.installed
 # numba's compiled kernels are cached in ~/.cache/dual_learner/numba/<hash of the sources>: the
 # package picks the folder itself (dual_learner/__init__.py), so make, the CLI and the nodes share it.
 
-.PHONY: demo demo-robot test figures robot-figures bench bench-graph clean
+.PHONY: demo demo-robot test figures robot-figures bench bench-graph profile-graph clean
 
 $(STAMP): setup.py setup.cfg package.xml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -46,6 +46,10 @@ bench: $(VENV)/.bench-installed
 
 bench-graph: $(STAMP)
 	$(PY) scripts/bench_graph.py
+
+profile-graph: $(VENV)/.bench-installed
+	$(PY) scripts/profile_graph.py
+	$(PY) scripts/profile_graph.py --executor single
 
 clean:
 	rm -rf $(VENV) results build install log

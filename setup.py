@@ -28,8 +28,9 @@ setup(
         "sweep": ["pyarrow", "pandas"],
         # --dask: sweeps on a LocalCluster or a running scheduler.
         "dask": ["dask[distributed]", "dask-jobqueue"],
-        # make bench compares the engine with Gymnasium's CartPole-v1 env.step.
-        "bench": ["gymnasium"],
+        # make bench compares the engine with Gymnasium's CartPole-v1 env.step; make profile-graph
+        # samples the graph's nodes with py-spy.
+        "bench": ["gymnasium", "py-spy"],
     },
     zip_safe=True,
     maintainer="dual_learner maintainers",

@@ -74,12 +74,15 @@ def main():
     ap.add_argument("--rate", type=int, default=400, help="py-spy samples per second")
     ap.add_argument("--out", default="profile_graph", help="folder of the raw samples")
     args = ap.parse_args()
+    spy = os.path.join(os.path.dirname(sys.executable), "py-spy")
+    if not os.path.exists(spy):
+        ap.exit(2, f"{ap.prog}: error: py-spy is not installed beside {sys.executable}: `make profile-graph` "
+                   "installs it (the package's bench extra), or pip install py-spy\n")
     from rosgraph_msgs.msg import Clock
     os.environ["DUAL_LEARNER_EXECUTOR"] = args.executor
     if args.tree:
         os.environ["PYTHONPATH"] = os.path.abspath(args.tree)
         os.chdir(args.tree)  # (`python -m` puts the working directory first on the nodes' path)
-    spy = os.path.join(os.path.dirname(sys.executable), "py-spy")
     args.out = os.path.abspath(args.out)
     os.makedirs(args.out, exist_ok=True)
     with Graph(os.path.join(ROOT, "config", "paper.yaml"),
