@@ -30,6 +30,29 @@ def ros_domain():
 ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py", "test_bridge_graph.py"}
 
 
+@pytest.fixture(scope="session")
+def compiled_kernels():
+    """The nodes' numba kernels compiled (into the shared on-disk cache) once, in this process,
+    before the first graph test: from a cold cache every node of a graph would otherwise compile
+    the same kernels at once (about 35 s alone, minutes for four processes on two busy cores),
+    inside the test's own timeouts."""
+    import time
+
+    from dual_learner import config, roles
+    t = time.perf_counter()
+    for name, short in (("paper.yaml", {"cartpole_sim.max_trials": 2, "cartpole_sim.max_trial_steps": 20}),
+                        ("robot.yaml", {"robot_sim.max_trials": 2, "robot_sim.max_trial_time": 1.0,
+                                        "robot_sim.check_after": "every", "robot_sim.check_headings_deg": [0.0]})):
+        roles.run_in_process(config.load(os.path.join(CONFIG, name)).with_overrides(short))
+    return time.perf_counter() - t
+
+
+@pytest.fixture(autouse=True)
+def _kernels_before_graphs(request):
+    if request.node.get_closest_marker("ros") is not None:
+        request.getfixturevalue("compiled_kernels")
+
+
 def pytest_collection_modifyitems(items):
     for item in items:
         if item.path.name in ROS_FILES:

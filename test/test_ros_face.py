@@ -451,3 +451,20 @@ def test_waiting_for_acknowledgements_is_bounded_and_lets_watchdogs_run(ros_doma
     assert got["acked"] is True and got["stopped"] is False
     assert 1.0 <= got["waited"] < 5.0, got
     assert got["ticks"] >= 10, got  # a 10-ms ticker thread ran through the wait (unsliced: about 1 tick)
+
+
+@pytest.mark.parametrize("executor", ["events", "single"])
+def test_the_simulators_timers_run_on_either_executor(ros_graph, monkeypatch, executor):
+    """The SingleThreadedExecutor's wait has no timeout (runtime.run_node): it must still wake
+    for timers. With no command coming, only the simulator's timer re-sends the observation."""
+    monkeypatch.setenv("DUAL_LEARNER_EXECUTOR", executor)
+    g = ros_graph(PAPER, overrides={"cartpole_sim.command_timeout": 0.2, "/**.use_rl": False}, nodes=["cartpole_sim"])
+    g.stand_in_for_learners()
+    obs = g.record("observation", JointState)  # stands in for the one learner
+    g.publisher("command", JointState)  # the simulator starts once a command publisher exists; none is sent
+    g.wait_for(lambda: len(obs) >= 1, 120, "the first observation")
+    t0 = time.monotonic()
+    g.wait_for(lambda: len(obs) >= 6, 30, "five re-sent observations")
+    assert time.monotonic() - t0 < 20  # at about 0.2 s each
+    assert len({m.header.stamp.nanosec + 10**9 * m.header.stamp.sec for m in obs}) == 1  # the same step each time
+    assert "re-sending" in g.log("cartpole_sim")

@@ -3,6 +3,7 @@ parameters in, messages in, a core call, messages out. Here: the learners, the m
 recorder, what every node shares (parameters, messages, topics, runtime, the simulator protocol in
 sim_node), and the executables; each task's own nodes are in its folder (tasks/<task>/node.py),
 reached through the task registry."""
+import faulthandler
 import os
 import signal
 import sys
@@ -34,3 +35,6 @@ def _note(*_):
 if sys.argv and (sys.argv[0] == "-m" or os.path.basename(sys.argv[0]) in EXECUTABLES):
     signal.signal(signal.SIGINT, _note)
     signal.signal(signal.SIGTERM, _note)
+    # Every thread's stack to stderr on SIGUSR1, from C (also while the main thread hangs in C++
+    # holding the GIL): the harness asks for it when a graph does not reach what a test waits for.
+    faulthandler.register(signal.SIGUSR1, all_threads=True)

@@ -117,19 +117,30 @@ class SimNode(SchemaNode):
                 and self.trial_pub.get_subscription_count() >= self.wait_subscribers)
 
     def say_waiting(self):
-        """What the first step waits for, every WAIT_NOTE_S: a graph that never starts says why."""
+        """What the first step waits for, every WAIT_NOTE_S: a graph that never starts says why,
+        and names the node of every endpoint it counted (a foreign one shows up by its name)."""
         now = time.monotonic()
         if now - self.waiting_since < WAIT_NOTE_S * (self.notes + 1):
             return
         self.notes += 1
         m = self.cfg["mixer"]
+        obs, cmd = self.resolve_topic_name("observation"), self.resolve_topic_name("command")
         self.get_logger().warning(
             f"waiting {now - self.waiting_since:.0f} s for the graph: observation has "
             f"{self.obs_pub.get_subscription_count()} of {self.n_learners} learners subscribed (use_ico "
             f"{str(m['use_ico']).lower()}, use_rl {str(m['use_rl']).lower()}), command "
-            f"{self.count_publishers(self.resolve_topic_name('command'))} of 1 publisher (the mixer), the learners' "
+            f"{self.count_publishers(cmd)} of 1 publisher (the mixer), the learners' "
             f"outputs {[self.count_publishers(t) for t in self.outputs]} publishers, trial_summary "
-            f"{self.trial_pub.get_subscription_count()} of {self.wait_subscribers} outside subscribers")
+            f"{self.trial_pub.get_subscription_count()} of {self.wait_subscribers} outside subscribers; "
+            f"nodes seen: observation's subscribers {self._nodes_of(obs, False)}, command's publishers "
+            f"{self._nodes_of(cmd, True)}"
+            + "".join(f", {t}'s publishers {self._nodes_of(t, True)}" for t in self.outputs))
+
+    def _nodes_of(self, topic, publishers):
+        """The full names of the nodes with an endpoint on `topic`, sorted, in brackets."""
+        infos = (self.get_publishers_info_by_topic if publishers else self.get_subscriptions_info_by_topic)(topic)
+        names = sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos)
+        return "[" + ", ".join(names) + "]"
 
     # -- services ----------------------------------------------------------------------------
     def on_pause(self, req, resp):

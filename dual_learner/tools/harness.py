@@ -30,19 +30,33 @@ _LOCKS = os.path.join(tempfile.gettempdir(), "dual_learner_ros_domains")
 def claim_domain():
     """A ROS domain that no other harness on this machine holds: (id, lock). The lock is an
     flock on a file per domain, held by this process until `release_domain` or its exit (the
-    kernel drops it with the process, also after a crash or SIGKILL)."""
+    kernel drops it with the process, also after a crash or SIGKILL).
+    The search starts after the domain claimed last on this machine (a shared cursor file), so
+    that consecutive graphs never share a domain: a graph's nodes leave with os._exit
+    (runtime.leave_now) and a SIGKILLed node leaves Fast DDS's shared-memory ports of its domain
+    behind, which the next participants on the same ports must find and clean up."""
     import fcntl
     os.makedirs(_LOCKS, exist_ok=True)
-    start = os.getpid() % len(DOMAIN_IDS)
-    for i in range(len(DOMAIN_IDS)):
-        dom = DOMAIN_IDS[(start + i) % len(DOMAIN_IDS)]
-        fd = os.open(os.path.join(_LOCKS, f"{dom}.lock"), os.O_CREAT | os.O_RDWR, 0o666)
+    cursor = os.open(os.path.join(_LOCKS, "cursor"), os.O_CREAT | os.O_RDWR, 0o666)
+    try:
+        fcntl.flock(cursor, fcntl.LOCK_EX)  # one claim at a time on the machine
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            os.close(fd)
-            continue
-        return dom, fd
+            last = int(os.pread(cursor, 16, 0).decode().strip() or -1)
+        except ValueError:
+            last = -1
+        for i in range(1, len(DOMAIN_IDS) + 1):
+            dom = DOMAIN_IDS[(last - DOMAIN_IDS.start + i) % len(DOMAIN_IDS)]
+            fd = os.open(os.path.join(_LOCKS, f"{dom}.lock"), os.O_CREAT | os.O_RDWR, 0o666)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                os.close(fd)
+                continue
+            os.ftruncate(cursor, 0)
+            os.pwrite(cursor, f"{dom}\n".encode(), 0)
+            return dom, fd
+    finally:
+        os.close(cursor)  # drops the cursor's flock
     raise RuntimeError(f"every ROS domain {DOMAIN_IDS.start}-{DOMAIN_IDS.stop - 1} is held by a harness "
                        f"(locks in {_LOCKS})")
 
@@ -157,6 +171,9 @@ class Graph:
                 self.start_node(n)
         if self.sim in self.nodes:
             self.start_node(self.sim)
+        if "PYTEST_CURRENT_TEST" in os.environ:  # shown with a failing test's output: which graph, where
+            print(f"harness: {', '.join(self.nodes)} on ROS domain {self.domain_id}, logs in {self.log_dir}",
+                  file=sys.stderr, flush=True)
         return self
 
     def log(self, name):
@@ -259,9 +276,27 @@ class Graph:
         while not predicate():
             if time.monotonic() > deadline:
                 codes = {n: p.poll() for n, p in self.procs.items()}
-                raise TimeoutError(f"{what} not reached in {timeout} s (node exit codes: {codes}; logs in "
-                                   f"{self.log_dir})")
+                raise TimeoutError(f"{what} not reached in {timeout} s on ROS domain {self.domain_id} (node exit "
+                                   f"codes: {codes}; logs in {self.log_dir})\n" + self.stacks())
             self.spin(0.05)
+
+    def stacks(self, lines=40):
+        """Each live node's Python stacks (faulthandler on SIGUSR1, nodes/__init__.py) and the end
+        of its log: where a graph that does not get on is stuck."""
+        live = [n for n, p in self.procs.items() if p.poll() is None]
+        for n in live:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.procs[n].pid, signal.SIGUSR1)
+        time.sleep(1.0)  # the dump is written from a C handler, at once; its log reaches the file
+        out = []
+        for n in self.procs:
+            try:
+                tail = self.log(n).splitlines()[-lines:]
+            except OSError:
+                tail = ["(no log)"]
+            out.append(f"--- {n} ({'alive' if n in live else 'exited'}), last {len(tail)} lines of its log:")
+            out += tail
+        return "\n".join(out)
 
     def record(self, topic, msg_type, qos=None):
         """The messages of a topic, as they arrive. trial_summary is recorded from the start (the
