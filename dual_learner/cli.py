@@ -343,8 +343,8 @@ def _paper(args, only):
     ran = {k: v for k, v in times.items() if v is not None}
     print(f"== paper ({args.scale}): " + ", ".join(f"{k} {v:.0f} s" for k, v in ran.items()))
     verdicts = [r[5] for r in rows]
-    print(f"  {verdicts.count('reproduced')} reproduced, {verdicts.count('not reproduced')} not reproduced, "
-          f"{verdicts.count('not comparable')} not comparable; the experiments {sum(ran.values()):.0f} s, in all "
+    from .report import VERDICTS
+    print("  " + ", ".join(f"{verdicts.count(v)} {v}" for v in VERDICTS) + f"; the experiments {sum(ran.values()):.0f} s, in all "
           f"{time.monotonic() - t0:.0f} s")
     print(f"wrote {args.out}/report.md and report.html")
     return 0

@@ -119,7 +119,7 @@ def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stder
         from .io import atomic_json
         atomic_json(marker, {"args": args, "seconds": times[name]})
         print(f"    {name} took {times[name]:.0f} s", file=stream, flush=True)
-    rows = generate(out, [(n, EXPERIMENTS[n][0], EXPERIMENTS[n][3]) for n in names])
+    rows = generate(out, [(n, EXPERIMENTS[n][0], EXPERIMENTS[n][3]) for n in names], scale)
     return rows, times
 
 

@@ -14,6 +14,13 @@ import yaml
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "paper_values.yaml")
 REPRODUCED, NOT_REPRODUCED, NOT_COMPARABLE = "reproduced", "not reproduced", "not comparable"
+# A tested claim whose difference the data do not show either way (a tie at this number of runs).
+NOT_SHOWN = "not shown at this scale"
+VERDICTS = (REPRODUCED, NOT_REPRODUCED, NOT_SHOWN, NOT_COMPARABLE)
+# The level of the tested claims' verdicts, held over each figure's tests together (Holm).
+LEVEL = 0.05
+HEADS = ("the paper says", "ours", "the paper's value", "difference or test", "verdict")
+NAMES_OF = {"combined": "combined", "actor_critic": "actor-critic", "ico": "ICO"}
 
 
 def claims():
@@ -33,8 +40,59 @@ def get(doc, path):
     return doc
 
 
-def verdict(claim, summary):
-    """(ours as text, the paper's as text, the difference as text, the verdict) of one claim."""
+def label(path):
+    """Whose number a path holds: the learner (learners.<name>.) or the controller, else ''."""
+    parts = str(path).split(".")
+    for key in ("learners", "controllers"):
+        if key in parts and parts.index(key) + 1 < len(parts):
+            name = parts[parts.index(key) + 1]
+            return NAMES_OF.get(name, name)
+    return ""
+
+
+def _labelled(paths, vals, sep):
+    return sep.join(f"{label(p)} {v:.3g}".strip() if v is not None else f"{label(p)} -".strip()
+                    for p, v in zip(paths, vals))
+
+
+def pair_tests(claim, summary):
+    """A tested order's pairs, each (p, in the claimed direction): a claim with `test` compares
+    the runs behind each two neighbouring values of `paths`: `shares` with Fisher's exact test
+    of their success shares, `trials` with the Mann-Whitney test of their successful runs' trials
+    (`samples`: the per-run trials, None for a run without success). None where a sample is missing."""
+    from . import stats
+    vals = [get(summary, p) for p in claim["paths"]]
+    if claim["test"] == "points":  # Fig. 6: the grid's points that each percentage counts
+        g = summary.get("grid") or {}
+        n = len(g.get("theta_deg", [])) * len(g.get("x_m", []))
+        samples = [None if v is None or not n else [1] * round(v / 100 * n) + [None] * (n - round(v / 100 * n))
+                   for v in vals]
+    else:
+        samples = [get(summary, p) for p in claim["samples"]]
+    if any(s is None for s in samples) or any(v is None for v in vals):
+        return None
+    up = claim.get("direction", "decreasing") == "increasing"
+    out = []
+    for i in range(len(vals) - 1):
+        a, b = samples[i], samples[i + 1]
+        if claim["test"] in ("shares", "points"):
+            ka, kb = sum(x is not None for x in a), sum(x is not None for x in b)
+            p = stats.fisher_exact(ka, len(a), kb, len(b))
+        else:
+            ta, tb = [x for x in a if x is not None], [x for x in b if x is not None]
+            p = stats.mann_whitney(ta, tb)[1] if ta and tb else None
+            p = 1.0 if p is None else p
+        right = vals[i] < vals[i + 1] if up else vals[i] > vals[i + 1]
+        if right and claim.get("margin"):  # "far fewer": the larger at least margin times the smaller
+            lo, hi = sorted((vals[i], vals[i + 1]))
+            right = "short" if hi < claim["margin"] * lo else True
+        out.append((p, right))
+    return out
+
+
+def verdict(claim, summary, tests=None):
+    """(ours as text, the paper's as text, the difference or the tests as text, the verdict) of one
+    claim. tests: a tested claim's pairs [(p Holm-adjusted, in the claimed direction)]."""
     kind = claim.get("kind", "number")
     if kind == "number":
         ours = get(summary, claim["path"])
@@ -51,12 +109,32 @@ def verdict(claim, summary):
         return f"{ours:.3g}", f"{sign} {claim['paper']}", f"{ours - claim['paper']:+.3g}", (
             REPRODUCED if ok else NOT_REPRODUCED)
     if kind == "order":
+        up = claim.get("direction", "decreasing") == "increasing"
+        said = ("in increasing order" if up else "in decreasing order") + (
+            f", each at least {claim['margin']:g} × the {'one before' if up else 'next'}" if claim.get("margin") else "")
         vals = [get(summary, p) for p in claim["paths"]]
         if any(v is None for v in vals):
-            return ", ".join("-" if v is None else f"{v:.3g}" for v in vals), "in decreasing order", "-", NOT_COMPARABLE
-        ok = all(a > b for a, b in zip(vals[:-1], vals[1:]))
-        return " > ".join(f"{v:.3g}" for v in vals) if ok else ", ".join(f"{v:.3g}" for v in vals), \
-            "in decreasing order", "-", REPRODUCED if ok else NOT_REPRODUCED
+            return _labelled(claim["paths"], vals, ", "), said, "-", NOT_COMPARABLE
+        sign = " < " if up else " > "
+        if "test" not in claim:
+            ok = all((a < b) if up else (a > b) for a, b in zip(vals[:-1], vals[1:]))
+            return _labelled(claim["paths"], vals, sign if ok else ", "), said, "-", REPRODUCED if ok else NOT_REPRODUCED
+        if tests is None:
+            return _labelled(claim["paths"], vals, ", "), said, "-", NOT_COMPARABLE
+        test = "Mann–Whitney" if claim["test"] == "trials" else "Fisher"
+        ps = ", ".join(f"p = {p:.2g}" for p, _ in tests)
+        sig = [p < LEVEL for p, _ in tests]
+        if any(s and r is False for s, (_, r) in zip(sig, tests)):
+            v = NOT_REPRODUCED  # a difference shown, the other way
+        elif all(s and r is True for s, (_, r) in zip(sig, tests)):
+            v = REPRODUCED
+        elif all(s for s in sig) and all(r for _, r in tests):
+            v = NOT_REPRODUCED  # shown, but short of the margin
+        else:
+            v = NOT_SHOWN
+        ok = all(r for _, r in tests)  # in the order claimed (short of a margin or not)
+        return (_labelled(claim["paths"], vals, sign if ok else ", "), said,
+                f"{test}, {ps} (Holm over the figure, level {LEVEL:g})", v)
     if kind == "holds":
         if "expect" in claim:
             got = {p: get(summary, p) for p in claim["expect"]}
@@ -69,15 +147,22 @@ def verdict(claim, summary):
         if any(v is None for v in vals):
             return "-", f">= {claim['at_least']} each", "-", NOT_COMPARABLE
         ok = all(v >= claim["at_least"] for v in vals)
-        return ", ".join(f"{v:.3g}" for v in vals), f">= {claim['at_least']} each", "-", REPRODUCED if ok else NOT_REPRODUCED
+        return _labelled(claim["paths"], vals, ", "), f">= {claim['at_least']} each", "-", REPRODUCED if ok else NOT_REPRODUCED
     raise ValueError(f"{claim['id']}: unknown kind {kind!r}")
 
 
 def experiment_rows(name, summary, base=None):
     """The claims of an experiment (a results folder named after it, or `base`, e.g. fig7_authors_code
-    checked as fig7)."""
+    checked as fig7). The tested claims' p-values are adjusted together (Holm) over the experiment."""
     kind = base or name
-    return [(c, *verdict(c, summary)) for c in claims() if c["experiment"] == kind]
+    mine = [c for c in claims() if c["experiment"] == kind]
+    tests = {c["id"]: pair_tests(c, summary) for c in mine if "test" in c}
+    flat = [(cid, i, p) for cid, t in tests.items() if t for i, (p, _) in enumerate(t)]
+    from .stats import holm
+    adjusted = holm([p for *_, p in flat])
+    for (cid, i, _), q in zip(flat, adjusted):
+        tests[cid][i] = (q, tests[cid][i][1])
+    return [(c, *verdict(c, summary, tests.get(c["id"]))) for c in mine]
 
 
 def _summary(folder):
@@ -94,15 +179,46 @@ def _figures(folder):
     return sorted(glob.glob(os.path.join(folder, "*.png")))
 
 
-def generate(out, experiments):
+def _runs_of(summary):
+    """How many runs an experiment's numbers rest on, in words ('' where it has no runs count)."""
+    g = summary.get("grid")
+    if isinstance(g, dict) and "runs" in g:
+        return f"{len(g['theta_deg'])} × {len(g['x_m'])} starts × {g['runs']} runs"
+    runs = summary.get("runs")
+    if isinstance(runs, int):
+        return f"{runs} runs" + (" a start" if "points" in summary else " a learner" if "learners" in summary else "")
+    return ""
+
+
+DOCS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs")
+DOC_REF = re.compile(r"docs/([A-Z_]+\.md)")
+
+
+def _html_text(text):
+    """Escaped text whose docs/NAME.md mentions link to the repository's file where it is here."""
+    out = html.escape(text)
+    if os.path.isdir(DOCS):
+        out = DOC_REF.sub(lambda m: f"<a href='file://{html.escape(os.path.join(DOCS, m[1]))}'>{m[0]}</a>"
+                          if os.path.exists(os.path.join(DOCS, m[1])) else m[0], out)
+    return out
+
+
+def generate(out, experiments, scale=None):
     """report.md and report.html in `out` from the folders out/<name> of experiments [(name, title,
-    base kind)]. Returns the rows [(experiment, claim id, ours, paper, difference, verdict)]."""
+    base kind)]; scale: the `paper --scale` they ran at. Returns the rows [(experiment, claim id,
+    ours, paper, difference, verdict)]."""
     rows, md, body = [], [], []
     md += ["# dual_learner: the reproduction, generated", "",
            "Each row is one number or statement of the paper (with where it stands), ours from the folder's "
-           "summary.json, and a verdict against the tolerance given. Generated by `dual-learner paper` "
-           "(dual_learner/report.py) from the results in this folder.", ""]
-    counts = {REPRODUCED: 0, NOT_REPRODUCED: 0, NOT_COMPARABLE: 0}
+           "summary.json (each number named by its learner), and a verdict: a number against the tolerance "
+           "given; an ordering or a \"fewer\" that rests on runs by the test in its row (Fisher's exact test for "
+           f"success shares, Mann–Whitney for trials, Holm-adjusted over the figure's tests, level {LEVEL:g}): "
+           f"**{REPRODUCED}** when the data show it, **{NOT_REPRODUCED}** when they show the opposite (or less "
+           f"than a stated margin), **{NOT_SHOWN}** when they cannot decide. The rule of each claim is in "
+           "dual_learner/data/paper_values.yaml; docs/… are files of the dual_learner repository. Generated by "
+           "`dual-learner paper` (dual_learner/report.py) from the results in this folder.", ""]
+    counts = dict.fromkeys(VERDICTS, 0)
+    runs = []
     for name, title, base in experiments:
         folder = os.path.join(out, name)
         summary = _summary(folder)
@@ -114,19 +230,22 @@ def generate(out, experiments):
             continue
         prov = summary.get("provenance", {})
         cmd = prov.get("command", "")
-        md += [f"Command: `{cmd}`", ""]
-        body.append(f"<p>Command: <code>{html.escape(cmd)}</code></p>")
+        n = _runs_of(summary)
+        if n:
+            runs.append(f"{name} {n}")
+        md += [f"Command: `{cmd}`" + (f" ({n})" if n else ""), ""]
+        body.append(f"<p>Command: <code>{html.escape(cmd)}</code>{html.escape(f' ({n})' if n else '')}</p>")
         exp_rows = experiment_rows(name, summary, base)
         if exp_rows:
-            md += ["| the paper | ours | paper | difference | verdict |", "|---|---|---|---|---|"]
-            body.append("<table><tr><th>the paper</th><th>ours</th><th>paper</th><th>difference</th><th>verdict</th></tr>")
+            md += ["| " + " | ".join(HEADS) + " |", "|---|---|---|---|---|"]
+            body.append("<table><tr>" + "".join(f"<th>{h}</th>" for h in HEADS) + "</tr>")
             for c, ours, paper, diff, v in exp_rows:
                 counts[v] += 1
                 unit = f" {c['unit']}" if c.get("unit") else ""
                 rows.append((name, c["id"], ours, paper, diff, v))
                 md.append(f"| {c['where']} | {ours}{unit} | {paper} | {diff} | **{v}** |")
-                body.append(f"<tr class='{v.replace(' ', '-')}'><td>{html.escape(c['where'])}</td><td>"
-                            f"{html.escape(ours + unit)}</td><td>{html.escape(paper)}</td><td>{html.escape(diff)}</td>"
+                body.append(f"<tr class='{v.replace(' ', '-')}'><td>{_html_text(c['where'])}</td><td>"
+                            f"{_html_text(ours + unit)}</td><td>{html.escape(paper)}</td><td>{html.escape(diff)}</td>"
                             f"<td><b>{v}</b></td></tr>")
             md.append("")
             body.append("</table>")
@@ -136,8 +255,7 @@ def generate(out, experiments):
             with open(png, "rb") as f:
                 data = base64.b64encode(f.read()).decode()
             body.append(f"<p><img alt='{html.escape(rel)}' src='data:image/png;base64,{data}'></p>")
-    head = (f"{counts[REPRODUCED]} reproduced, {counts[NOT_REPRODUCED]} not reproduced, "
-            f"{counts[NOT_COMPARABLE]} not comparable.")
+    head = headline(counts, scale, runs)
     md.insert(4, head)
     md.insert(5, "")
     from .io import atomic_write_text
@@ -145,12 +263,22 @@ def generate(out, experiments):
     style = ("body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.4}"
              "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;"
              "vertical-align:top}tr.reproduced td:last-child{background:#dfd}tr.not-reproduced td:last-child"
-             "{background:#fdd}tr.not-comparable td:last-child{background:#eee}img{max-width:100%}")
+             "{background:#fdd}tr.not-comparable td:last-child{background:#eee}"
+             "tr.not-shown-at-this-scale td:last-child{background:#ffd}img{max-width:100%}")
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>dual_learner: the reproduction</title>"
             f"<style>{style}</style></head><body><h1>dual_learner: the reproduction, generated</h1>"
-            f"<p>{html.escape(head)}</p>{''.join(body)}</body></html>\n")
+            f"<p>{_html_text(head)}</p>{''.join(body)}</body></html>\n")
     atomic_write_text(os.path.join(out, "report.html"), page)
     return rows
+
+
+def headline(counts, scale, runs):
+    """The report's first line: the scale and run counts the verdicts rest on, then their counts."""
+    at = {"quick": "Scale quick: reduced grids and run counts, so an ordering the runs cannot decide reads "
+                   f"\"{NOT_SHOWN}\" and a number may miss its tolerance by sampling alone. ",
+          "paper": "Scale paper: the paper's grids and run counts. "}.get(scale, f"Scale {scale}. " if scale else "")
+    n = f"Runs: {'; '.join(runs)}. " if runs else ""
+    return at + n + ", ".join(f"{counts[v]} {v}" for v in VERDICTS) + "."
 
 
 # -- tables of docs/REPORT.md, made from the results they quote -----------------------------------
@@ -262,7 +390,7 @@ def table_sweep(folders):
 def table_claims(folders):
     """The paper's claims checked against a `dual-learner paper` folder (its experiments' rows)."""
     from .experiments import EXPERIMENTS
-    rows = ["| experiment | the paper | ours | paper | difference | verdict |", "|---|---|---|---|---|---|"]
+    rows = ["| experiment | " + " | ".join(HEADS) + " |", "|---|---|---|---|---|---|"]
     for root in folders:
         for name, (title, *_rest) in EXPERIMENTS.items():
             s = _summary(os.path.join(root, name))

@@ -67,6 +67,34 @@ def mann_whitney(a, b):
     return float(u), _two_sided_normal((u - n1 * n2 / 2.0) / math.sqrt(var))
 
 
+def fisher_exact(k1, n1, k2, n2):
+    """Fisher's exact test of two success shares k1/n1 and k2/n2: the two-sided p (the tables of
+    the same margins no more likely than the one seen), as scipy.stats.fisher_exact."""
+    if n1 == 0 or n2 == 0:
+        return 1.0
+    K, N = k1 + k2, n1 + n2
+
+    def logp(a):  # P(a successes in the first sample | the margins)
+        return (math.lgamma(K + 1) - math.lgamma(a + 1) - math.lgamma(K - a + 1)
+                + math.lgamma(N - K + 1) - math.lgamma(n1 - a + 1) - math.lgamma(N - K - n1 + a + 1)
+                - (math.lgamma(N + 1) - math.lgamma(n1 + 1) - math.lgamma(N - n1 + 1)))
+    seen = logp(k1)
+    lo, hi = max(0, K - n2), min(K, n1)
+    p = sum(math.exp(logp(a)) for a in range(lo, hi + 1) if logp(a) <= seen + 1e-7)
+    return min(1.0, p)
+
+
+def holm(ps):
+    """Holm's step-down adjustment of p-values (the family-wise error held at the level over all
+    of them): the adjusted p-values, in the order given."""
+    order = sorted(range(len(ps)), key=lambda i: ps[i])
+    out, run = [1.0] * len(ps), 0.0
+    for rank, i in enumerate(order):
+        run = max(run, min(1.0, (len(ps) - rank) * ps[i]))
+        out[i] = run
+    return out
+
+
 def orderings(shares, trials, names):
     """Every pair of learners compared: their success shares (difference, se, p) and their trials
     to success (medians, Mann-Whitney p); significant at 0.05. shares: {name: (k, n)}; trials:

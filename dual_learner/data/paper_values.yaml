@@ -1,8 +1,21 @@
 # The paper's numbers and statements that a rerun is checked against (dual_learner/report.py), each
 # with where in the paper it stands (Manoonpong, Kolodziejski, Woergoetter, Morimoto 2013, Adv.
-# Complex Systems 16) and the tolerance of its verdict. `path` is read from the experiment's
-# summary.json; `kind`: number (|ours - paper| <= tolerance), order (the values in the order given,
-# each larger than the next), holds (the statement holds), below (ours < paper), above (ours > paper).
+# Complex Systems 16) and the rule of its verdict. `path` is read from the experiment's
+# summary.json; `kind`:
+#   number: reproduced when |ours - paper| <= tolerance, else not reproduced;
+#   below / above: ours < paper / ours > paper;
+#   holds: the statement holds (`expect`: the values given; `at_least`: each value at least that);
+#   order: the values of `paths` in the order given, each larger than the next (`direction:
+#     increasing`: each smaller). With `test`, an order rests on the runs behind it: each two
+#     neighbouring values are compared by a two-sided test, `shares` (Fisher's exact test of the
+#     success shares of the per-run lists in `samples`, None for a run without success), `trials`
+#     (Mann-Whitney of the successful runs' trials in `samples`) or `points` (Fisher's exact test of
+#     the Fig. 6 grid points counted by each percentage), the p-values Holm-adjusted over all the
+#     tests of the experiment, level 0.05 (report.LEVEL). Reproduced when every pair differs
+#     significantly in the order claimed (and, with `margin`, the larger value is at least margin
+#     times the smaller: "far fewer"); not reproduced when a pair differs significantly the other
+#     way, or every pair differs as claimed but short of the margin; otherwise "not shown at this
+#     scale" (a tie at this number of runs).
 - id: fig6_combined_any
   experiment: fig6
   where: "Sec. 5.1, Fig. 6a: the combined learner balances for about 96 % of the initial conditions"
@@ -49,6 +62,7 @@
   experiment: fig6
   where: "Sec. 5.1: combinatorial learning was the best, then the actor-critic, then ICO"
   kind: order
+  test: points
   paths: [learners.combined.areas_percent.any_success, learners.actor_critic.areas_percent.any_success,
           learners.ico.areas_percent.any_success]
 - id: fig7a_all_succeed
@@ -62,9 +76,14 @@
   experiment: fig7
   where: "Sec. 5.1, Fig. 7a: ICO is fastest, the combined learner second, the actor-critic slowest (mean trials)"
   kind: order
-  paths: [points.a_noncritical.learners.actor_critic.mean_trials_to_success,
+  direction: increasing
+  test: trials
+  paths: [points.a_noncritical.learners.ico.mean_trials_to_success,
           points.a_noncritical.learners.combined.mean_trials_to_success,
-          points.a_noncritical.learners.ico.mean_trials_to_success]
+          points.a_noncritical.learners.actor_critic.mean_trials_to_success]
+  samples: [points.a_noncritical.learners.ico.trials_to_success,
+            points.a_noncritical.learners.combined.trials_to_success,
+            points.a_noncritical.learners.actor_critic.trials_to_success]
 - id: fig7b_ico_fails
   experiment: fig7
   where: "Sec. 5.1, Fig. 7b: at (-1.8 m, -5 deg) ICO alone fails"
@@ -76,8 +95,12 @@
   experiment: fig7
   where: "Sec. 5.1, Fig. 7b: the combined learner needs fewer trials than the actor-critic"
   kind: order
-  paths: [points.b_critical.learners.actor_critic.mean_trials_to_success,
-          points.b_critical.learners.combined.mean_trials_to_success]
+  direction: increasing
+  test: trials
+  paths: [points.b_critical.learners.combined.mean_trials_to_success,
+          points.b_critical.learners.actor_critic.mean_trials_to_success]
+  samples: [points.b_critical.learners.combined.trials_to_success,
+            points.b_critical.learners.actor_critic.trials_to_success]
 - id: fig8_converges
   experiment: fig8
   where: "Sec. 5.1, Fig. 8: at (2.1 m, 11 deg) the combined learner's weights converge after about 70 trials"
@@ -132,17 +155,28 @@
   experiment: fig14
   where: "Sec. 5.2, Fig. 14: success rate: combinatorial highest, actor-critic lower, ICO lowest"
   kind: order
+  test: shares
   paths: [learners.combined.success_rate, learners.actor_critic.success_rate, learners.ico.success_rate]
+  samples: [learners.combined.trials_to_success, learners.actor_critic.trials_to_success,
+            learners.ico.trials_to_success]
 - id: fig14_trials_combined
   experiment: fig14
   where: "Sec. 5.2, Fig. 14: trials to success: the combined learner far fewer than the actor-critic (medians)"
   kind: order
-  paths: [learners.actor_critic.trials_to_success_quartiles.1, learners.combined.trials_to_success_quartiles.1]
+  direction: increasing
+  test: trials
+  margin: 1.5  # "far fewer": the actor-critic's median at least 1.5 times the combined learner's
+  paths: [learners.combined.trials_to_success_quartiles.1, learners.actor_critic.trials_to_success_quartiles.1]
+  samples: [learners.combined.trials_to_success, learners.actor_critic.trials_to_success]
 - id: fig14_trials_ico
   experiment: fig14
   where: "Sec. 5.2, Fig. 14: trials to success: ICO far fewer than the actor-critic (medians)"
   kind: order
-  paths: [learners.actor_critic.trials_to_success_quartiles.1, learners.ico.trials_to_success_quartiles.1]
+  direction: increasing
+  test: trials
+  margin: 1.5  # "far fewer": the actor-critic's median at least 1.5 times ICO's
+  paths: [learners.ico.trials_to_success_quartiles.1, learners.actor_critic.trials_to_success_quartiles.1]
+  samples: [learners.ico.trials_to_success, learners.actor_critic.trials_to_success]
 - id: fig14_ratio
   experiment: fig14
   where: "Sec. 5.2: the converged weights give (rho_G + w_G) / (rho_B + w_B) = 2.9 +- 0.6 across runs"
