@@ -45,7 +45,8 @@ def check_out(out):
         with tempfile.TemporaryFile(dir=base):
             pass
     except OSError as exc:
-        raise ConfigError(f"--out {out}: cannot write into {base} ({exc.strerror})") from None
+        where = f"cannot create {path}: {base} takes no new files" if base != path else f"cannot write into {base}"
+        raise ConfigError(f"--out {out}: {where} ({exc.strerror})") from None
 
 
 def check_dask(spec):

@@ -1,6 +1,7 @@
 """What a long silence would hide: numba's first compilation of the kernels (one to three minutes
 after an install or an edit, nothing printed by numba itself) said on stderr while it lasts."""
 import contextlib
+import os
 import sys
 import threading
 import time
@@ -8,6 +9,21 @@ import time
 QUIET_S = 2.0    # a compilation shorter than this is not mentioned
 EVERY_S = 30.0   # while it lasts, a line this often
 POLL_S = 0.5
+# Wall seconds this process spent compiling under compile_notice: progress estimates leave them
+# out (a first run's minutes of compilation are not work that the remaining runs repeat).
+_DONE = [0.0]
+_NOW = []  # the start of the compilation under way, if any
+REPORT_ENV = "DUAL_LEARNER_COMPILE_REPORT"  # a file to write the process's compile seconds into
+
+
+def compile_seconds():
+    """Seconds spent compiling so far in this process (the one under way included)."""
+    return _DONE[0] + (time.monotonic() - _NOW[0] if _NOW else 0.0)
+
+
+def compiling():
+    """Whether a compilation is under way."""
+    return bool(_NOW)
 
 
 class _Compiling:
@@ -29,8 +45,12 @@ class _Compiling:
                 self.depth += 1
                 if self.depth == 1:
                     self.since = time.monotonic()
+                    _NOW[:] = [self.since]
             else:
                 self.depth -= 1
+                if self.depth == 0:
+                    _DONE[0] += time.monotonic() - self.since
+                    _NOW.clear()
                 if self.depth == 0 and self.said:
                     self._say(f"compiled in {time.monotonic() - self.since:.0f} s")
                     self.said = 0
@@ -75,3 +95,7 @@ def compile_notice(stream=None, who=""):
     finally:
         c.stop.set()
         event.unregister("numba:compile", listener)
+        if os.environ.get(REPORT_ENV):  # `paper` reads its experiments' compile times from here
+            with contextlib.suppress(OSError):
+                with open(os.environ[REPORT_ENV], "w") as f:
+                    f.write(f"{compile_seconds():.3f}\n")

@@ -5,6 +5,7 @@ then DIR/report.md and DIR/report.html (dual_learner/report.py). `--scale paper`
 experiment whose folder holds its summary for the same arguments) and resumes the rest from their
 kept chunks. `dual-learner rerun DIR` recomputes a results folder from its params.yaml and its
 command and says whether it is the same."""
+import contextlib
 import json
 import os
 import shlex
@@ -15,6 +16,7 @@ import tempfile
 import time
 
 from .experiments import EXPERIMENTS, SCALES  # noqa: F401  (re-exported)
+from .notice import REPORT_ENV
 
 
 def parse_only(text):
@@ -54,7 +56,7 @@ def _ignore_sigint():
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
-def _child(argv):
+def _child(argv, env=None):
     """One experiment in its own process: what a process keeps of its compilations and results
     does not add up over seventeen experiments (the peak memory is the largest one's), and the
     experiments before a crash stay done."""
@@ -64,7 +66,8 @@ def _child(argv):
     # _after_fork.
     held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
-        p = subprocess.Popen([sys.executable, "-c", CHILD, *argv], preexec_fn=_ignore_sigint)
+        p = subprocess.Popen([sys.executable, "-c", CHILD, *argv], preexec_fn=_ignore_sigint,
+                             env={**os.environ, **(env or {})})
     except BaseException:
         signal.pthread_sigmask(signal.SIG_SETMASK, held)
         raise
@@ -93,7 +96,7 @@ def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stder
     weights = {n: EXPERIMENTS[n][4][scale] for n in names}
     os.makedirs(out, exist_ok=True)
     times, t0 = {}, time.monotonic()
-    done_w = 0.0
+    done_w, compiled = 0.0, 0.0
     for k, name in enumerate(names, 1):
         args = command(name, scale, threads, dask)
         folder = os.path.join(out, name)
@@ -105,20 +108,32 @@ def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stder
                     times[name] = None
                     weights.pop(name)
                     continue
-        el = time.monotonic() - t0
+        el = time.monotonic() - t0 - compiled  # the experiments' work, their compilation left out
         left = sum(weights[n] for n in names[k - 1:] if n in weights)
-        est = f", about {el / done_w * left / 60:.0f} min left" if done_w else ""
+        est = (f", about {el / done_w * left / 60:.0f} min left (and any compilation of kernels not yet "
+               "cached)" if done_w else "")
         print(f"[{k}/{len(names)}] {name}: dual-learner {' '.join(args)}{est}", file=stream, flush=True)
         s = time.monotonic()
         argv = args + ["--out", folder]
-        code = _child(argv)
+        report = os.path.join(out, f".{name}.compile_s")
+        with contextlib.suppress(FileNotFoundError):
+            os.remove(report)
+        code = _child(argv, {REPORT_ENV: report})
         if code != 0:
             raise RuntimeError(f"{name}: dual-learner {' '.join(argv)} exited with {code}")
         times[name] = round(time.monotonic() - s, 1)
+        try:
+            with open(report) as f:
+                c = float(f.read())
+            os.remove(report)
+        except (OSError, ValueError):
+            c = 0.0
+        compiled += c
         done_w += weights[name]
         from .io import atomic_json
-        atomic_json(marker, {"args": args, "seconds": times[name]})
-        print(f"    {name} took {times[name]:.0f} s", file=stream, flush=True)
+        atomic_json(marker, {"args": args, "seconds": times[name], "compile_seconds": round(c, 1)})
+        print(f"    {name} took {times[name]:.0f} s" + (f", {c:.0f} s of it compiling" if c >= 1 else ""),
+              file=stream, flush=True)
     rows = generate(out, [(n, EXPERIMENTS[n][0], EXPERIMENTS[n][3]) for n in names], scale)
     return rows, times
 

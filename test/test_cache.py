@@ -6,6 +6,8 @@ import shutil
 import subprocess
 import sys
 
+import pytest
+
 from .conftest import ROOT
 
 CODE = ("from dual_learner import config; from dual_learner.params import pack; "
@@ -69,3 +71,35 @@ def test_a_compilation_is_said_while_it_lasts(monkeypatch):
     with notice.compile_notice(quiet):
         njit(slow_to_compile)(10)  # shorter than QUIET_S: not mentioned
     assert quiet.getvalue() == ""
+
+
+def test_compile_time_is_counted_and_left_out_of_a_sweeps_estimate(monkeypatch, tmp_path):
+    import io
+
+    from numba import njit
+
+    from dual_learner import notice
+    from dual_learner.engine.sweep import Progress
+
+    def f(x):
+        return x * 2 + 1
+    report = tmp_path / "compile_s"
+    monkeypatch.setenv(notice.REPORT_ENV, str(report))
+    before = notice.compile_seconds()
+    with notice.compile_notice(io.StringIO()):
+        njit(f)(3)  # a real compilation
+    assert notice.compile_seconds() > before and not notice.compiling()
+    assert float(report.read_text()) == pytest.approx(notice.compile_seconds(), abs=1e-3)
+    # 100 s elapsed, 90 of them compiling, half the runs done: 10 s of work left, not 100.
+    clock = {"c": 0.0, "on": False}
+    monkeypatch.setattr(notice, "compile_seconds", lambda: clock["c"])
+    monkeypatch.setattr(notice, "compiling", lambda: clock["on"])
+    out = io.StringIO()
+    p = Progress(10, "fig14", stream=out)
+    p.t0 -= 100.0
+    clock["c"] = 90.0
+    p.add(5)
+    assert "5/10 runs, 100 s elapsed (90 s of it compiling), ~10 s left" in out.getvalue(), out.getvalue()
+    clock["on"], p.last = True, 0.0
+    p.add(1)
+    assert out.getvalue().splitlines()[-1].endswith(", compiling"), out.getvalue()

@@ -34,7 +34,7 @@ def test_a_bad_out_is_refused_before_any_work(tmp_path, cmd):
     afile = tmp_path / "afile"
     afile.write_text("x")
     for out, words in ((str(afile / "sub"), "is a file"), (str(afile), "is a file"),
-                       ("/proc/dual_learner_out", "cannot write into /proc")):
+                       ("/proc/dual_learner_out", "cannot create /proc/dual_learner_out: /proc takes no new files")):
         r, dt = _cli(*cmd, "--out", out)
         line = _one_line(r)
         assert f"--out {out}" in line and words in line, line

@@ -169,6 +169,7 @@ def test_misspelled_parameter_stops_node(tmp_path, ros_domain):
     assert r.returncode == 2
     assert "ico_learner.mu_rate" in r.stderr and str(bad) in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+    assert r.stderr.startswith("ico_learner: error: "), r.stderr  # the node's name, not its file's
 
 
 def test_no_node_outlives_a_killed_harness(tmp_path):

@@ -28,6 +28,7 @@ def test_two_quick_experiments_give_a_report_and_rerun_checks_them(tmp_path):
     assert not re.search(r"(src|href)=['\"](?!data:)", page)  # nothing outside the file
     for name in ("fig9", "fig12"):
         assert (out / name / "params.yaml").exists() and json.loads((out / name / "summary.json").read_text())["provenance"]
+        assert json.loads((out / name / "done.json").read_text())["compile_seconds"] >= 0  # left out of estimates
     # A second run keeps what is done.
     r = _cli("paper", "--scale", "quick", "--only", "fig9,fig12", "--out", str(out))
     assert r.returncode == 0 and "fig9: kept from an earlier run" in r.stderr and "fig12: kept" in r.stderr
@@ -43,7 +44,7 @@ def test_two_quick_experiments_give_a_report_and_rerun_checks_them(tmp_path):
 
 def test_bad_paper_arguments_are_one_line(tmp_path):
     for args, words in ((["--only", "fig6,fig99", "--out", str(tmp_path / "p")], "fig99 is not an experiment"),
-                        (["--out", "/proc/dual_learner_paper"], "cannot write into /proc")):
+                        (["--out", "/proc/dual_learner_paper"], "/proc takes no new files")):
         r = _cli("paper", *args)
         lines = r.stderr.strip().splitlines()
         assert r.returncode == 2 and len(lines) == 1 and words in lines[0], r.stderr

@@ -468,3 +468,34 @@ def test_the_simulators_timers_run_on_either_executor(ros_graph, monkeypatch, ex
     assert time.monotonic() - t0 < 20  # at about 0.2 s each
     assert len({m.header.stamp.nanosec + 10**9 * m.header.stamp.sec for m in obs}) == 1  # the same step each time
     assert "re-sending" in g.log("cartpole_sim")
+
+
+def test_ctrl_c_of_the_graph_demo_is_one_line_and_keeps_the_finished_trials(tmp_path):
+    """Ctrl-C (SIGINT to the demo's process group, as a terminal sends it) mid-run: one line on
+    stderr, exit 130, and summary.json with every finished trial and the weights after it."""
+    out = tmp_path / "demo"
+    exe = os.path.join(os.path.dirname(sys.executable), "dual-learner-graph-demo")
+    env = {k: v for k, v in os.environ.items() if k != "PYTEST_CURRENT_TEST"}  # as from a shell
+    p = subprocess.Popen([exe, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True, env=env)
+    lines = []
+    try:
+        for line in p.stdout:
+            lines.append(line)
+            if sum(x.startswith("trial ") for x in lines) >= 3:
+                break
+        assert sum(x.startswith("trial ") for x in lines) >= 3, "".join(lines) + p.stderr.read()
+        os.killpg(p.pid, signal.SIGINT)
+        rest, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    assert p.returncode == 130, err
+    err_lines = [x for x in err.splitlines() if x.strip()]
+    assert len(err_lines) == 1 and "interrupted after" in err_lines[0], err
+    assert "Traceback" not in err + rest
+    s = json.loads((out / "summary.json").read_text())
+    assert s["interrupted"] is True and s["run"] is None
+    printed = sum(x.startswith("trial ") for x in lines + rest.splitlines())
+    assert len(s["trials"]) >= 3 and len(s["trials"]) >= printed - 1
+    assert len(s["weights_after_each_trial"]["rho"]) == len(s["weights_after_each_trial"]["w"]) == len(s["trials"])

@@ -22,7 +22,8 @@ class Progress:
         self.total, self.label, self.stream = total, label, stream
         self.done = 0
         self.resumed = 0  # runs loaded from kept chunks: not counted in the rate
-        self.t0 = time.monotonic()
+        from ..notice import compile_seconds
+        self.t0, self.c0 = time.monotonic(), compile_seconds()
         self.tty = hasattr(stream, "isatty") and stream.isatty()
         self.last = 0.0
 
@@ -36,11 +37,15 @@ class Progress:
         if now - self.last < (0.2 if self.tty else 10.0) and self.done < self.total:
             return
         self.last = now
+        from ..notice import compile_seconds, compiling
         el = now - self.t0
+        comp = compile_seconds() - self.c0  # the rate is the runs', not the compiler's
         new = self.done - self.resumed
-        left = el / new * (self.total - self.done) if new else float("nan")
+        left = max(el - comp, 0.0) / new * (self.total - self.done) if new else float("nan")
         kept = f" ({self.resumed} resumed)" if self.resumed else ""
-        msg = f"{self.label}: {self.done}/{self.total} runs{kept}, {el:.0f} s elapsed, ~{left:.0f} s left"
+        msg = (f"{self.label}: {self.done}/{self.total} runs{kept}, {el:.0f} s elapsed"
+               + (f" ({comp:.0f} s of it compiling)" if comp >= 1 else "")
+               + (", compiling" if compiling() else f", ~{left:.0f} s left"))
         self.stream.write(("\r" + msg + "   ") if self.tty else msg + "\n")
         if self.tty and self.done >= self.total:
             self.stream.write("\n")

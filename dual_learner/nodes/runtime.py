@@ -40,7 +40,7 @@ def run_node(factory, args=None):
     and SIGTERM only ask the spin loop to stop (the context is never shut down under a running
     callback), then the node's save hook runs and the process exits 0."""
     args = sys.argv if args is None else args
-    prog = os.path.basename(args[0])
+    prog = os.path.splitext(os.path.basename(args[0]))[0]  # "mixer" also when run as a module's mixer.py
     stop = []
 
     def ask_stop(*_):

@@ -5,6 +5,7 @@ the success test passes; a figure of the weights and of every trial's path."""
 import argparse
 import json
 import os
+import signal
 import sys
 import time
 
@@ -96,45 +97,76 @@ def main(argv=None):
     def on_clock(m):
         clock[0] = m.clock.sec + 1e-9 * m.clock.nanosec
 
-    with g:
-        from rosgraph_msgs.msg import Clock
+    # Ctrl-C sets a flag that the wait below reads: a KeyboardInterrupt raised inside rclpy's C++
+    # (taking a message) comes out as a RuntimeError and a traceback. A second Ctrl-C is the default.
+    stop = []
 
-        from ..nodes.topics import qos_for
-        g.node.create_subscription(String, "trial_summary", on_trial, qos_for("trial_summary"))
-        g.node.create_subscription(JointState, "ico_weights", on_weights("rho"), qos_for("ico_weights"))
-        g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))
-        g.node.create_subscription(Clock, "/clock", on_clock, 10)
-        print(f"graph: {', '.join(g.nodes)} (domain {g.domain_id}, logs in {g.log_dir})", flush=True)
-        g.wait_for(lambda: g.run_summary() is not None or heartbeat(), args.timeout, "the end of the run")
-        n_all = g.run_summary().get("all_trials", g.run_summary()["trials"])
-        g.wait_for(lambda: len(trials) == n_all, 30, "every trial summary")
-        g.wait_for(lambda: all(counts[k] >= len(trials) for k in kinds), 30, "every trial's weights")
-        summary = g.run_summary()
+    def on_signal(signum, _frame):
+        stop.append(signum)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    summary = None
+    try:
+        with g:
+            from rosgraph_msgs.msg import Clock
+
+            from ..nodes.topics import qos_for
+            g.node.create_subscription(String, "trial_summary", on_trial, qos_for("trial_summary"))
+            g.node.create_subscription(JointState, "ico_weights", on_weights("rho"), qos_for("ico_weights"))
+            g.node.create_subscription(JointState, "rl_weights", on_weights("w"), qos_for("rl_weights"))
+            g.node.create_subscription(Clock, "/clock", on_clock, 10)
+            print(f"graph: {', '.join(g.nodes)} (domain {g.domain_id}, logs in {g.log_dir})", flush=True)
+            g.wait_for(lambda: stop or g.run_summary() is not None or heartbeat(), args.timeout, "the end of the run")
+            if stop:
+                raise KeyboardInterrupt
+            n_all = g.run_summary().get("all_trials", g.run_summary()["trials"])
+            g.wait_for(lambda: len(trials) == n_all, 30, "every trial summary")
+            g.wait_for(lambda: all(counts[k] >= len(trials) for k in kinds), 30, "every trial's weights")
+            summary = g.run_summary()
+    except KeyboardInterrupt:
+        # The nodes were stopped on the way out of `with`; the finished trials are kept.
+        flush()
+        done = min([len(trials)] + [counts[k] for k in kinds])
+        _save(args.out, g, trials[:done], weights, kinds, None, time.monotonic() - t0, started)
+        print(f"dual-learner-graph-demo: interrupted after {done} finished trials ({time.monotonic() - t0:.0f} s); "
+              f"kept them in {os.path.join(args.out, 'summary.json')}", file=sys.stderr)
+        return 130
     wall = time.monotonic() - t0
     n_checks = summary.get("all_trials", summary["trials"]) - summary["trials"]
     checks = (f" (and {n_checks} check trials of the success test, from its fixed headings with learning and "
               "exploration off)" if n_checks else "")
     print(f"run: {summary['status']} after {summary['trials']} learning trials{checks}, {summary['total_steps']} "
           f"steps, {wall:.0f} s ({summary['total_steps'] / wall:.0f} steps/s)")
+    flush()
+    rho, w = _save(args.out, g, trials, weights, kinds, summary, wall, started)
     # The simulator kept the last trial's states and forces (no per-step traffic to this process).
     with np.load(trace_file) as z:
         tr = z["trace"]
-    flush()
-    rho = np.array([weights[k]["rho"] for k in sorted(weights) if "rho" in weights[k]])
-    w = np.array([weights[k]["w"] for k in sorted(weights) if "w" in weights[k]])
-    from ..provenance import footer, provenance, write_params
+    from ..provenance import footer
     note = footer(g.cfg, f"the node graph, run {g.cfg['mixer']['run']}")
     if sim == "robot_sim":
         tasks.get("robot").load("plots").plot_robot_demo(g.cfg, rho, w, trials, tr, os.path.join(args.out, "robot_demo.png"), note)
     else:
         tasks.get("cartpole").load("plots").plot_graph_demo(rho, w, tr, os.path.join(args.out, "graph_demo.png"), note)
-    from ..engine.sweep import atomic_json
-    write_params(g.cfg, args.out)
-    atomic_json(os.path.join(args.out, "summary.json"), {"run": summary, "trials": trials, "wall_time_s": wall,
-                                                         "provenance": provenance(g.cfg, started)})
     print(f"wrote {args.out}")
     return 0 if summary["status"] == "success" else 1
 
+
+def _save(out, g, trials, weights, kinds, summary, wall, started):
+    """summary.json: the run's summary (None when interrupted), every finished trial's summary and
+    the learners' weights after it (rho, w: the rows the engine's run gives, to compare)."""
+    from ..engine.sweep import atomic_json
+    from ..provenance import provenance, write_params
+    per = {k: np.array([weights[i][k] for i in sorted(weights) if i < len(trials) and k in weights[i]])
+           for k in ("rho", "w")}
+    write_params(g.cfg, out)
+    atomic_json(os.path.join(out, "summary.json"), {
+        "run": summary, "interrupted": summary is None, "trials": trials, "wall_time_s": wall,
+        "weights_after_each_trial": {k: per[k].tolist() for k in kinds},
+        "provenance": provenance(g.cfg, started)})
+    return per["rho"], per["w"]
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -152,7 +152,7 @@ class RobotBaseNode(SchemaNode):
         self.v = self.om = 0.0
         resp.success = True
         resp.message = f"at ({W[L.W_SX]:.3f}, {W[L.W_SY]:.3f}), heading {math.degrees(heading):.1f} deg"
-        self.get_logger().info("reset to " + resp.message)
+        self.get_logger().info("reset: placed " + resp.message)
         return resp
 
     def on_step(self):
