@@ -14,13 +14,22 @@ TITLES = {"combined": "combinatorial", "actor_critic": "actor-critic alone", "ic
 def footer(fig, text):
     """The figure's provenance (preset, grid, runs, seed, version) in small grey type below it."""
     if text:
-        fig.text(0.01, 0.0, text, fontsize=6.5, color="0.35", ha="left", va="top", transform=fig.transFigure)
+        fig._dl_footer = fig.text(0.01, 0.0, text, fontsize=6.5, color="0.35", ha="left", va="top",
+                                  transform=fig.transFigure)
 
 
 def save(fig, path, dpi=110):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     # Hidden, and not *.png, while it is written (the report globs a folder's *.png).
     tmp = os.path.join(os.path.dirname(os.path.abspath(path)), "." + os.path.basename(path) + ".tmp")
+    foot = getattr(fig, "_dl_footer", None)
+    if foot is not None:
+        # Below everything else (x labels reach under the figure's bottom edge), at the left edge.
+        foot.set_visible(False)
+        fig.canvas.draw()
+        bb = fig.get_tightbbox(fig.canvas.get_renderer())  # inches
+        foot.set_visible(True)
+        foot.set_position((bb.x0 / fig.get_figwidth(), (bb.y0 - 0.04) / fig.get_figheight()))
     fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=os.path.splitext(path)[1][1:] or "png")
     plt.close(fig)
     os.replace(tmp, path)

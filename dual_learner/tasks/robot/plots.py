@@ -103,8 +103,12 @@ def plot_robot_weights(runs, path, note=""):
                 ax.axvline(t[r["success_trial"] - 1], color="k", ls="--", lw=0.8)
     a1.set_title("ICO weights", fontsize=9)
     a2.set_title("actor weights", fontsize=9)
+    from matplotlib.ticker import FuncFormatter, MaxNLocator
     for ax in (a1, a2):
-        ax.set_xlabel("time steps")
+        ax.set_xlabel("time steps [thousands]")
+        # Six-digit step counts side by side ran into each other.
+        ax.xaxis.set_major_locator(MaxNLocator(6))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v / 1000:g}"))
         ax.legend(fontsize=6)
     footer(fig, note)
     save(fig, path)
@@ -113,7 +117,7 @@ def plot_robot_weights(runs, path, note=""):
 def plot_trajectories(cfg, panels, summary, path, note=""):
     states = list(summary["states"])
     cnames = list(next(iter(summary["states"].values()))["controllers"])
-    fig, axes = plt.subplots(len(states), len(cnames), figsize=(3.2 * len(cnames), 3.3 * len(states)),
+    fig, axes = plt.subplots(len(states), len(cnames), figsize=(3.4 * len(cnames), 3.7 * len(states)),
                              squeeze=False)
     for i, key in enumerate(states):
         st = summary["states"][key]
@@ -125,12 +129,12 @@ def plot_trajectories(cfg, panels, summary, path, note=""):
                 ax.plot(tr[:, 1], tr[:, 2], color=END_COLOURS.get(end, "k"), lw=0.9)
             rate = st["controllers"][cn]["goal_rate"]
             where = f"after trial {st['after_trial']} ({st['at_step']} steps)" if "after_trial" in st else "paper's Fig. 20"
-            ax.set_title(f"{key}: {cn}\n{where}, goal {100 * rate:.0f} %\nrho=({wt['rho_G']:.3f}, {wt['rho_B']:.3f}) "
-                         f"w=({wt['w_G']:.3f}, {wt['w_B']:.3f})", fontsize=6.5)
+            ax.set_title(f"{key}\n{cn}\n{where}, goal {100 * rate:.0f} %\nrho=({wt['rho_G']:.3f}, {wt['rho_B']:.3f}) "
+                         f"w=({wt['w_G']:.3f}, {wt['w_B']:.3f})", fontsize=8.5)
     _arena_legend(axes[0, -1], [e for e in END_COLOURS if e != "invalid command"])
     fig.tight_layout()
     footer(fig, note)
-    save(fig, path, dpi=80)
+    save(fig, path, dpi=110)
 
 
 def plot_robot_demo(cfg, rho, w, trials, trace, path, note=""):
