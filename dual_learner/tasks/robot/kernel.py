@@ -185,8 +185,11 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
     streak = 0
     max_trials = int(W[L.W_MAX_TRIALS])
     n_rec = rec.shape[0]
-    total = 0
-    arrivals = 0
+    # Typed int64 and boolean from the start, not as literals: numba compiles robot_trial once per
+    # literal it sees (also for the literal types of an unfinished inference), about 27 s each.
+    total = np.int64(0)
+    arrivals = np.int64(0)
+    learning, checking = np.bool_(False), np.bool_(True)
     s_sig = 0.0
     n_all = 0  # learning and check trials: the start_trial gates count both, as the graph's do
     first_pass = 0
@@ -206,7 +209,7 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
             ac_active = ac_active and switched
         end, steps, total, s_sig, arrived = robot_trial(
             P, W, grid, refl, key, start_heading(W, seed, run, trial), learned, total, arrivals, s_sig, ico_act,
-            ac_active, False, scratch, no_trace)
+            ac_active, learning, scratch, no_trace)
         trial += 1
         n_all += 1
         if ac_active and arrived:
@@ -223,7 +226,7 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
                 ac_active = ac_on and n_all >= P[L.AC_START] and not (comb == SEQUENTIAL and not switched)
                 c_end, _, total, s_sig, _ = robot_trial(
                     P, W, grid, refl, key, W[L.W_HEAD] + checks[j], learned, total, arrivals, s_sig, ico_act,
-                    ac_active, True, scratch, no_trace)
+                    ac_active, checking, scratch, no_trace)
                 n_all += 1
                 if c_end != END_GOAL:
                     break
@@ -269,6 +272,7 @@ def rollout_robot(P, W, grid, refl, rho, w, heading, use_ico, use_rl, trace):
     Q = P.copy()
     Q[L.LEARN_CHECK] = 0.0
     learned = Learned(rho.copy(), w.copy(), np.zeros(n_bases(grid.counts)), np.full(2, P[L.ZETA]))
-    end, steps, _, _, _ = robot_trial(Q, W, grid, refl, np.uint64(0), heading, learned, 0, 0, 0.0, use_ico, use_rl,
-                                   True, make_scratch(grid.centres.shape[0], grid.counts), trace)
+    end, steps, _, _, _ = robot_trial(Q, W, grid, refl, np.uint64(0), heading, learned, np.int64(0), np.int64(0),
+                                      0.0, use_ico, use_rl, np.bool_(True),
+                                      make_scratch(grid.centres.shape[0], grid.counts), trace)
     return end, steps
