@@ -89,51 +89,65 @@ def _child(argv, env=None):
         raise
 
 
+def _kept(out, name, args):
+    """Whether out/name holds a finished run of these arguments."""
+    marker = os.path.join(out, name, "done.json")
+    if os.path.exists(marker) and os.path.exists(os.path.join(out, name, "summary.json")):
+        with open(marker) as f:
+            return json.load(f).get("args") == args
+    return False
+
+
 def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stderr):
     """Every (or every `only`) experiment, then the report. Returns (rows, times {name: s})."""
+    from . import warm
+    from .io import atomic_json
     from .report import generate
     names = list(only or EXPERIMENTS)
     weights = {n: EXPERIMENTS[n][4][scale] for n in names}
     os.makedirs(out, exist_ok=True)
     times, t0 = {}, time.monotonic()
     done_w, compiled = 0.0, 0.0
-    for k, name in enumerate(names, 1):
-        args = command(name, scale, threads, dask)
-        folder = os.path.join(out, name)
-        marker = os.path.join(folder, "done.json")
-        if os.path.exists(marker) and os.path.exists(os.path.join(folder, "summary.json")):
-            with open(marker) as f:
-                if json.load(f).get("args") == args:
-                    print(f"[{k}/{len(names)}] {name}: kept from an earlier run", file=stream, flush=True)
-                    times[name] = None
-                    weights.pop(name)
-                    continue
-        el = time.monotonic() - t0 - compiled  # the experiments' work, their compilation left out
-        left = sum(weights[n] for n in names[k - 1:] if n in weights)
-        est = (f", about {el / done_w * left / 60:.0f} min left (and any compilation of kernels not yet "
-               "cached)" if done_w else "")
-        print(f"[{k}/{len(names)}] {name}: dual-learner {' '.join(args)}{est}", file=stream, flush=True)
-        s = time.monotonic()
-        argv = args + ["--out", folder]
-        report = os.path.join(out, f".{name}.compile_s")
-        with contextlib.suppress(FileNotFoundError):
-            os.remove(report)
-        code = _child(argv, {REPORT_ENV: report})
-        if code != 0:
-            raise RuntimeError(f"{name}: dual-learner {' '.join(argv)} exited with {code}")
-        times[name] = round(time.monotonic() - s, 1)
-        try:
-            with open(report) as f:
-                c = float(f.read())
-            os.remove(report)
-        except (OSError, ValueError):
-            c = 0.0
-        compiled += c
-        done_w += weights[name]
-        from .io import atomic_json
-        atomic_json(marker, {"args": args, "seconds": times[name], "compile_seconds": round(c, 1)})
-        print(f"    {name} took {times[name]:.0f} s" + (f", {c:.0f} s of it compiling" if c >= 1 else ""),
-              file=stream, flush=True)
+    todo = [n for n in names if not _kept(out, n, command(n, scale, threads, dask))]
+    # The later experiments' kernels compiled beside the first one's work (from a cold cache only).
+    background = warm.start(warm.needed(todo))
+    try:
+        for k, name in enumerate(names, 1):
+            args = command(name, scale, threads, dask)
+            folder = os.path.join(out, name)
+            if name not in todo:
+                print(f"[{k}/{len(names)}] {name}: kept from an earlier run", file=stream, flush=True)
+                times[name] = None
+                weights.pop(name)
+                continue
+            el = time.monotonic() - t0 - compiled  # the experiments' work, their compilation left out
+            left = sum(weights[n] for n in names[k - 1:] if n in weights)
+            est = (f", about {el / done_w * left / 60:.0f} min left (and any compilation of kernels not yet "
+                   "cached)" if done_w else "")
+            print(f"[{k}/{len(names)}] {name}: dual-learner {' '.join(args)}{est}", file=stream, flush=True)
+            s = time.monotonic()
+            argv = args + ["--out", folder]
+            report = os.path.join(out, f".{name}.compile_s")
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(report)
+            code = _child(argv, {REPORT_ENV: report})
+            if code != 0:
+                raise RuntimeError(f"{name}: dual-learner {' '.join(argv)} exited with {code}")
+            times[name] = round(time.monotonic() - s, 1)
+            try:
+                with open(report) as f:
+                    c = float(f.read())
+                os.remove(report)
+            except (OSError, ValueError):
+                c = 0.0
+            compiled += c
+            done_w += weights[name]
+            atomic_json(os.path.join(folder, "done.json"),
+                        {"args": args, "seconds": times[name], "compile_seconds": round(c, 1)})
+            print(f"    {name} took {times[name]:.0f} s" + (f", {c:.0f} s of it compiling" if c >= 1 else ""),
+                  file=stream, flush=True)
+    finally:
+        warm.stop(background)
     rows = generate(out, [(n, EXPERIMENTS[n][0], EXPERIMENTS[n][3]) for n in names], scale)
     return rows, times
 

@@ -103,3 +103,37 @@ def test_compile_time_is_counted_and_left_out_of_a_sweeps_estimate(monkeypatch, 
     clock["on"], p.last = True, 0.0
     p.add(1)
     assert out.getvalue().splitlines()[-1].endswith(", compiling"), out.getvalue()
+
+
+def test_the_background_compile_takes_what_later_experiments_need_and_the_cache_lacks(monkeypatch, tmp_path):
+    from dual_learner import warm
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    every = ["fig6", "fig7", "fig7_authors_code", "fig9", "fig14", "fig15"]
+    # fig6 compiles the four-lane kernel itself: the rest beside it, in the order of first use.
+    assert warm.needed(every) == ["cartpole", "cartpole_rollout", "robot"]
+    assert warm.needed(["fig14", "fig15"]) == []  # fig14 compiles the robot's kernels at once
+    assert warm.needed(["fig9", "fig7"]) == ["lanes"]
+    (tmp_path / "robot_0123").mkdir()
+    (tmp_path / "robot_0123" / "kernel.rollout_robot-270.py311.nbi").write_bytes(b"")
+    assert warm.cached("robot") and not warm.cached("lanes")
+    assert warm.needed(every) == ["cartpole", "cartpole_rollout"]  # the robot's are cached
+    assert warm.start([]) is None
+    assert set(warm.PARTS) >= {p for n in every for p in warm.PARTS if n in warm.PARTS[p][3]}
+
+
+def test_a_part_compiled_in_the_background_is_loaded_not_compiled_again(tmp_path):
+    """The part's tiny call leaves the cache entries the experiment itself loads: fig9 after the
+    cartpole_rollout part compiles nothing (numba's compile events, in a fresh process)."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    subprocess.run([sys.executable, "-m", "dual_learner.warm", "cartpole_rollout"], env=env, check=True, timeout=600)
+    code = ("import sys; from numba.core import event; n = []\n"
+            "class L(event.Listener):\n"
+            "    def on_start(self, ev): n.append(ev)\n"
+            "    def on_end(self, ev): pass\n"
+            "event.register('numba:compile', L())\n"
+            "from dual_learner import cli\n"
+            f"cli.main(['fig9', '--config', 'paper', '--out', {str(tmp_path / 'fig9')!r}])\n"
+            "print('compilations', len(n))")
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "compilations 0" in r.stdout, r.stdout + r.stderr
