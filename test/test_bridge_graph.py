@@ -40,7 +40,7 @@ def test_a_run_through_the_bridge_is_recorded_as_a_bag(ros_graph, tmp_path):
     assert all(p.returncode == 0 for p in g.procs.values()), {n: g.log(n)[-1500:] for n in g.procs}
     assert summary["trials"] == 3 or summary["status"] == "success"
     # Every trial began after a reset of the base.
-    assert g.log("robot_sim").count("reset to") >= len(g.trials)
+    assert g.log("robot_sim").count("reset: placed at") >= len(g.trials)
     with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
         topics = {c.topic: c.msgtype for c in reader.connections}
         assert topics["/robot/cmd_vel"] == "geometry_msgs/msg/Twist" and topics["/robot/odom"] == "nav_msgs/msg/Odometry"

@@ -110,22 +110,24 @@ def test_the_background_compile_takes_what_later_experiments_need_and_the_cache_
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     every = ["fig6", "fig7", "fig7_authors_code", "fig9", "fig14", "fig15"]
     # fig6 compiles the four-lane kernel itself: the rest beside it, in the order of first use.
-    assert warm.needed(every) == ["cartpole", "cartpole_rollout", "robot"]
+    assert warm.needed(every) == ["cartpole.scalar", "cartpole.rollout", "robot.trials"]
     assert warm.needed(["fig14", "fig15"]) == []  # fig14 compiles the robot's kernels at once
-    assert warm.needed(["fig9", "fig7"]) == ["lanes"]
+    assert warm.needed(["fig9", "fig7"]) == ["cartpole.lanes"]
     (tmp_path / "robot_0123").mkdir()
     (tmp_path / "robot_0123" / "kernel.rollout_robot-270.py311.nbi").write_bytes(b"")
-    assert warm.cached("robot") and not warm.cached("lanes")
-    assert warm.needed(every) == ["cartpole", "cartpole_rollout"]  # the robot's are cached
+    assert warm.cached("robot.trials") and not warm.cached("cartpole.lanes")
+    assert warm.needed(every) == ["cartpole.scalar", "cartpole.rollout"]  # the robot's are cached
     assert warm.start([]) is None
-    assert set(warm.PARTS) >= {p for n in every for p in warm.PARTS if n in warm.PARTS[p][3]}
+    from dual_learner.paper import EXPERIMENTS
+    used = {n for users in warm.USERS.values() for n in users}
+    assert used <= set(EXPERIMENTS) and set(EXPERIMENTS) - used == {"fig13"}  # fig13 draws the arena only
 
 
 def test_a_part_compiled_in_the_background_is_loaded_not_compiled_again(tmp_path):
     """The part's tiny call leaves the cache entries the experiment itself loads: fig9 after the
-    cartpole_rollout part compiles nothing (numba's compile events, in a fresh process)."""
+    cartpole.rollout part compiles nothing (numba's compile events, in a fresh process)."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
-    subprocess.run([sys.executable, "-m", "dual_learner.warm", "cartpole_rollout"], env=env, check=True, timeout=600)
+    subprocess.run([sys.executable, "-m", "dual_learner.warm", "cartpole.rollout"], env=env, check=True, timeout=600)
     code = ("import sys; from numba.core import event; n = []\n"
             "class L(event.Listener):\n"
             "    def on_start(self, ev): n.append(ev)\n"

@@ -200,3 +200,22 @@ def fig12(cfg, out, init=(2.1, 11.0), delay=100, run=0):
     plot_weights(runs, os.path.join(out, "fig12.png"), f"One learner switched on after {delay} trials (Fig. 12)",
                  footer(cfg, f"run {run}, from x = {init[0]} m, theta = {init[1]} deg"), mark_trial=delay)
     return finish(cfg, out, summary, started)
+
+
+def _warm_run(cfg):
+    run_batch(cfg.with_overrides({"cartpole_sim.max_trials": 1, "cartpole_sim.max_trial_steps": 10}), [(0.0, 0.0)],
+              [0], threads=1, progress=False)
+
+
+def _warm_rollout(cfg):
+    fixed_weight_run(cfg, FIG9_RHO, FIG9_W, steps=10)
+
+
+# The kernels `dual-learner paper` may compile ahead, beside other work (dual_learner/warm.py):
+# part: (the preset, a one-trial call on its config with the experiments' argument types, the
+# kernel whose cache index says the part is compiled).
+WARM = {
+    "lanes": ("paper", _warm_run, "lane_kernel.run_lanes-"),  # the four-lane kernel
+    "scalar": ("authors_code", _warm_run, "kernel.run_many-"),  # options the lanes do not cover
+    "rollout": ("paper", _warm_rollout, "kernel.rollout-"),  # fixed weights (Figs. 9-11)
+}

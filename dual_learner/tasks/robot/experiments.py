@@ -232,3 +232,12 @@ def _merge_summary(cfg, out, key, summary, started):
 def _mean_time(paths):
     t = [tr[-1, 0] for e, tr in paths if e == "goal"]
     return float(np.mean(t)) if t else None
+
+
+def _warm_runs(cfg):
+    run_robot_batch(cfg.with_overrides({"robot_sim.max_trials": 1}), [0], threads=1, progress=False)
+    trajectories(cfg, (0.0, 0.0), (0.0, 0.0), [0.0])
+
+
+# The kernels `dual-learner paper` may compile ahead (dual_learner/warm.py), as in the cart-pole's.
+WARM = {"trials": ("robot_eq5_draw", _warm_runs, "kernel.rollout_robot-")}
