@@ -96,6 +96,9 @@ SCHEMA = {
         _p("eligibility_noise", "str", "applied", "The epsilon of Eq. 5: applied (the exploration Eq. 3 adds, after "
            "the low-pass filter) or draw (Eq. 4's epsilon from the unfiltered unit draw; the filtered one "
            "still drives the plant). The same with white noise.", choices=("applied", "draw"), slot="ELIG_DRAW"),
+        _p("unit_draw", "str", "normal", "The exploration's unit draw n: normal (Box-Muller of the counter-based "
+           "uniforms) or sum12 (twelve of those uniforms summed, minus 6: the authors' program's gauss(), mean 0 "
+           "and variance 1 with lighter tails, bounded by +-6).", choices=("normal", "sum12"), slot="UNIT_DRAW"),
         _p("critic_counts", "int_array", [3, 3, 6, 3], "Bases per critic input dimension.", lo=1, hi=1000),
         _p("critic_centres", "float_array", BOXES_CENTRES,
            "Centres, dimension after dimension (sum of critic_counts values), in critic input units."),

@@ -125,7 +125,8 @@ def ac_params(P):
 @njit(cache=True, inline="always")
 def explore_params(P):
     """The exploration's constants from P, as core.learners.ac_act takes them."""
-    return ExplParams(int(P[S.EXPL]), P[S.XI], P[S.VMAX], P[S.VMIN], P[S.BETA], P[S.EXPL_CAP], P[S.ELIG_DRAW] != 0.0)
+    return ExplParams(int(P[S.EXPL]), P[S.XI], P[S.VMAX], P[S.VMIN], P[S.BETA], P[S.EXPL_CAP], P[S.ELIG_DRAW] != 0.0,
+                      int(P[S.UNIT_DRAW]))
 
 
 @njit(cache=True, inline="always")

@@ -27,6 +27,19 @@ def ros_domain():
         yield dom
 
 
+def pytest_sessionstart(session):
+    """On a cold cache the engine's kernels are compiled in a background process (dual_learner.warm,
+    niced) while the first tests run, as `dual-learner paper` does: on two cores the suite's first
+    run otherwise compiled them one after another inside the tests that first called them."""
+    from dual_learner import warm
+    session.config._warm = warm.start([p for p in warm.USERS if not warm.cached(p)])
+
+
+def pytest_sessionfinish(session):
+    from dual_learner import warm
+    warm.stop(getattr(session.config, "_warm", None))
+
+
 ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py", "test_bridge_graph.py"}
 
 

@@ -85,7 +85,7 @@ def test_actor_eq3_eq4_eq5():
     # Eq. 4 as the kernels run it (core/learners.exploration_noise), by hand: xi = 5, V = -0.25
     # gives sigma = 5 * 0.25 = 1.25 and, for the draw n = 2, eps = 2.5.
     from dual_learner.core.learners import ExplParams, exploration_noise
-    doya = ExplParams(actor.EXPLORATION_DOYA, 5.0, 0.0, -1.0, 1.0, 1.0, False)
+    doya = ExplParams(actor.EXPLORATION_DOYA, 5.0, 0.0, -1.0, 1.0, 1.0, False, 0)
     assert exploration_noise(2.0, -0.25, 0.0, 0.0, 1.0, doya) == pytest.approx((2.5, 2.5, 2.0, 0.0, 1.25))
     # low-pass (beta 0.5, e_prev 1): e = 1.5 steers and is Eq. 5's eps; half the exploration (scale 0.5)
     filt = doya._replace(beta=0.5)
@@ -174,7 +174,7 @@ def test_exploration_cap_and_eligibility_noise():
     args = (key, 5, 25.0, w, x, 0.3, 0.0, 0.8)
 
     def xp(beta, cap, draw):
-        return learners.ExplParams(actor.EXPLORATION_DOYA, 5.0, 50.0, 0.0, beta, cap, draw)
+        return learners.ExplParams(actor.EXPLORATION_DOYA, 5.0, 50.0, 0.0, beta, cap, draw, 0)
     o, eps, n_used, e_filt, sigma = learners.ac_act(*args, xp(1.0, 1.0, False))  # white noise
     assert sigma == pytest.approx(2.5) and n_used == n and e_filt == 0.3
     assert eps == pytest.approx(0.8 * 2.5 * n) and o == pytest.approx(eps + 1.0)
@@ -326,6 +326,22 @@ def test_noise_is_a_pure_function_and_standard_normal():
         assert abs(s.var() - 1.0) < 0.016
     assert abs(np.corrcoef(a[:-1], a[1:])[0, 1]) < 0.011
     assert abs(np.corrcoef(a, c)[0, 1]) < 0.011
+
+
+def test_the_programs_unit_draw_is_a_sum_of_twelve_uniforms():
+    """unit_draw sum12 (the authors' gauss()): mean 0, variance 1, within +-6, and the lighter tails
+    of a sum of twelve uniforms: kurtosis 3 - 1.2 / 12 = 2.9, against the normal's 3 (the
+    standard error of either at n = 2e5 is about 0.011, so 0.04 tells them apart)."""
+    n = 200_000
+    a = noise.normals(7, 3, noise.STREAM_EXPLORATION, 0, n, noise.DRAW_SUM12)
+    b = noise.normals(7, 3, noise.STREAM_EXPLORATION, 0, n)
+    assert np.array_equal(a[50:60], noise.normals(7, 3, noise.STREAM_EXPLORATION, 50, 10, noise.DRAW_SUM12))
+    assert abs(a.mean()) < 0.011 and abs(a.var() - 1.0) < 0.016 and np.abs(a).max() < 6.0
+
+    def kurtosis(v):
+        return float(np.mean((v - v.mean()) ** 4) / v.var() ** 2)
+    assert abs(kurtosis(a) - 2.9) < 0.04 and abs(kurtosis(b) - 3.0) < 0.04
+    assert abs(np.corrcoef(a[:-1], a[1:])[0, 1]) < 0.011
 
 
 def test_exploration_decay_factor():

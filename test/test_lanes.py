@@ -198,7 +198,7 @@ def _updates_on_lanes(a, b, rhoA, wA, mask, rule, expl, draw, out):
     z = (x, y, x * y, y - x)
     ico.ico_update(rhoA, z, (y,), (x,), mask, 0.1, rule, 0.05, on)
     actor.actor_update(wA, z, 0.5, y, x, on)
-    res = learners.exploration_noise(x, y, 0.5 * x, y, x > 0.0, learners.ExplParams(expl, 2.0, 0.5, -1.0, 0.3, 0.7, draw))
+    res = learners.exploration_noise(x, y, 0.5 * x, y, x > 0.0, learners.ExplParams(expl, 2.0, 0.5, -1.0, 0.3, 0.7, draw, 0))
     for i in range(5):
         lanes.store(out, W * i, res[i])
 
@@ -210,7 +210,7 @@ def _updates_on_floats(x, y, rho, w, mask, rule, expl, draw):
     ico.ico_update(rho, z, np.array([y]), np.array([x]), mask, 0.1, rule, 0.05, on)
     actor.actor_update(w, z, 0.5, y, x, on)
     return learners.exploration_noise(x, y, 0.5 * x, y, 1.0 if x > 0.0 else 0.0,
-                                      learners.ExplParams(expl, 2.0, 0.5, -1.0, 0.3, 0.7, draw))
+                                      learners.ExplParams(expl, 2.0, 0.5, -1.0, 0.3, 0.7, draw, 0))
 
 
 @pytest.mark.parametrize("rule", sorted(ico.RULES.values()))

@@ -118,3 +118,17 @@ def test_state_templates_are_the_messages():
         sim.step(u)
     with pytest.raises(ValueError, match="not found exactly once"):  # the second overwrote the first
         Template(JointState(name=["a"]), [("position", 1, "<f8"), ("position", 1, "<f8")])
+
+
+def test_template_checks_the_header_and_leaves_its_message_unchanged():
+    """A Template writes the stamp at the Header's place, so a message without one is refused;
+    the message it is built from keeps its values (the sentinels go into a copy)."""
+    from geometry_msgs.msg import Twist
+    msg = JointState(name=["a", "b"], position=[1.0, 2.0])
+    before = deserialize_message(serialize_message(msg), JointState)
+    t = Template(msg, [("position", 2, "<f8")])
+    assert msg == before
+    js = deserialize_message(t.encode(KEY, (3.0, 4.0)), JointState)
+    assert list(js.position) == [3.0, 4.0] and js.name == ["a", "b"] and js.header.stamp == stamp_of(KEY)
+    with pytest.raises(ValueError, match="does not begin with a std_msgs/Header"):
+        Template(Twist(), [("linear.x", None, "<f8")])

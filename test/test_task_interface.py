@@ -76,3 +76,21 @@ def test_an_unknown_or_malformed_task_registration_is_one_clear_line():
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.task_sim", "nope"], capture_output=True, text=True,
                        cwd=ROOT, env=_env(), timeout=120)
     assert r.returncode == 2 and "no task 'nope'; the tasks are cartpole, robot, point" in r.stderr
+
+
+def test_a_simulator_node_without_its_hooks_is_refused_where_it_is_defined():
+    """SimNode declares the hooks a task's node supplies; a subclass naming a task without them
+    fails at its class statement, naming each missing hook. The point task's node has all four."""
+    from dual_learner.nodes.sim_node import SimNode
+
+    from .point_task.node import PointSimNode
+    assert all(getattr(PointSimNode, h) is not getattr(SimNode, h) for h in SimNode.HOOKS)
+    with pytest.raises(TypeError, match="must define publish_state, applied"):
+        class Half(SimNode):
+            task = "half"
+
+            def make_state_publishers(self):
+                return None
+
+            def trace_row(self):
+                return [0.0]

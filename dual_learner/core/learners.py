@@ -10,13 +10,13 @@ from .actor import EXPLORATION_DOYA, actor_output, actor_update, doya_factor, le
 from .critic import add_basis, exponentials, keep_next, update_value_kept, value_after_update, value_of, with_extras
 from .ico import ico_output, ico_update
 from .mixer import combine
-from .noise import normal
+from .noise import unit_draw
 from .td import TIMING_PROGRAM, td_error
 
 # The exploration's constants as exploration_noise and ac_act take them (one record): the rule
 # (Eq. 4 or the learned sigma), xi, V_max, V_min, the low-pass factor beta, the cap of Eq. 4's
-# factor, and whether Eq. 5's eps uses the unfiltered draw.
-ExplParams = namedtuple("ExplParams", "exploration xi v_max v_min beta cap draw")
+# factor, whether Eq. 5's eps uses the unfiltered draw, and the unit draw (noise.DRAW_*).
+ExplParams = namedtuple("ExplParams", "exploration xi v_max v_min beta cap draw unit")
 
 
 @njit(cache=True, inline="always")
@@ -27,7 +27,7 @@ def exploration_noise(n, V, e_filt, s, scale, xp):
     filtered when beta < 1 and Eq. 5's eps uses the filtered one unless draw; scale multiplies the
     exploration (0 switches it off, the robot's decay lowers it); cap caps Eq. 4's factor. xp: the
     learner's ExplParams."""
-    exploration, xi, v_max, v_min, beta, cap, draw = xp
+    exploration, xi, v_max, v_min, beta, cap, draw, _ = xp
     n_applied = n
     if beta < 1.0:
         e_filt = lowpass(e_filt, n, beta)
@@ -45,7 +45,7 @@ def exploration_noise(n, V, e_filt, s, scale, xp):
 @njit(cache=True, inline="always")
 def ac_act(key, counter, V, w, ua, e_filt, s, scale, xp):
     """The draw, its exploration (`exploration_noise`) and O_RL (Eq. 3): (o_rl, eps, n, e_filt, sigma)."""
-    applied, eps, n, e_filt, sigma = exploration_noise(normal(key, counter), V, e_filt, s, scale, xp)
+    applied, eps, n, e_filt, sigma = exploration_noise(unit_draw(key, counter, xp.unit), V, e_filt, s, scale, xp)
     return actor_output(applied, w, ua), eps, n, e_filt, sigma
 
 

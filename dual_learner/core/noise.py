@@ -62,11 +62,33 @@ def normal(key, counter):
     return box_muller(u1, u2)
 
 
+# actor_critic.unit_draw, as the kernels read it (the schema's order).
+DRAW_NORMAL, DRAW_SUM12 = 0, 1
+
+
+@njit(cache=True, inline="always")
+def sum12(key, counter):
+    """The authors' program's unit draw: twelve uniforms summed, minus 6 (mean 0, variance 1,
+    within +-6), from six hashes of the stream (counters 6 counter .. 6 counter + 5, so that
+    draws never share a uniform)."""
+    total = 0.0
+    for j in range(6):
+        u1, u2 = uniform_pair(key, 6 * counter + j)
+        total += u1 + u2
+    return total - 6.0
+
+
+@njit(cache=True, inline="always")
+def unit_draw(key, counter, kind):
+    """Draw number `counter` of the stream `key`, normal (Box-Muller) or sum12 (kind: DRAW_*)."""
+    return sum12(key, counter) if kind == DRAW_SUM12 else normal(key, counter)
+
+
 @njit(cache=True)
-def normals(seed, run, stream, start, count):
+def normals(seed, run, stream, start, count, kind=DRAW_NORMAL):
     """Array form, for tests and for nodes that want a block of draws."""
     key = stream_key(seed, run, stream)
     out = np.empty(count)
     for i in range(count):
-        out[i] = normal(key, start + i)
+        out[i] = unit_draw(key, start + i, kind)
     return out

@@ -7,7 +7,12 @@ rclpy message object costs far more than the bytes: making and converting one (`
 its properties' checks, and the C conversion at publish and at take) was most of a node's own
 Python per step. The bytes are the standard CDR a rclpy publisher sends (padding zeroed), so
 every tool reads them as the same JointState; what does not match the layout byte for byte (a
-foreign publisher's padding, other names) is deserialised the ordinary way."""
+foreign publisher's padding, other names) is deserialised the ordinary way.
+
+Each Layout and Template holds one buffer that every `encode` writes and then copies out: the nodes
+run their callbacks on a single-threaded executor (nodes.runtime: the events or the single
+executor), so no two callbacks write one buffer at once. A multi-threaded executor would need a
+buffer per thread."""
 import json
 import struct
 from array import array
@@ -42,6 +47,10 @@ def stamp_of(key):
 
 
 _CDR_LE = b"\x00\x01\x00\x00"  # the encapsulation rmw_fastrtps writes: plain CDR, little endian
+# A message that begins with a std_msgs/Header: the encapsulation, then the header's stamp (int32
+# sec, uint32 nanosec), then its frame_id.
+STAMP_AT = len(_CDR_LE)
+STAMP_END = STAMP_AT + 8
 
 
 class Layout:
@@ -61,7 +70,7 @@ class Layout:
         self.buf = bytearray(_CDR_LE + b)
         self.size = len(self.buf)
         self.values = np.frombuffer(self.buf, dtype="<f8", count=len(self.names), offset=self.at)
-        self.head = bytes(self.buf[12:self.at])  # everything between the stamp and the numbers
+        self.head = bytes(self.buf[STAMP_END:self.at])  # everything between the stamp and the numbers
 
     def encode(self, key, values):
         """The message's bytes, stamped `key` (ns), with `values` (one per name)."""
@@ -70,15 +79,15 @@ class Layout:
 
     def decode(self, raw):
         """(stamp key, the numbers as a new array) of bytes in this layout, else None."""
-        if len(raw) < self.size or raw[:4] != _CDR_LE or raw[12:self.at] != self.head:
+        if len(raw) < self.size or raw[:STAMP_AT] != _CDR_LE or raw[STAMP_END:self.at] != self.head:
             return None
-        sec, ns = struct.unpack_from("<iI", raw, 4)
+        sec, ns = struct.unpack_from("<iI", raw, STAMP_AT)
         return sec * 1_000_000_000 + ns, np.frombuffer(raw, dtype="<f8", count=len(self.names), offset=self.at).copy()
 
 
 def _stamped(buf, key):
     """The bytes of a serialised message that begins with a std_msgs/Header, stamped `key` (ns)."""
-    struct.pack_into("<iI", buf, 4, *divmod(key, 1_000_000_000))
+    struct.pack_into("<iI", buf, STAMP_AT, *divmod(key, 1_000_000_000))
     return bytes(buf)
 
 
@@ -94,9 +103,18 @@ class Template:
     with a std_msgs/Header) as serialised bytes, for the plant's state messages: serialised once
     from `msg`, with the offsets of the numbers that change found by writing sentinels into them.
     fields: (attribute path, None for a scalar or a sequence's length, numpy dtype "<f8" or "<f4");
-    `encode` takes one value (or sequence) per field."""
+    `encode` takes one value (or sequence) per field. `msg` itself is left as it is: the sentinels
+    go into a copy. ValueError if it does not begin with a Header, or a field is not found."""
 
     def __init__(self, msg, fields):
+        fields_of = msg.get_fields_and_field_types()
+        if next(iter(fields_of.items()), None) != ("header", "std_msgs/Header"):
+            raise ValueError(f"Template: {type(msg).__name__} does not begin with a std_msgs/Header "
+                             f"(its fields: {', '.join(fields_of) or 'none'})")
+        msg = deserialize_message(serialize_message(msg), type(msg))  # a copy to write sentinels into
+        msg.header.stamp.sec, msg.header.stamp.nanosec = -123456789, 987654321
+        if serialize_message(msg)[STAMP_AT:STAMP_END] != struct.pack("<iI", -123456789, 987654321):
+            raise ValueError(f"Template: {type(msg).__name__}'s stamp is not at bytes {STAMP_AT}..{STAMP_END}")
         marks = []
         for i, (path, n, dtype) in enumerate(fields):
             base = 7777.0 if dtype == "<f4" else 987654.321  # exact in float32; unlikely in a message

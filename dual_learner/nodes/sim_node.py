@@ -1,7 +1,9 @@
 """What both simulator nodes share: /clock, the observation of each step, trial and run
 summaries, lockstep (step only when the command stamped with the current observation's time
 arrives, re-send on a timeout) and free-running modes, the trace file, the pause, resume and
-reset_run services. A subclass makes the plant and publishes its own state messages."""
+reset_run services. A subclass names its task and section and supplies the four hooks declared
+at the end of SimNode (its state publishers, its state messages, its trace rows, the applied input);
+tasks/cartpole/node.py is the smallest."""
 import faulthandler
 import os
 import sys
@@ -43,10 +45,34 @@ def trial_stats_msg(summary):
     return m
 
 
+def graph_ready(node):
+    """The graph is connected: every learner listens, its output has a publisher and the mixer's
+    subscriber, the mixer publishes commands, and the wait_subscribers outside subscribers of
+    trial_summary are matched (else step 0's outputs could go unheard and the first command come
+    only with a re-send). `node`: a simulator node or the base bridge (obs_pub, n_learners,
+    outputs, trial_pub, wait_subscribers)."""
+    return (node.obs_pub.get_subscription_count() >= node.n_learners
+            and node.count_publishers(node.resolve_topic_name("command")) >= 1
+            and all(node.count_publishers(t) >= 1 and node.count_subscribers(t) >= 1 for t in node.outputs)
+            and node.trial_pub.get_subscription_count() >= node.wait_subscribers)
+
+
 class SimNode(SchemaNode):
+    """A task's simulator node. A subclass sets `section` (its parameter section, also the node's
+    name) and `task` (its registry name), and defines the hooks at the end of this class."""
     section = None
     task = None
     trace_all_trials = False  # the trace file keeps every trial (else the last)
+    HOOKS = ("make_state_publishers", "publish_state", "trace_row", "applied")
+
+    def __init_subclass__(cls, **kw):
+        """A task's node (one that names its task) that lacks a hook is refused where it is
+        defined, not at its first step."""
+        super().__init_subclass__(**kw)
+        missing = [h for h in SimNode.HOOKS if getattr(cls, h) is getattr(SimNode, h)]
+        if cls.task is not None and missing:
+            raise TypeError(f"{cls.__name__} (task {cls.task!r}) must define {', '.join(missing)} "
+                            "(nodes/sim_node.py, SimNode's hooks)")
 
     def __init__(self, args):
         super().__init__(self.section, args)
@@ -89,10 +115,10 @@ class SimNode(SchemaNode):
         if self.free:
             self.create_timer(c["dt"] / c["real_time_factor"], self.on_free_tick, clock=self._wall_clock())
 
-
     def make_sim(self):
         """The task's simulator role, found through the registry."""
         return tasks.get(self.task).make_sim(self.cfg)
+
     def _wall_clock(self):
         from rclpy.clock import Clock as RClock
         from rclpy.clock import ClockType
@@ -107,14 +133,7 @@ class SimNode(SchemaNode):
         self.clock_every, self.state_every = c["clock_every"], c["state_every"]
 
     def ready(self):
-        """The graph is connected: every learner listens, its output has a publisher and the
-        mixer's subscriber, the mixer publishes commands, and the wait_subscribers outside
-        subscribers of trial_summary are matched (else step 0's outputs could go unheard and the
-        first command come only with a re-send)."""
-        return (self.obs_pub.get_subscription_count() >= self.n_learners
-                and self.count_publishers(self.resolve_topic_name("command")) >= 1
-                and all(self.count_publishers(t) >= 1 and self.count_subscribers(t) >= 1 for t in self.outputs)
-                and self.trial_pub.get_subscription_count() >= self.wait_subscribers)
+        return graph_ready(self)
 
     def say_waiting(self):
         """What the first step waits for, every WAIT_NOTE_S: a graph that never starts says why,
@@ -211,29 +230,34 @@ class SimNode(SchemaNode):
             if not obs.last:
                 return
             if self.sim.done:
-                from ..io import atomic_json, atomic_save
-                c = self.cfg[self.section]
-                if self.trace_file:
-                    atomic_save(self.trace_file, trace=np.array(self.trace))
-                summary = self.sim.run_summary()
-                if c["run_summary_file"]:
-                    atomic_json(c["run_summary_file"], summary)
-                self.run_pub.publish(json_msg(summary))
-                self.get_logger().info(f"run ended: {summary}")
-                if c["shutdown_on_done"]:
-                    # Linger so that late subscribers still get the kept trial and run summaries.
-                    self.create_timer(c["shutdown_delay"], self.leave, clock=self._wall_clock())
-                    # Everything is written by now: should the middleware's teardown hang, leave anyway.
-                    bound = c["shutdown_delay"] + LEAVE_ACK_S + 15.0
-                    watchdog = threading.Timer(bound, _force_exit, args=(bound,))
-                    watchdog.daemon = True
-                    watchdog.start()
-                    # And should the hang hold the GIL (no Python thread runs), a C thread: the
-                    # stacks, then status 1.
-                    faulthandler.dump_traceback_later(bound + 10.0, exit=True)
+                self.end_run()
                 return
             self.sim.next_trial()
             self.tick += 1
+
+    def end_run(self):
+        """The run's end: the trace and the run summary written and published, and with
+        shutdown_on_done the node's exit scheduled, guarded by watchdogs."""
+        from ..io import atomic_json, atomic_save
+        c = self.cfg[self.section]
+        if self.trace_file:
+            atomic_save(self.trace_file, trace=np.array(self.trace))
+        summary = self.sim.run_summary()
+        if c["run_summary_file"]:
+            atomic_json(c["run_summary_file"], summary)
+        self.run_pub.publish(json_msg(summary))
+        self.get_logger().info(f"run ended: {summary}")
+        if c["shutdown_on_done"]:
+            # Linger so that late subscribers still get the kept trial and run summaries.
+            self.create_timer(c["shutdown_delay"], self.leave, clock=self._wall_clock())
+            # Everything is written by now: should the middleware's teardown hang, leave anyway.
+            bound = c["shutdown_delay"] + LEAVE_ACK_S + 15.0
+            watchdog = threading.Timer(bound, _force_exit, args=(bound,))
+            watchdog.daemon = True
+            watchdog.start()
+            # And should the hang hold the GIL (no Python thread runs), a C thread: the stacks,
+            # then status 1.
+            faulthandler.dump_traceback_later(bound + 10.0, exit=True)
 
     def leave(self):
         """Exit once every matched subscriber has acknowledged the kept summaries (bounded)."""
@@ -313,3 +337,25 @@ class SimNode(SchemaNode):
     def tick_resend(self):
         self.obs_pub.publish(observation_bytes(self.tick * self.dt_ns, self.sim.observation()))
         self.sent_at = time.monotonic()
+
+    # -- what a task's simulator node supplies -----------------------------------------------
+    def make_state_publishers(self):
+        """Make the plant's state publishers (joint_states, odom, ...), once, in __init__ (self.sim
+        exists by then). Returns them as a list, so that publish_state runs only while one has a
+        subscriber, or None: publish_state then runs regardless."""
+        raise NotImplementedError(f"{type(self).__name__} must define make_state_publishers")
+
+    def publish_state(self, key):
+        """Publish the plant's state messages, stamped `key` (ns since the run's start); every
+        state_every steps and at a trial's last step. self.command is the latest command."""
+        raise NotImplementedError(f"{type(self).__name__} must define publish_state")
+
+    def trace_row(self):
+        """The trace file's row of the current step (with trace_file set): a list of floats whose
+        last entry is a placeholder for the input applied from this state (`applied` fills it)."""
+        raise NotImplementedError(f"{type(self).__name__} must define trace_row")
+
+    def applied(self, value):
+        """The plant input that the command `value` gives from the current state (the cart-pole's
+        force; the robot's command itself), for the trace's last column."""
+        raise NotImplementedError(f"{type(self).__name__} must define applied")

@@ -5,7 +5,9 @@
 # pole_balancing_2d/rl_rbf_ico of the public repository Wisienkas/gorobots_edu), or a checkout of
 # that repository; without it the repository is cloned. The program's files are not part of this
 # package: they are copied into tools/authors_program/build/ (ignored by git), learner.patch makes the
-# learner a compile-time -D choice (the program selects it by editing a #define), and headless.c
+# learner a compile-time -D choice (the program selects it by editing a #define) and adds a
+# -Dnormal_draw variant of its unit draw (Box-Muller of two rand() uniforms instead of its sum of
+# twelve, built as cart_pole_<learner>_normal: compare.py --program-draw normal), and headless.c
 # stands in for its OpenGL window. Its learning code is compiled as it is.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -27,7 +29,9 @@ for learner in combination acrl ico; do
   # -w: the 2010 program's implicit declarations (time, glut_loop) are warnings in C99.
   # quiet.h compiles printf out (a dozen console lines a step; the learning is the same, bit for
   # bit); the per-step data files go to /dev/null (compare.py sees to that).
-  gcc -std=gnu99 -O2 -w -D"$learner" -include "$here/quiet.h" -o "$out/cart_pole_$learner" "$out/cart_pole.c" \
-      "$out/NGnet.c" "$here/headless.c" -lm
+  for draw in "" _normal; do
+    gcc -std=gnu99 -O2 -w -D"$learner" ${draw:+-Dnormal_draw} -include "$here/quiet.h" \
+        -o "$out/cart_pole_$learner$draw" "$out/cart_pole.c" "$out/NGnet.c" "$here/headless.c" -lm
+  done
 done
-echo "built $out/cart_pole_combination, cart_pole_acrl, cart_pole_ico"
+echo "built $out/cart_pole_combination, cart_pole_acrl, cart_pole_ico (and each _normal)"

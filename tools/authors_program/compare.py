@@ -1,7 +1,8 @@
 """The authors' cart-pole program against the package's `authors_code` preset, condition by condition.
 
-    python tools/authors_program/compare.py [--conditions 10] [--draw-seed 2026] [--program-seeds 5]
+    python tools/authors_program/compare.py [--conditions 10] [--draw-seed 2026 ...] [--program-seeds 5]
         [--runs 25] [--out docs/results/authors_program] [--learners combined actor_critic ico]
+        [--program-draw sum12|normal] [--set actor_critic.unit_draw=normal ...]
 
 Build the program first (tools/authors_program/build.sh). Initial conditions are drawn at random
 from the paper's 25 x 49 grid (theta -12..12 deg, x -2.4..2.4 m) with the draw seed. At each, every
@@ -10,9 +11,13 @@ package for R runs (run indices 0..R-1 of the preset's seed). Per condition and 
 share in each and Fisher's exact test of their difference; the trials to success (all trials, both
 50,000-step ones included, as the program counts them: ntrial + reset - 1) in each and the
 Mann-Whitney U test. The p-values are corrected for the number of tests by Holm's method. Pooled:
-the shares, and the medians of the trials to success. Writes summary.json and table.md.
+the shares, and the medians of the trials to success. Writes summary.json and table.md, and keeps
+every program run in program_runs.json (a rerun with more seeds runs only the new ones).
+--program-draw normal runs the program's Box-Muller variant (build.sh's _normal binaries); --set
+overrides a parameter of the preset (key=value, the value read as YAML).
 """
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -82,13 +87,18 @@ def median(v):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--conditions", type=int, default=10)
-    ap.add_argument("--draw-seed", type=int, default=2026)
+    ap.add_argument("--draw-seed", type=int, nargs="+", default=[2026],
+                    help="--conditions drawn with each seed in turn (a condition drawn twice counts once)")
     ap.add_argument("--program-seeds", type=int, default=5)
     ap.add_argument("--runs", type=int, default=25)
     ap.add_argument("--learners", nargs="+", default=list(BINARIES), choices=list(BINARIES))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="program runs at once")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "results", "authors_program"))
     ap.add_argument("--preset", default="authors_code")
+    ap.add_argument("--program-draw", choices=("sum12", "normal"), default="sum12",
+                    help="the program's unit draw: its own sum of twelve uniforms, or Box-Muller")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a parameter of the preset overridden (e.g. actor_critic.unit_draw=normal)")
     args = ap.parse_args()
     from scipy.stats import fisher_exact, mannwhitneyu
 
@@ -97,22 +107,48 @@ def main():
     from dual_learner.io import atomic_json, atomic_write_text
     from dual_learner.provenance import now, provenance
     build = os.path.join(HERE, "build")
-    missing = [b for b in BINARIES.values() if not os.access(os.path.join(build, b), os.X_OK)]
+    suffix = "_normal" if args.program_draw == "normal" else ""
+    binaries = {ln: b + suffix for ln, b in BINARIES.items()}
+    missing = [b for b in binaries.values() if not os.access(os.path.join(build, b), os.X_OK)]
     if missing:
         sys.exit(f"compare.py: {', '.join(missing)} not built: run tools/authors_program/build.sh first")
     cfg = config.load(preset_paths(args.preset))
+    if args.set:
+        import yaml
+        try:
+            cfg = cfg.with_overrides({k: yaml.safe_load(v) for k, _, v in (a.partition("=") for a in args.set)})
+        except (config.ConfigError, ValueError) as exc:
+            sys.exit(f"compare.py: --set: {exc}")
     started, t0 = now(), time.monotonic()
-    conds = draw_conditions(args.conditions, args.draw_seed)
+    conds = []
+    for seed in args.draw_seed:
+        conds += [c for c in draw_conditions(args.conditions, seed) if c not in conds]
     jobs = [(c, ln, s) for c in conds for ln in args.learners for s in range(1, args.program_seeds + 1)]
-    done = {}
+    # Every program run is kept as it ends (a run is a pure function of its binary, condition and
+    # seed), so that an interrupted comparison, or another with more seeds, runs only the rest.
+    os.makedirs(args.out, exist_ok=True)
+    kept_path = os.path.join(args.out, "program_runs.json")
+    kept = {}
+    if os.path.exists(kept_path):
+        with open(kept_path) as f:
+            kept = json.load(f)
+
+    def key(job):
+        (x, th), ln, s = job
+        return f"{binaries[ln]} {x!r} {th!r} {s}"
+    done = {job: tuple(kept[key(job)]) for job in jobs if key(job) in kept}
+    todo = [job for job in jobs if job not in done]
+    print(f"program runs: {len(done)} of {len(jobs)} kept in {kept_path}", file=sys.stderr)
 
     def one(job):
         (x, th), ln, s = job
-        return job, run_program(os.path.join(build, BINARIES[ln]), x, th, s)
+        return job, run_program(os.path.join(build, binaries[ln]), x, th, s)
     with ThreadPoolExecutor(args.jobs) as ex:
-        for k, (job, res) in enumerate(ex.map(one, jobs), 1):
-            done[job] = res
-            print(f"\rprogram runs {k}/{len(jobs)}, {time.monotonic() - t0:.0f} s", end="", file=sys.stderr, flush=True)
+        for k, (job, res) in enumerate(ex.map(one, todo), 1):
+            done[job] = kept[key(job)] = res
+            if k % 10 == 0 or k == len(todo):
+                atomic_json(kept_path, kept)
+            print(f"\rprogram runs {k}/{len(todo)}, {time.monotonic() - t0:.0f} s", end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
     program_s = time.monotonic() - t0
     rows = []
@@ -152,8 +188,10 @@ def main():
                       "p_trials": (float(mannwhitneyu(pt, kt, alternative="two-sided").pvalue)
                                    if len(pt) >= 2 and len(kt) >= 2 else None)}
     significant = [r for r in rows if (r["p_share_holm"] or 1) < 0.05 or (r["p_trials_holm"] or 1) < 0.05]
-    summary = {"conditions": conds, "draw_seed": args.draw_seed, "program_seeds": args.program_seeds,
-               "package_runs": args.runs, "preset": args.preset, "rows": rows, "pooled": pooled,
+    draw_seed = args.draw_seed[0] if len(args.draw_seed) == 1 else args.draw_seed
+    summary = {"conditions": conds, "draw_seed": draw_seed, "program_seeds": args.program_seeds,
+               "package_runs": args.runs, "preset": args.preset, "overrides": args.set,
+               "program_draw": args.program_draw, "rows": rows, "pooled": pooled,
                "significant_after_holm": len(significant), "tests": sum(p is not None for p in ps),
                "program_wall_s": round(program_s, 1), "wall_s": round(time.monotonic() - t0, 1)}
     summary["provenance"] = provenance(cfg, started, argv=sys.argv[1:])
@@ -173,7 +211,10 @@ def _p(v):
 
 def table(s):
     from dual_learner.plots import TITLES
-    lines = [f"Program: {s['program_seeds']} seeds a condition; package (`{s['preset']}`): {s['package_runs']} runs. "
+    draw = "" if s.get("program_draw", "sum12") == "sum12" else ", its unit draw Box-Muller"
+    over = "".join(f", `{o}`" for o in s.get("overrides", []))
+    lines = [f"Program{draw}: {s['program_seeds']} seeds a condition; package (`{s['preset']}`{over}): "
+             f"{s['package_runs']} runs. "
              "Trials to success: median over the successful runs. p: Fisher's exact test (success) and the "
              f"Mann-Whitney U test (trials), Holm-corrected over the {s['tests']} tests.", "",
              "| condition (x, θ) | learner | program: success, median trials | package: success, median trials "

@@ -30,7 +30,7 @@ from ...core.critic import CriticGrid, critic_update, n_bases, scratch_size
 from ...core.ico import BEFORE_STEP, Reflexes, ico_output, ico_update
 from ...core.learners import ac_begin, ac_learn, ac_learn_deferred, exploration_noise
 from ...core.mixer import mix
-from ...core.noise import STREAM_EXPLORATION, box_muller, stream_key, uniform_pair
+from ...core.noise import DRAW_SUM12, STREAM_EXPLORATION, box_muller, stream_key, sum12, uniform_pair
 from ...core.td import TIMING_PROGRAM
 from ...params import ac_params, explore_params, mixer_params
 from ...simd import lanes
@@ -270,13 +270,19 @@ def _step(c, grid, refl, sc, st, starting, pending, g_pend):
     eps = sigma = zero
     if c.ac_on:
         # The draws' uniforms lane by lane (idle lanes: arguments inside log's and cos's inline
-        # ranges), Box-Muller on the four at once.
-        u1, u2 = one, quarter
-        for k in range(W):
-            if ist[I_RUN, k] >= 0:
-                a, b = uniform_pair(keys[k], ist[I_TOTAL, k])
-                u1, u2 = lanes.with_lane(u1, k, a), lanes.with_lane(u2, k, b)
-        n = box_muller(u1, u2)
+        # ranges), Box-Muller on the four at once; or the program's sum of twelve, lane by lane.
+        if xp.unit == DRAW_SUM12:
+            n = zero
+            for k in range(W):
+                if ist[I_RUN, k] >= 0:
+                    n = lanes.with_lane(n, k, sum12(keys[k], ist[I_TOTAL, k]))
+        else:
+            u1, u2 = one, quarter
+            for k in range(W):
+                if ist[I_RUN, k] >= 0:
+                    a, b = uniform_pair(keys[k], ist[I_TOTAL, k])
+                    u1, u2 = lanes.with_lane(u1, k, a), lanes.with_lane(u2, k, b)
+            n = box_muller(u1, u2)
         applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
         o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
     F = c.gain * mix(o_ico, o_rl, c.ico_on, c.ac_on, mx[0], mx[1])  # the parallel sum only

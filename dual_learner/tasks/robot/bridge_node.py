@@ -22,7 +22,7 @@ from ...nodes import topics
 from ...nodes.messages import json_msg, observation_msg, stamp_key
 from ...nodes.parameters import ParamError, SchemaNode
 from ...nodes.runtime import wait_acked
-from ...nodes.sim_node import LEAVE_ACK_S, WAIT_NOTE_S, trial_stats_msg
+from ...nodes.sim_node import LEAVE_ACK_S, WAIT_NOTE_S, graph_ready, trial_stats_msg
 from .bridge import DONE, RESET, RUN, TURN, BaseBridge
 
 STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
@@ -119,10 +119,7 @@ class BaseBridgeNode(SchemaNode):
 
     # -- the graph --------------------------------------------------------------------------------
     def ready(self):
-        return (self.obs_pub.get_subscription_count() >= self.n_learners
-                and self.count_publishers(self.resolve_topic_name("command")) >= 1
-                and all(self.count_publishers(t) >= 1 and self.count_subscribers(t) >= 1 for t in self.outputs)
-                and self.trial_pub.get_subscription_count() >= self.wait_subscribers)
+        return graph_ready(self)
 
     def on_watch(self):
         """Wall-clock checks: odom's timeout, the graph and the reset service while waiting."""
