@@ -4,6 +4,8 @@
 # compares the two run by run). Every value not named here is paper.yaml's. The one departure left:
 # its unit draw is a sum of 12 uniforms minus 6 and its random numbers are rand()'s (here Box-Muller
 # on the package's counter-based noise), so runs agree in distribution, not one by one.
+# (actor_critic.unit_draw: sum12 draws the program's sum; measured, it changes nothing measurable:
+# docs/OPEN_CHOICES.md, open choice 15.)
 cartpole_sim:
   ros__parameters:
     friction: false          # the program has no friction terms
