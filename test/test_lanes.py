@@ -38,6 +38,8 @@ CASES = {
                                     "cartpole_sim.max_trial_steps": 800},
     # The authors' program's timing of ICO: the reflex seen at each state before its step.
     "reflex_before_step": {"ico_learner.reflex_timing": "before_step", "cartpole_sim.max_trial_steps": 800},
+    # The authors' program's unit draw, lane by lane.
+    "sum12_draw": {"actor_critic.unit_draw": "sum12", "cartpole_sim.max_trial_steps": 800},
 }
 
 
@@ -66,6 +68,14 @@ def test_lanes_equal_one_run_at_a_time(paper_cfg, case):
     else:
         assert (a["status"] == SUCCESS).any() or (a["status"] == TRIAL_LIMIT).any()
         assert len(set(a["steps"].tolist())) > 3  # the runs differ: no lane copies another
+
+
+def test_the_unit_draw_reaches_the_runs(paper_cfg):
+    """unit_draw sum12 changes the actor-critic's runs (the same seeds, another draw)."""
+    a, b = (run_batch(_cfg(paper_cfg, {"actor_critic.unit_draw": d, "cartpole_sim.max_trial_steps": 800},
+                           "actor_critic"), INITS, np.arange(len(INITS)), kernel="scalar", progress=False)
+            for d in ("normal", "sum12"))
+    assert not np.array_equal(a["steps"], b["steps"])
 
 
 @pytest.mark.parametrize("learner", ["actor_critic", "ico"])

@@ -18,6 +18,7 @@ from dual_learner.tasks.common import STATUS_NAMES
     ("authors_cfg", {"cartpole_sim.max_trial_steps": 300, "actor_critic.w_reset": 2.0, "actor_critic.add_bases": False,
                      "actor_critic.td_timing": "paper", "cartpole_sim.success_rule": "two_trial"}),
     ("authors_cfg", {"/**.use_ico": False}),
+    ("authors_cfg", {"/**.use_ico": False, "actor_critic.unit_draw": "sum12"}),
     # The two other combinations (docs/DESIGN.md, "Combinations"), a check trial among them.
     ("paper_cfg", {"/**.combination": "sequential", "/**.switch_trial": 4}),
     ("authors_cfg", {"/**.combination": "sequential", "/**.switch_trial": 3, "cartpole_sim.max_trial_steps": 300}),
