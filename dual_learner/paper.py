@@ -108,12 +108,13 @@ def run(out, scale="quick", only=None, threads=None, dask=None, stream=sys.stder
     os.makedirs(out, exist_ok=True)
     times, t0 = {}, time.monotonic()
     done_w, compiled = 0.0, 0.0
-    todo = [n for n in names if not _kept(out, n, command(n, scale, threads, dask))]
+    commands = {n: command(n, scale, threads, dask) for n in names}
+    todo = [n for n in names if not _kept(out, n, commands[n])]
     # The later experiments' kernels compiled beside the first one's work (from a cold cache only).
     background = warm.start(warm.needed(todo))
     try:
         for k, name in enumerate(names, 1):
-            args = command(name, scale, threads, dask)
+            args = commands[name]
             folder = os.path.join(out, name)
             if name not in todo:
                 print(f"[{k}/{len(names)}] {name}: kept from an earlier run", file=stream, flush=True)

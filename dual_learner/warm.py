@@ -34,12 +34,16 @@ def cached(name):
     return bool(root) and bool(glob.glob(os.path.join(root, f"{folder}_*", f"{prefix}*.nbi")))
 
 
+def uncached(parts=tuple(USERS)):
+    """The parts among `parts` that the cache does not hold yet, in their order."""
+    return [p for p in parts if not cached(p)]
+
+
 def needed(names):
     """The parts that the experiments after the first of `names` use, the first does not (it
     compiles its own at once) and the cache does not hold yet, in the order of first use."""
     first = [p for p, users in USERS.items() if names and names[0] in users]
-    return [p for p, users in USERS.items() if any(n in users for n in names[1:]) and p not in first
-            and not cached(p)]
+    return uncached([p for p, users in USERS.items() if any(n in users for n in names[1:]) and p not in first])
 
 
 def start(parts):

@@ -32,7 +32,7 @@ def pytest_sessionstart(session):
     niced) while the first tests run, as `dual-learner paper` does: on two cores the suite's first
     run otherwise compiled them one after another inside the tests that first called them."""
     from dual_learner import warm
-    session.config._warm = warm.start([p for p in warm.USERS if not warm.cached(p)])
+    session.config._warm = warm.start(warm.uncached())
 
 
 def pytest_sessionfinish(session):
