@@ -1,12 +1,12 @@
 """`dual-learner`: one subcommand per experiment of the paper, each reading an experiment file."""
 import argparse
-import json
 import os
 import sys
 import time
 
 from . import config as config_mod
 from . import tasks
+from .commands import dask_option, positive
 from .config import ConfigError
 
 PRESETS_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config"))
@@ -67,8 +67,6 @@ def check_dask(spec):
 # Presets that hold only what they change, and the preset each one overlays.
 OVERLAYS = {"paper_range15": "paper", "authors_code": "paper", "robot_eq5_draw": "robot",
             "robot_group_code": "robot", "robot_base": "robot"}
-# The robot subcommands' default: the preset that comes closest to Fig. 14 (docs/REPORT.md).
-ROBOT_DEFAULT = "robot_eq5_draw"
 
 
 def preset_paths(name):
@@ -93,82 +91,42 @@ def presets_paths(names):
     return out
 
 
-def _positive(v):
-    i = int(v)
-    if i < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
-    return i
+def task_commands():
+    """{name: (task, Command)} of every registered task's subcommands (its commands module)."""
+    out = {}
+    for t in tasks.every():
+        if t.commands:
+            for c in t.load("commands").COMMANDS:
+                if c.name in out or c.name in GENERIC:
+                    raise SystemExit(f"dual-learner: task {t.name!r}: the subcommand {c.name!r} is taken")
+                out[c.name] = (t, c)
+    return out
 
 
-def _combination_option(sp):
-    sp.add_argument("--combination", choices=("parallel", "sequential", "adaptive"), default=None,
-                    help="how the combined learner combines ICO and the actor-critic (/**.combination; "
-                         "default: the file's, parallel in the presets)")
-
-
-def _dask_option(sp):
-    sp.add_argument("--dask", metavar="local[:N] | tcp://HOST:PORT", default=None,
-                    help="run the learning runs on Dask: a LocalCluster of N worker processes, or a running "
-                         "scheduler (default: this machine's threads)")
+# The subcommands of no task.
+GENERIC = ("sweep", "paper", "rerun", "report")
 
 
 def build_parser():
     p = argparse.ArgumentParser(prog="dual-learner", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
-
-    def common(sp, out, preset="paper"):
-        sp.add_argument("--config", action="append", default=None,
-                        help=f"experiment YAML file or preset name (default: {preset}); given again, each later "
-                             "file overlays the ones before (as several ROS 2 --params-file)")
-        sp.set_defaults(default_config=preset)
-        sp.add_argument("--out", default=out, help=f"output folder (default: {out})")
-        sp.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
-        sp.add_argument("--max-trials", type=_positive, default=None,
-                        help=f"override {'robot_sim' if preset.startswith('robot') else 'cartpole_sim'}.max_trials")
-
-    s = sub.add_parser("fig6", help="success-rate maps over the (theta, x) grid and their areas")
-    _dask_option(s)
-    _combination_option(s)
-    common(s, "results/fig6")
-    s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(25, 49))
-    s.add_argument("--runs", type=_positive, default=25)
-    s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
-                   default=("combined", "actor_critic", "ico"))
-    s = sub.add_parser("fig7", help="success rate against trials at (1.0 m, -1 deg) and (-1.8 m, -5 deg)")
-    _dask_option(s)
-    _combination_option(s)
-    common(s, "results/fig7")
-    s.add_argument("--runs", type=_positive, default=25)
-    s = sub.add_parser("fig8", help="weights against time at (2.1 m, 11 deg)")
-    common(s, "results/fig8")
-    s.add_argument("--run", type=int, default=0, help="run index (noise stream)")
-    s = sub.add_parser("fig9", help="the fixed-weight runs of Figs. 9-11")
-    common(s, "results/fig9_11")
-    s = sub.add_parser("fig12", help="one learner switched on 100 trials after the other")
-    common(s, "results/fig12")
-    s.add_argument("--run", type=int, default=0)
-    s.add_argument("--delay", type=_positive, default=100)
-    s = sub.add_parser("fig13", help="robot: the arena, drawn like Fig. 13c")
-    common(s, "results/fig13", ROBOT_DEFAULT)
-    s = sub.add_parser("fig14", help="robot: success rate and trials to success of the three learners")
-    _dask_option(s)
-    _combination_option(s)
-    common(s, "results/fig14", ROBOT_DEFAULT)
-    s.add_argument("--runs", type=_positive, default=50)
-    s.add_argument("--learners", nargs="+", choices=("combined", "actor_critic", "ico"),
-                   default=("combined", "actor_critic", "ico"))
-    s = sub.add_parser("fig15", help="robot: weights against time, one combined run and each learner alone; "
-                       "with the trajectories of Figs. 17-20 from the combined run")
-    common(s, "results/fig15_20", ROBOT_DEFAULT)
-    s.add_argument("--run", type=int, default=None, help="run index (noise stream); default: the first of "
-                   "runs 0-49 in which the combined learner passes the success test")
-    s.add_argument("--headings", type=_positive, default=11, help="start headings of the trajectory plots")
+    for t, c in task_commands().values():
+        s = sub.add_parser(c.name, help=c.help)
+        s.add_argument("--config", action="append", default=None,
+                       help=f"experiment YAML file or preset name (default: {c.preset}); given again, each later "
+                            "file overlays the ones before (as several ROS 2 --params-file)")
+        s.set_defaults(default_config=c.preset)
+        s.add_argument("--out", default=c.out, help=f"output folder (default: {c.out})")
+        s.add_argument("--threads", type=positive, default=None, help="worker threads (default: all cores)")
+        s.add_argument("--max-trials", type=positive, default=None, help=f"override {t.section}.max_trials")
+        if c.options:
+            c.options(s)
     s = sub.add_parser("sweep", help="learning runs over the product of parameters' values, one Parquet row a run "
                                      "(dual_learner/sweep_file.py describes the file)")
     s.add_argument("sweep_file", help="the sweep YAML file")
     s.add_argument("--out", default="results/sweep", help="output folder (default: results/sweep)")
-    s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
-    _dask_option(s)
+    s.add_argument("--threads", type=positive, default=None, help="worker threads (default: all cores)")
+    dask_option(s)
 
     s = sub.add_parser("paper", help="every experiment of the paper, then DIR/report.md and report.html "
                                      "(dual_learner/paper.py)")
@@ -179,8 +137,8 @@ def build_parser():
                    help="these experiments only (dual_learner/experiments.py's EXPERIMENTS: fig6, fig7, fig7_paper_range15, "
                         "fig7_authors_code, fig8..., fig9..., fig12, fig13, fig14, fig14_robot, fig14_group_code, fig15, "
                         "fig15_robot)")
-    s.add_argument("--threads", type=_positive, default=None, help="worker threads (default: all cores)")
-    _dask_option(s)
+    s.add_argument("--threads", type=positive, default=None, help="worker threads (default: all cores)")
+    dask_option(s)
     s = sub.add_parser("rerun", help="recompute a results folder from its params.yaml and command; equal, or "
                                      "every difference")
     s.add_argument("folder", help="a results folder (with summary.json and params.yaml)")
@@ -191,82 +149,7 @@ def build_parser():
     s.add_argument("--check", action="store_true", help="change nothing; exit 1 if a block differs")
     s.set_defaults(out=None)
 
-    s = sub.add_parser("demo", help="a reduced Fig. 6 map and the Fig. 7 comparison (a few minutes)")
-    common(s, "results/demo")
-    s.add_argument("--grid", nargs=2, type=_positive, metavar=("N_THETA", "N_X"), default=(9, 13))
-    s.add_argument("--runs", type=_positive, default=5)
     return p
-
-
-ROBOT_CMDS = ("fig13", "fig14", "fig15")
-
-
-def _t(v, fmt=".1f"):
-    return "-" if v is None else format(v, fmt)
-
-
-def _w(v):
-    return "(" + ", ".join(f"{x:.3g}" for x in v) + ")"
-
-
-def _print_summary(name, summary):
-    print(f"== {name}")
-    if name == "fig14":
-        for ln, s in summary["learners"].items():
-            r, q = s.get("weight_ratio"), s.get("trials_to_success_quartiles")
-            ratio = ("-" if r is None or r["n"] == 0 else
-                     f"median {r['median']:.2f}, mean {r['mean']:.2f} +- {r['sd']:.2f} over {r['n']} runs "
-                     f"(w_G, w_B > 0 in {r['w_positive']['n']})")
-            trials = "-" if q is None else f"{q[1]:.0f} (IQR {q[0]:.0f}-{q[2]:.0f})"
-            print(f"  {ln:13s} success {100 * s['success_rate']:5.1f} +- {100 * s['success_rate_se']:.1f} %  "
-                  f"trials to success {trials}  ratio {ratio}  ends {s['trial_ends']}  {s['core_s']:.0f} core-s")
-        for pair, o in summary.get("orderings", {}).items():
-            print(f"  {pair}: success {100 * o['share_difference']:+.1f} +- {100 * o['share_difference_se']:.1f} points "
-                  f"(p {o['p_share']:.3f}{', significant' if o['share_significant'] else ''}), trials p "
-                  f"{_t(o['p_trials'], '.3f')}{' (significant)' if o['trials_significant'] else ''}")
-        print(f"  wall time {summary['wall_time_s']:.0f} s")
-        return
-    if name == "fig17_20":
-        for key, st in summary["states"].items():
-            rates = ", ".join(f"{c} {100 * v['goal_rate']:.0f} %" for c, v in st["controllers"].items())
-            print(f"  {key}: goal reached: {rates}")
-        return
-    if name in ("fig6", "demo-fig6"):
-        for ln, s in summary["learners"].items():
-            a = s["areas_percent"]
-            print(f"  {ln:13s} mean rate {a['mean_rate']:5.1f} %  any success {a['any_success']:5.1f} %  "
-                  f">=50 % {a['majority']:5.1f} %  (paper {summary['paper_areas_percent'][ln]:.0f} %)  "
-                  f"mean trials {_t(s['mean_trials_to_success'])}  {s['core_s']:.0f} core-s")
-        print(f"  wall time {summary['wall_time_s']:.0f} s")
-    elif name in ("fig7", "demo-fig7"):
-        for key, p in summary["points"].items():
-            print(f"  {key} (x = {p['x_m']} m, theta = {p['theta_deg']} deg)")
-            for ln, s in p["learners"].items():
-                print(f"    {ln:13s} success {100 * s['success_rate']:5.1f} %  mean trials "
-                      f"{_t(s['mean_trials_to_success'])}")
-    elif name in ("fig8", "fig12", "fig15"):
-        for ln, s in summary.get("learners", summary.get("orders", {})).items():
-            conv = s.get("converged_after")
-            extra = f"  weights settle after trial {conv['trial']}" if conv else ""
-            if "final_rho" in s:
-                weights = f"rho {_w(s['final_rho'])}  w {_w(s['final_w'])}"
-            else:
-                weights = "final " + ", ".join(f"{k} {v:.3g}" for k, v in s["final"].items())
-            first = s.get("first_success_trial")
-            when = f" (success test first passed after {first})" if first else ""
-            print(f"  {ln:18s} {s['status']:11s} {s['trials']:5d} trials{when}  {weights}{extra}")
-    elif name == "fig9":
-        for key, c in summary["cases"].items():
-            end = ("balanced for the whole run" if c["balanced"] else
-                   f"fails at t = {c['fail_time_s']:.2f} s (theta {c['fail_theta_deg']:.1f} deg, x {c['fail_x_m']:.2f} m)")
-            print(f"  {key:15s} F(0) = {c['initial_force_N']:7.2f} N  {end}")
-    elif name == "fig13":
-        g = summary["geometry"]
-        print(f"  arena {g['arena_size_m']} m, start {g['start_m']}, goal {g['goal_m']} (bearing "
-              f"{g['goal_bearing_from_start_deg']:.0f} deg), blue {g['blue_m']} (bearing "
-              f"{g['blue_bearing_from_start_deg']:.0f} deg), reward radius {g['reward_radius_m']:.2f} m")
-    else:
-        print(json.dumps({k: v for k, v in summary.items() if k != "provenance"}, indent=1)[:3000])
 
 
 def _connect(args):
@@ -324,7 +207,7 @@ def main(argv=None):
                 return _paper(args, only)
             if args.cmd == "rerun":
                 return _rerun(args)
-            return _sweep(args) if args.cmd == "sweep" else _figure(args)
+            return _sweep(args) if args.cmd == "sweep" else _task_command(args)
     except KeyboardInterrupt:
         _interrupted(args.out, _close_dask)
     finally:
@@ -419,7 +302,10 @@ def _interrupted(out, close_dask):
     os._exit(130)
 
 
-def _figure(args):
+def _task_command(args):
+    """A task's subcommand (its commands module): the file read and checked, then run, each summary
+    printed by the task's show."""
+    t, c = task_commands()[args.cmd]
     try:
         cfg = config_mod.load(presets_paths(args.config or [args.default_config]))
         task = cfg["mixer"]["task"]
@@ -427,49 +313,21 @@ def _figure(args):
             cfg = cfg.with_overrides({f"{config_mod.sim_section(cfg)}.max_trials": args.max_trials})
         if getattr(args, "combination", None):
             cfg = cfg.with_overrides({"/**.combination": args.combination})
-        wanted = "robot" if args.cmd in ROBOT_CMDS else "cartpole"
-        if task != wanted:
-            raise ConfigError(f"{cfg.source}: /**.task is {task!r}, but {args.cmd} is a {wanted} experiment")
-        if args.cmd in ("fig6", "demo"):
-            tasks.get("cartpole").load("experiments").grid_axes(*args.grid)
+        if task != t.name:
+            raise ConfigError(f"{cfg.source}: /**.task is {task!r}, but {args.cmd} is a {t.name} experiment")
         from .params import pack
-        pack(cfg, cartpole=task == "cartpole")
+        pack(cfg)
+        if c.check:
+            c.check(cfg, args)
         _connect(args)
     except (ConfigError, ValueError) as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
-    ex = tasks.get("cartpole").load("experiments")
     t0 = time.monotonic()
-    out = args.out
-    if args.cmd == "fig6":
-        _print_summary("fig6", ex.fig6(cfg, out, *args.grid, runs=args.runs, threads=args.threads,
-                                       learners=tuple(args.learners)))
-    elif args.cmd == "fig7":
-        _print_summary("fig7", ex.fig7(cfg, out, runs=args.runs, threads=args.threads))
-    elif args.cmd == "fig8":
-        _print_summary("fig8", ex.fig8(cfg, out, run=args.run))
-    elif args.cmd == "fig9":
-        _print_summary("fig9", ex.fig9_11(cfg, out))
-    elif args.cmd == "fig12":
-        _print_summary("fig12", ex.fig12(cfg, out, delay=args.delay, run=args.run))
-    elif args.cmd in ROBOT_CMDS:
-        rx = tasks.get("robot").load("experiments")
-        if args.cmd == "fig13":
-            _print_summary("fig13", rx.fig13(cfg, out))
-        elif args.cmd == "fig14":
-            _print_summary("fig14", rx.fig14(cfg, out, runs=args.runs, threads=args.threads,
-                                             learners=tuple(args.learners)))
-        else:
-            run = args.run if args.run is not None else rx.first_successful_run(cfg)
-            summary, runs = rx.fig15(cfg, out, run=run)
-            _print_summary("fig15", summary)
-            _print_summary("fig17_20", rx.fig17_20(cfg, out, run=run, n_headings=args.headings,
-                                                   recorded=runs["combined"]))
-    elif args.cmd == "demo":
-        _print_summary("demo-fig6", ex.fig6(cfg, os.path.join(out, "fig6"), *args.grid, runs=args.runs,
-                                            threads=args.threads))
-        _print_summary("demo-fig7", ex.fig7(cfg, os.path.join(out, "fig7"), runs=25, threads=args.threads))
-    print(f"wrote {out} in {time.monotonic() - t0:.0f} s")
+    show = t.load("commands").show
+    for name, summary in c.run(cfg, args):
+        show(name, summary)
+    print(f"wrote {args.out} in {time.monotonic() - t0:.0f} s")
     return 0
 
 

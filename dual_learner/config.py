@@ -183,16 +183,28 @@ def _slots(p):
     return () if p.slot is None else ((p.slot,) if isinstance(p.slot, str) else tuple(p.slot))
 
 
-def packed_fields(world):
-    """(section, Param, slot names) of every packed parameter of P (world False) or W (True)."""
+# The kernels' packed vectors, each named by its slots' prefix: P the learners' and the mixer's
+# (no prefix), C the cart-pole's plant, W the robot's world.
+VECTORS = {"P": "", "C": "C_", "W": "W_"}
+
+
+def vector_of(slot):
+    """The packed vector a slot belongs to (VECTORS)."""
+    return next((v for v, pre in VECTORS.items() if pre and slot.startswith(pre)), "P")
+
+
+def packed_fields(vector):
+    """(section, Param, slot names) of every packed parameter of one vector (VECTORS)."""
     return [(sec, p, _slots(p)) for sec in SCHEMA for p in SCHEMA[sec]
-            if _slots(p) and _slots(p)[0].startswith("W_") == world]
+            if _slots(p) and vector_of(_slots(p)[0]) == vector]
+
+
+DERIVED = {"P": DERIVED_P, "C": ("C_DT",), "W": DERIVED_W}
 
 
 def slot_names():
-    """(P's slot names, W's slot names), in their vectors' order."""
-    return (tuple(n for _, _, ns in packed_fields(False) for n in ns) + DERIVED_P,
-            tuple(n for _, _, ns in packed_fields(True) for n in ns) + DERIVED_W)
+    """{vector: its slot names in its order} (VECTORS)."""
+    return {v: tuple(n for _, _, ns in packed_fields(v) for n in ns) + DERIVED[v] for v in VECTORS}
 
 
 def params_of(section):

@@ -62,16 +62,17 @@ def plot_sweep(sw, summary, maps, path):
         fig.colorbar(im, ax=axes, label="success rate", shrink=0.5)
         save(fig, path)
         return
+    from .sweep_file import summary_of
+    bar = summary_of(sw.task).bar
     fig, ax = plt.subplots(figsize=(8, 0.5 + 0.32 * V * L + 0.2 * V))
     height = 0.8 / L
     for j, ln in enumerate(sw.learners):
-        vals = [100 * (r["success_rate"] if "success_rate" in r else r["areas_percent"]["mean_rate"] / 100)
-                for r in res[j::L]]
+        vals = [bar(r)[0] for r in res[j::L]]
         ax.barh(np.arange(V) + (j - (L - 1) / 2) * height, vals, height=height, label=TITLES[ln])
     ax.set_yticks(np.arange(V), [r["variant"][:70] for r in res[::L]], fontsize=7)
     ax.invert_yaxis()
     ax.set_xlim(0, 100)
-    ax.set_xlabel("success rate [%]" if sw.task == "robot" else "area under the mean success rate [%]")
+    ax.set_xlabel(bar(res[0])[1])
     ax.legend(fontsize=7, loc="lower right")
     ax.grid(axis="x", alpha=0.3)
     save(fig, path)
@@ -83,13 +84,16 @@ def plot_sweep_curves(sw, done, path):
     L = len(sw.learners)
     points = [None] if sw.inits is None else list(range(len(sw.inits)))
     fig, axes = plt.subplots(1, len(points), figsize=(6.0 * len(points), 4.0), squeeze=False)
-    max_trials = sw.base["robot_sim" if sw.task == "robot" else "cartpole_sim"]["max_trials"]
+    from .config import sim_section
+    from .sweep_file import summary_of
+    max_trials = sw.base[sim_section(sw.base)]["max_trials"]
+    trials_key = summary_of(sw.task).trials_key
     t = np.arange(0, max_trials + 1)
     for ax, p in zip(axes[0], points):
         for k, res in enumerate(done):
             label, learner = sw.variants[k // L][0], sw.learners[k % L]
             ok = res["status"] == 1
-            tr = res["success_trial"] if sw.task == "robot" else res["trials"]
+            tr = res[trials_key]
             if p is not None:
                 sel = np.repeat(np.arange(len(sw.inits)), sw.runs) == p
                 ok, tr = ok[sel], tr[sel]

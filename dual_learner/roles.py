@@ -2,18 +2,19 @@
 objects that call the same compiled core functions as the batch engine's kernels, in the same
 order; each task's simulator role is in its folder, found through the task registry (tasks/__init__.py).
 The nodes wrap these; the equivalence with the engine is tested here and over the graph."""
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
 from . import params as L
 from . import tasks
 from .core.critic import Extras, scratch_size
-from .core.ico import BEFORE_STEP, ico_output
-from .core.learners import ac_act, ac_begin, ac_learn, decay_scale, ico_learn, ico_learn_seen
-from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, adapt_signal, adapt_zeta, combine, ico_to_actor, zeta_total
+from .core.learners import AcBufs, AcMem, Critic, ac_act, ac_begin, ac_draw, ac_learn, decay_scale, ico_act, ico_learn, mixer_learn, mixer_out
+from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, ico_to_actor
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
-from .params import ac_params, explore_params, mixer_params, pack
+from .params import ac_params, ico_params, mixer_params, pack
 from .tasks.common import Observation  # noqa: F401  (the roles' message; tasks and nodes import it from there)
 
 
@@ -21,24 +22,28 @@ class IcoLearner:
     """O_ICO (Eq. 1) and the rho update (Eq. 2) from successive observations."""
 
     def __init__(self, cfg, rho=None):
-        self.pk = pack(cfg, cartpole=False)
+        self.pk = pack(cfg)
         P = self.P = self.pk.P
         n = cfg["ico_learner"]["n_inputs"]
         self.use_raw = P[L.ICO_RAW] != 0.0
-        self.mu, self.rule, self.thresh = P[L.MU], int(P[L.RULE]), P[L.THRESH]
         self.start = P[L.ICO_START]
         self.handover = Handover(cfg)
-        self.rho = np.zeros(n) if rho is None else np.array(rho, dtype=float)
-        if self.rho.shape != (n,):
-            raise ValueError(f"ico_learner: {self.rho.size} saved weights for n_inputs = {n}")
-        self.prev = None
-        self.before = int(P[L.ICO_TIMING]) == BEFORE_STEP
-        self.seen = np.zeros(len(cfg["ico_learner"]["rho0"]))  # the reflex seen last (before_step)
+        rho = np.zeros(n) if rho is None else np.array(rho, dtype=float)
+        if rho.shape != (n,):
+            raise ValueError(f"ico_learner: {rho.size} saved weights for n_inputs = {n}")
+        n_r = len(cfg["ico_learner"]["rho0"])
+        # The role's arrays, passed to its compiled step as one record: the previous state's inputs
+        # and reflexes (after_step), the reflex seen last (before_step), whether the previous state
+        # is one to learn from.
+        self.r = IcoRole(P, self.pk.reflexes, rho, np.zeros(n), np.zeros(n_r), np.zeros(n_r), np.zeros(2))
+
+    @property
+    def rho(self):
+        return self.r.rho
 
     def retune(self, cfg):
-        """Live parameters (config.LIVE) from the next step on."""
-        self.P[:] = pack(cfg, cartpole=False).P
-        self.mu, self.thresh = self.P[L.MU], self.P[L.THRESH]
+        """Live parameters (config.LIVE) from the next step on: the compiled step reads P."""
+        self.P[:] = pack(cfg).P
 
     def active(self, obs):
         return obs.trial >= self.start and not self.handover.done
@@ -47,33 +52,40 @@ class IcoLearner:
         """Returns O_ICO(t), or None for the last observation of a trial."""
         self.handover.see(obs)
         z = obs.raw if self.use_raw else obs.scaled
-        if self.before:
-            # The authors' program: Eq. 2 at each state before its step, after O_ICO; a trial's last
-            # state is not seen.
-            if obs.last:
-                return None
-            act = self.active(obs)
-            o = ico_output(self.pk.rho0, obs.reflex, self.rho, z) if act else 0.0
-            ico_learn_seen(self.rho, z, self.seen, obs.reflex, self.pk.mask, self.mu, self.rule, self.thresh,
-                           act and not obs.check)
-            return o
-        if not obs.first and self.prev is not None:
-            z_prev, x0_prev, check, act = self.prev
-            if act and not check:
-                ico_learn(self.rho, z_prev, x0_prev, obs.reflex, self.pk.mask, self.mu, self.rule, self.thresh)
-        self.prev = None
-        if obs.last:
-            return None
-        act = self.active(obs)
-        self.prev = (z.copy(), obs.reflex.copy(), obs.check, act)
-        return ico_output(self.pk.rho0, obs.reflex, self.rho, z) if act else 0.0
+        o = ico_observation_step(self.r, z, obs.reflex, obs.first, obs.last, self.active(obs), obs.check)
+        return None if obs.last else o
+
+
+IcoRole = namedtuple("IcoRole", "P refl rho z_prev x0_prev seen M")
+
+
+@njit(cache=True)
+def ico_observation_step(r, z, x0, first, last, act, check):
+    """IcoLearner.on_observation's arithmetic: ICO's step over the transition that led here
+    (core.learners.ico_learn, after_step), then at this state (ico_act), as the kernels call them."""
+    ip = ico_params(r.P)
+    M = r.M
+    if not first and M[0] != 0.0:
+        ico_learn(ip, r.refl, r.rho, r.z_prev, r.x0_prev, x0, M[1] != 0.0)
+    M[0] = 0.0
+    if last:  # a trial's last state: no output (before_step: not seen either)
+        return 0.0
+    o, _ = ico_act(ip, r.refl, r.rho, z, x0, r.seen, act, act and not check)
+    z_prev, x0_prev = r.z_prev, r.x0_prev  # stored through names (a store through a field can be lost)
+    for k in range(z.shape[0]):
+        z_prev[k] = z[k]
+    for k in range(x0.shape[0]):
+        x0_prev[k] = x0[k]
+    M[0] = 1.0
+    M[1] = 1.0 if act and not check else 0.0
+    return o
 
 
 class ActorCritic:
     """O_RL (Eq. 3-4) and the actor and critic updates (Eq. 5-9) from successive observations."""
 
     def __init__(self, cfg, w=None, v=None, s=0.0, arrivals=0, added=None):
-        pk = self.pk = pack(cfg, cartpole=False)
+        pk = self.pk = pack(cfg)
         n = cfg["actor_critic"]["n_inputs"]
         if len(cfg["actor_critic"]["critic_counts"]) != n:
             raise ValueError(f"actor_critic.critic_counts: the critic's grid needs one dimension per input "
@@ -96,18 +108,30 @@ class ActorCritic:
                 raise ValueError(f"actor_critic: {len(added)} saved added bases, room for {K}")
             self.ext.c[:len(added)] = added
             self.ext.n[0] = len(added)
-        self.w = np.zeros(n) if w is None else np.array(w, dtype=float)
-        self.v = np.zeros(Mb + K) if v is None else np.array(v, dtype=float)
-        if self.w.shape != (n,) or self.v.shape != (Mb + K,):
+        w = np.zeros(n) if w is None else np.array(w, dtype=float)
+        v = np.zeros(Mb + K) if v is None else np.array(v, dtype=float)
+        if w.shape != (n,) or v.shape != (Mb + K,):
             raise ValueError(f"actor_critic: saved weights do not fit {n} inputs and {Mb + K} critic bases")
-        self.S = np.zeros(10)
-        self.S[S_SIG] = float(s)
-        self.S[S_ARR] = float(arrivals)
-        self.ua_prev = np.zeros(n)
-        self.e_old = np.empty(pk.centres.shape[0])
-        self.e_new = np.empty(pk.centres.shape[0])
-        self.y_old = np.empty(scratch_size(pk.counts, K))
-        self.y_new = np.empty(scratch_size(pk.counts, K))
+        S = np.zeros(10)
+        S[S_SIG] = float(s)
+        S[S_ARR] = float(arrivals)
+        n_e, n_f = pk.centres.shape[0], scratch_size(pk.counts, K)
+        # The role's arrays, passed to its compiled step as one record.
+        self.r = AcRole(P, pk.grid, Critic(v, pk.grid, self.ext), w, S, np.zeros(n), np.empty(n_e), np.empty(n_e),
+                        np.empty(n_f), np.empty(n_f))
+
+    @property
+    def w(self):
+        return self.r.w
+
+    @property
+    def v(self):
+        return self.r.cr.v
+
+    @property
+    def S(self):
+        """The step's values from one observation to the next (the S_* slots)."""
+        return self.r.S
 
     @property
     def added(self):
@@ -138,18 +162,16 @@ class ActorCritic:
         if (obs.first or not self.S[S_PREV]) and not self.active(obs):
             self.S[S_PREV] = 0.0
             return 0.0
-        pk = self.pk
         uc = obs.raw if self.critic_raw else obs.scaled
         ua = obs.raw if self.actor_raw else obs.scaled
         # One compiled call per observation: a numba call from Python costs per argument.
-        o = ac_observation_step(self.P, pk.centres, pk.inv_widths, pk.offsets, pk.counts, self.key, self.v, self.w,
-                                self.e_old, self.e_new, self.y_old, self.y_new, self.S, uc, ua, self.ua_prev,
-                                obs.first, obs.last, obs.terminal, obs.reward, obs.check, obs.step, self.ext)
+        o = ac_observation_step(self.r, self.key, uc, ua, obs.first, obs.last, obs.terminal, obs.reward, obs.check,
+                                obs.step)
         return None if obs.last else o
 
     def retune(self, cfg):
         """Live parameters (config.LIVE) from the next step on: the compiled step reads P."""
-        self.P[:] = pack(cfg, cartpole=False).P
+        self.P[:] = pack(cfg).P
 
     @property
     def s(self):
@@ -163,34 +185,36 @@ class ActorCritic:
 
 
 S_V, S_INVZ, S_SIG, S_FILT, S_EPS, S_N, S_SIGMA, S_PREV, S_ARR, S_DELTA = range(10)
+AcRole = namedtuple("AcRole", "P grid cr w S ua_prev e_old e_new y_old y_new")
 
 
 @njit(cache=True)
-def ac_observation_step(P, centres, inv_widths, offsets, counts, key, v, w, e_old, e_new, y_old, y_new, S,
-                        uc, ua, ua_prev, first, last, terminal, reward, check, step, ext):
-    """ActorCritic.on_observation's arithmetic: the kernel's calls, in the kernel's order."""
+def ac_observation_step(r, key, uc, ua, first, last, terminal, reward, check, step):
+    """ActorCritic.on_observation's arithmetic: the actor-critic's step over the transition that led
+    here (core.learners.ac_learn; ac_begin at a trial's first state), then at this state (ac_act),
+    as the kernels call them."""
+    P, S = r.P, r.S
     hp = ac_params(P)
+    mem = AcMem(S[S_V], S[S_INVZ], S[S_FILT], S[S_SIG], S[S_EPS], S[S_SIGMA], S[S_N])
     if first or S[S_PREV] == 0.0:
-        S[S_INVZ], S[S_V] = ac_begin(v, uc, centres, inv_widths, offsets, counts, P[L.PRUNE], e_old, y_old,
-                                     hp.timing, ext)
-        S[S_FILT] = 0.0
+        mem = ac_begin(hp, r.cr, uc, r.e_old, r.y_old, mem)
     else:
-        ua_learn = ua if hp.timing == TIMING_PROGRAM else ua_prev
+        ua_learn = ua if hp.timing == TIMING_PROGRAM else r.ua_prev
         learn = (not check) or P[L.LEARN_CHECK] != 0.0
-        S[S_DELTA], S[S_V], S[S_SIG], S[S_INVZ] = ac_learn(
-            v, w, e_old, S[S_INVZ], e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, P[L.PRUNE],
-            ua_learn, reward, terminal, S[S_V], S[S_EPS], S[S_SIGMA], S[S_SIG], learn, True, hp, ext)
+        S[S_DELTA], mem = ac_learn(hp, r.cr, r.w, AcBufs(r.e_old, r.e_new, r.y_old, r.y_new, uc, ua_learn), mem,
+                                   reward, terminal, learn, True)
     S[S_PREV] = 0.0
-    if last:
-        if terminal and reward > 0.0 and not check:
-            S[S_ARR] += 1.0
-        return 0.0
-    o_rl, S[S_EPS], S[S_N], S[S_FILT], S[S_SIGMA] = ac_act(
-        key, step, S[S_V], w, ua, S[S_FILT], S[S_SIG], 0.0 if check else decay_scale(S[S_ARR], P[L.DECAY]),
-        explore_params(P))
-    for k in range(ua.shape[0]):
-        ua_prev[k] = ua[k]
-    S[S_PREV] = 1.0
+    o_rl = 0.0
+    if not last:
+        scale = 0.0 if check else decay_scale(S[S_ARR], P[L.DECAY])
+        o_rl, mem = ac_act(hp, r.w, ua, mem, ac_draw(hp, key, step), scale)
+        ua_prev = r.ua_prev  # stored through a name (a store through a field can be lost)
+        for k in range(ua.shape[0]):
+            ua_prev[k] = ua[k]
+        S[S_PREV] = 1.0
+    elif terminal and reward > 0.0 and not check:
+        S[S_ARR] += 1.0
+    S[S_V], S[S_INVZ], S[S_FILT], S[S_SIG], S[S_EPS], S[S_SIGMA], S[S_N] = mem
     return o_rl
 
 
@@ -228,28 +252,27 @@ class Mixer:
     zeta_RL O_RL with the output weights learned after every step (core.mixer.adapt_zeta)."""
 
     def __init__(self, cfg):
-        self.P = pack(cfg, cartpole=False).P
+        self.P = pack(cfg).P
         self.adaptive = COMBINATIONS[cfg["mixer"]["combination"]] == ADAPTIVE
         self.zeta = np.full(2, self.P[L.ZETA])
-        self.mx = mixer_params(self.P)  # (zeta, zeta_alone), made once: combine runs every step
+        self.mp = mixer_params(self.P)  # made once: the mixer's step runs every step
         self.last = None  # (o_ico, o_rl) of a weighted step, for the update after it
 
     def retune(self, cfg):
-        self.P[:] = pack(cfg, cartpole=False).P
-        self.mx = mixer_params(self.P)
+        self.P[:] = pack(cfg).P
+        self.mp = mixer_params(self.P)
 
     def combine(self, o_ico, o_rl, ico_active, rl_active, check=False):
+        """The mixer's step at a state (core.learners.mixer_out)."""
         weighted = bool(self.adaptive and ico_active and rl_active)
         self.last = (o_ico, o_rl) if weighted and not check else None
-        return combine(o_ico, o_rl, ico_active, rl_active, self.mx, weighted, self.zeta)
+        return mixer_out(self.mp, o_ico, o_rl, ico_active, rl_active, weighted, self.zeta)
 
     def adapt(self, obs, delta):
-        """After a weighted step: the update from the observation it led to (R, x0) and the TD
-        error of that transition."""
+        """After a weighted step: the mixer's step over the transition (core.learners.mixer_learn),
+        from the observation it led to (R, x0) and that transition's TD error."""
         if self.last is not None and not obs.first:
-            c = adapt_signal(int(self.P[L.ADAPT_SIGNAL]), obs.reward, obs.reflex, delta)
-            self.zeta[0], self.zeta[1] = adapt_zeta(self.zeta[0], self.zeta[1], self.last[0], self.last[1], c,
-                                                    self.P[L.ADAPT_RATE], zeta_total(self.P[L.ZETA]))
+            mixer_learn(self.mp, self.zeta, self.last[0], self.last[1], obs.reward, obs.reflex, delta)
         self.last = None
 
 

@@ -1,74 +1,77 @@
-"""The slots of the kernels' packed vectors P and W (params.py), one constant each: generated from
-the schema by `python -m dual_learner.tools.slots_gen`; do not edit."""
+"""The slots of the kernels' packed vectors P, C and W (params.py), one constant each: generated
+from the schema by `python -m dual_learner.tools.slots_gen`; do not edit."""
 
-# P: the cart-pole, the learners and the mixer
-G = 0
-M_CART = 1
-M_POLE = 2
-L_HALF = 3
-MU_C = 4
-MU_P = 5
-GAIN = 6
-X_LIM = 7
-TH_LIM = 8
-REF_X = 9
-REF_TH = 10
-R_X = 11
-R_XD = 12
-R_TH = 13
-R_THD = 14
-CLIP = 15
-INIT_X = 16
-INIT_TH = 17
-INIT_UNIFORM = 18
-INIT_SD_XD = 19
-INIT_SD_THD = 20
-INIT_PER_TRIAL = 21
-MAX_STEPS = 22
-MAX_TRIALS = 23
-TWO_TRIAL = 24
-ICO_RAW = 25
-MU = 26
-RULE = 27
-THRESH = 28
-ICO_TIMING = 29
-ICO_START = 30
-ACTOR_RAW = 31
-CRITIC_RAW = 32
-ALPHA = 33
-LAM = 34
-XI = 35
-VMAX = 36
-VMIN = 37
-EXPL = 38
-SIG_RATE = 39
-BETA = 40
-DECAY = 41
-EXPL_CAP = 42
-ELIG_DRAW = 43
-UNIT_DRAW = 44
-PRUNE = 45
-ADD_BASES = 46
-ADD_ACT = 47
-ADD_TD = 48
-ADD_WIDTH = 49
-MAX_BASES = 50
-TD_TERM = 51
-TD_CLIP = 52
-TD_TIMING = 53
-ACTOR_RESET = 54
-AC_START = 55
-LEARN_CHECK = 56
-ZETA = 57
-ZETA_ALONE = 58
-ADAPT_RATE = 59
-ADAPT_SIGNAL = 60
-DT = 61
-ICO_ON = 62
-AC_ON = 63
-GAMMA = 64
-COMB = 65
-SWITCH = 66
+# P: the learners and the mixer
+ICO_RAW = 0
+MU = 1
+RULE = 2
+THRESH = 3
+ICO_TIMING = 4
+ICO_START = 5
+ACTOR_RAW = 6
+CRITIC_RAW = 7
+ALPHA = 8
+LAM = 9
+XI = 10
+VMAX = 11
+VMIN = 12
+EXPL = 13
+SIG_RATE = 14
+BETA = 15
+DECAY = 16
+EXPL_CAP = 17
+ELIG_DRAW = 18
+UNIT_DRAW = 19
+PRUNE = 20
+ADD_BASES = 21
+ADD_ACT = 22
+ADD_TD = 23
+ADD_WIDTH = 24
+MAX_BASES = 25
+TD_TERM = 26
+TD_CLIP = 27
+TD_TIMING = 28
+ACTOR_RESET = 29
+AC_START = 30
+LEARN_CHECK = 31
+ZETA = 32
+ZETA_ALONE = 33
+ADAPT_RATE = 34
+ADAPT_SIGNAL = 35
+DT = 36
+ICO_ON = 37
+AC_ON = 38
+GAMMA = 39
+COMB = 40
+SWITCH = 41
+
+# C: the cart-pole's plant
+C_G = 0
+C_M_CART = 1
+C_M_POLE = 2
+C_L_HALF = 3
+C_MU_C = 4
+C_MU_P = 5
+C_GAIN = 6
+C_X_LIM = 7
+C_TH_LIM = 8
+C_REF_X = 9
+C_REF_TH = 10
+C_R_X = 11
+C_R_XD = 12
+C_R_TH = 13
+C_R_THD = 14
+C_CLIP = 15
+C_INIT_X = 16
+C_INIT_TH = 17
+C_INIT_UNIFORM = 18
+C_INIT_SD_XD = 19
+C_INIT_SD_THD = 20
+C_INIT_PER_TRIAL = 21
+C_MAX_STEPS = 22
+C_MAX_TRIALS = 23
+C_TWO_TRIAL = 24
+C_DT = 25
 
 # W: the robot's world
 W_SX = 0
@@ -97,31 +100,6 @@ W_HALF = 22
 W_MAX_STEPS = 23
 
 P_SLOTS = (
-    'G',
-    'M_CART',
-    'M_POLE',
-    'L_HALF',
-    'MU_C',
-    'MU_P',
-    'GAIN',
-    'X_LIM',
-    'TH_LIM',
-    'REF_X',
-    'REF_TH',
-    'R_X',
-    'R_XD',
-    'R_TH',
-    'R_THD',
-    'CLIP',
-    'INIT_X',
-    'INIT_TH',
-    'INIT_UNIFORM',
-    'INIT_SD_XD',
-    'INIT_SD_THD',
-    'INIT_PER_TRIAL',
-    'MAX_STEPS',
-    'MAX_TRIALS',
-    'TWO_TRIAL',
     'ICO_RAW',
     'MU',
     'RULE',
@@ -164,6 +142,34 @@ P_SLOTS = (
     'GAMMA',
     'COMB',
     'SWITCH',
+)
+C_SLOTS = (
+    'C_G',
+    'C_M_CART',
+    'C_M_POLE',
+    'C_L_HALF',
+    'C_MU_C',
+    'C_MU_P',
+    'C_GAIN',
+    'C_X_LIM',
+    'C_TH_LIM',
+    'C_REF_X',
+    'C_REF_TH',
+    'C_R_X',
+    'C_R_XD',
+    'C_R_TH',
+    'C_R_THD',
+    'C_CLIP',
+    'C_INIT_X',
+    'C_INIT_TH',
+    'C_INIT_UNIFORM',
+    'C_INIT_SD_XD',
+    'C_INIT_SD_THD',
+    'C_INIT_PER_TRIAL',
+    'C_MAX_STEPS',
+    'C_MAX_TRIALS',
+    'C_TWO_TRIAL',
+    'C_DT',
 )
 W_SLOTS = (
     'W_SX',

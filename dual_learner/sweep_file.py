@@ -70,7 +70,6 @@ def _fmt(v):
 
 
 def from_dict(doc, source, preset_paths):
-    grid_axes = tasks.get("cartpole").load("experiments").grid_axes
     from .tasks.common import LEARNERS
     if not isinstance(doc, dict):
         _fail(source, "a sweep file is a mapping of " + ", ".join(KEYS))
@@ -131,33 +130,66 @@ def from_dict(doc, source, preset_paths):
     runs = doc.get("runs", tasks.get(task).runs)
     if not isinstance(runs, int) or isinstance(runs, bool) or runs < 1:
         _fail(source, "runs: a count of at least 1")
-    if task == "robot":
+    summ = summary_of(task)
+    if not summ.inits:
         if "inits" in doc:
-            _fail(source, "inits: the robot's runs start where its file says (robot_sim.start, heading_range_deg)")
+            _fail(source, f"inits: the {task} task's runs start where its file says")
         return Sweep(cfg, task, names, variants, list(learners), None, None, runs, source)
-    if task != "cartpole":
-        _fail(source, f"base: /**.task is {task!r}; sweeps run the cart-pole and robot tasks")
-    inits = doc.get("inits", {"grid": [13, 25]})
-    grid = None
-    if not isinstance(inits, dict) or len(inits) != 1 or next(iter(inits)) not in ("grid", "points"):
-        _fail(source, "inits: {grid: [n_theta, n_x]} or {points: [[x_m, theta_deg], ...]}")
-    if "grid" in inits:
-        g = inits["grid"]
-        if not (isinstance(g, list) and len(g) == 2 and all(isinstance(n, int) and n >= 1 for n in g)):
-            _fail(source, "inits: grid: [n_theta, n_x], two counts of at least 1")
-        thetas, xs = grid_axes(*g)
-        T, X = np.meshgrid(thetas, xs, indexing="ij")
-        pts = np.column_stack([X.ravel(), T.ravel()])
-        grid = (thetas, xs)
-    else:
-        p = inits["points"]
-        ok = isinstance(p, list) and p and all(isinstance(q, list) and len(q) == 2 and
-                                              all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in q)
-                                              for q in p)
-        if not ok:
-            _fail(source, "inits: points: a list of [x_m, theta_deg] pairs")
-        pts = np.array(p, dtype=float)
+    pts, grid = summ.parse_inits(doc.get("inits", summ.default_inits), source)
     return Sweep(cfg, task, names, variants, list(learners), pts, grid, runs, source)
+
+
+class SweepSummary:
+    """How a task's sweeps are read and summarised (its experiments module's SWEEP; a task without
+    one gets this). The default: runs that start where the file says (no `inits`), each (variant,
+    learner)'s success share with its standard error and mean trials to success."""
+    inits = False            # whether a sweep file names initial conditions (parse_inits)
+    default_inits = None
+    head_cols = ()           # the task's Parquet columns before run, status, trials, steps
+    tail_cols = ()           # and after them
+    trials_key = "trials"    # the results' trials to success
+
+    def parse_inits(self, doc, source):
+        """(initial conditions, grid axes or None) from a sweep file's `inits`."""
+        raise NotImplementedError
+
+    def rows(self, sw, res, cols):
+        """The task's columns (and run) of one (variant, learner)'s rows."""
+        cols["run"] += np.arange(len(res["status"])).tolist()
+
+    def entry(self, sw, res, entry):
+        """The task's summary of one (variant, learner), into entry; returns its success-rate map
+        (for a grid of initial conditions) or None."""
+        from .stats import share
+        ok = res["status"] == SUCCESS
+        tr = res[self.trials_key]
+        entry["success_rate"] = float(ok.mean())
+        entry["success_rate_se"] = share(int(ok.sum()), len(ok))["se"]
+        entry["mean_trials_to_success"] = float(tr[ok].mean()) if ok.any() else None
+        return None
+
+    def head(self, sw):
+        """The table's columns of the results, one or more per learner, and after them."""
+        from .plots import TITLES
+        return [f"{TITLES[ln]}: success ± se, mean trials" for ln in sw.learners]
+
+    def cells(self, sw, row):
+        """The cells of one variant's row (row: its results, a learner each)."""
+        out = []
+        for r in row:
+            mt = r["mean_trials_to_success"]
+            out.append(f"{100 * r['success_rate']:.0f} ± {100 * r['success_rate_se']:.0f} %, "
+                       f"{'-' if mt is None else f'{mt:.0f}'}")
+        return out
+
+    def bar(self, r):
+        """(the plotted success [%] of one result, its axis label)."""
+        return 100 * r["success_rate"], "success rate [%]"
+
+
+def summary_of(task):
+    """The task's SweepSummary (its experiments module's SWEEP, or the default)."""
+    return getattr(tasks.get(task).load("experiments"), "SWEEP", None) or SweepSummary()
 
 
 def _jobs(sw, out):
@@ -182,21 +214,14 @@ def run(sw, out, threads=None):
     import pyarrow.parquet as pq
 
     from .provenance import now, provenance, write_params
-    from .stats import share
-    areas = tasks.get("cartpole").load("experiments").areas
-    ratio_stats = tasks.get("robot").load("experiments").ratio_stats
+    summ = summary_of(sw.task)
     os.makedirs(out, exist_ok=True)
     started, t0 = now(), time.monotonic()
     done = run_jobs(_jobs(sw, out), threads, label="sweep")
     core_s, resumed = LAST_SWEEP["job_busy_s"], LAST_SWEEP["resumed_runs"]
     weights = tasks.get(sw.task).weights
-    cols = {k: [] for k in ["variant", "overrides", *sw.names, "learner"]}
-    if sw.task == "cartpole":
-        cols.update({k: [] for k in ("x_m", "theta_deg", "point")})
-    cols.update({k: [] for k in ("run", "status", "trials", "steps")})
-    if sw.task == "robot":
-        cols.update({k: [] for k in ("success_trial", "arrivals")})
-    cols.update({k: [] for k in weights})
+    cols = {k: [] for k in ["variant", "overrides", *sw.names, "learner", *summ.head_cols, "run", "status",
+                            "trials", "steps", *summ.tail_cols, *weights]}
     cols.update({"zeta_ico": [], "zeta_rl": []})
     summary = {"source": sw.source, "task": sw.task, "varied": sw.names, "runs_per_point": sw.runs,
                "points": None if sw.inits is None else len(sw.inits), "results": []}
@@ -209,33 +234,11 @@ def run(sw, out, threads=None):
         for name in sw.names:
             cols[name] += [varied[name]] * n
         cols["learner"] += [learner] * n
-        ok = res["status"] == SUCCESS
         entry = {"variant": label, "overrides": over, "learner": learner}
-        if sw.task == "cartpole":
-            cols["x_m"] += sw.run_inits[:, 0].tolist()
-            cols["theta_deg"] += sw.run_inits[:, 1].tolist()
-            cols["point"] += np.repeat(np.arange(len(sw.inits)), sw.runs).tolist()
-            cols["run"] += np.arange(n).tolist()
-            rate = ok.reshape(len(sw.inits), sw.runs).mean(axis=1)
-            if sw.grid is not None:
-                rate = rate.reshape(len(sw.grid[0]), len(sw.grid[1]))
-                maps[f"rate_{k}"] = rate
-            entry["areas_percent"] = areas(rate)
-            entry["mean_trials_to_success"] = float(res["trials"][ok].mean()) if ok.any() else None
-            if sw.grid is None:
-                okp, trp = ok.reshape(len(sw.inits), sw.runs), res["trials"].reshape(len(sw.inits), sw.runs)
-                entry["points"] = [{"x_m": float(x), "theta_deg": float(th), "success_rate": float(o.mean()),
-                                    "mean_trials_to_success": float(t[o].mean()) if o.any() else None}
-                                   for (x, th), o, t in zip(sw.inits, okp, trp)]
-        else:
-            cols["run"] += np.arange(n).tolist()
-            cols["success_trial"] += res["success_trial"].tolist()
-            cols["arrivals"] += res["arrivals"].tolist()
-            entry["success_rate"] = float(ok.mean())
-            entry["success_rate_se"] = share(int(ok.sum()), len(ok))["se"]
-            entry["mean_trials_to_success"] = float(res["success_trial"][ok].mean()) if ok.any() else None
-            if ok.any():
-                entry["weight_ratio"] = ratio_stats(res["weights"][ok])
+        summ.rows(sw, res, cols)
+        rate_map = summ.entry(sw, res, entry)
+        if rate_map is not None:
+            maps[f"rate_{k}"] = rate_map
         cols["status"] += [STATUS_NAMES[int(s)] for s in res["status"]]
         cols["trials"] += res["trials"].tolist()
         cols["steps"] += res["steps"].tolist()
@@ -267,47 +270,19 @@ def run(sw, out, threads=None):
     return summary
 
 
-def _trials(t):
-    return "-" if t is None else f"{t:.1f}"
-
-
 def table(sw, summary):
     """A Markdown table, a row per variant and a column (or two) per learner."""
-    from .plots import TITLES
+    summ = summary_of(sw.task)
     res = summary["results"]
     L = len(sw.learners)
-    if sw.task == "cartpole" and sw.grid is None:
-        head = [f"{TITLES[ln]} at ({x:g} m, {th:g}°): success, trials" for ln in sw.learners for x, th in sw.inits]
-    elif sw.task == "cartpole":
-        head = [h for ln in sw.learners for h in (f"{TITLES[ln]}: mean / any / ≥ 50 %", "mean trials to success")]
-    else:
-        head = [f"{TITLES[ln]}: success ± se, mean trials" for ln in sw.learners]
-        if "combined" in sw.learners:
-            head += ["combined ratio (ρ_G + w_G)/(ρ_B + w_B)", "combined runs with w_G, w_B > 0"]
+    head = summ.head(sw)
     adaptive = any(over.get("/**.combination") == "adaptive" for _, over, _ in sw.variants)
     if adaptive:
         head.append("final ζ_ICO, ζ_RL (mean)")
     lines = ["| variant | " + " | ".join(head) + " |", "|---" * (len(head) + 1) + "|"]
     for i in range(len(sw.variants)):
-        row, cells = res[i * L:(i + 1) * L], []
-        for r in row:
-            if sw.task == "cartpole" and sw.grid is None:
-                cells += [f"{100 * q['success_rate']:.0f} %, {_trials(q['mean_trials_to_success'])}" for q in r["points"]]
-            elif sw.task == "cartpole":
-                a = r["areas_percent"]
-                cells += [f"{a['mean_rate']:.1f} / {a['any_success']:.1f} / {a['majority']:.1f}",
-                          _trials(r["mean_trials_to_success"])]
-            else:
-                mt = r["mean_trials_to_success"]
-                cells.append(f"{100 * r['success_rate']:.0f} ± {100 * r['success_rate_se']:.0f} %, "
-                             f"{'-' if mt is None else f'{mt:.0f}'}")
-        if sw.task == "robot" and "combined" in sw.learners:
-            q = row[sw.learners.index("combined")].get("weight_ratio")
-            if q is None or q["n"] == 0:
-                cells += ["-", "-"]
-            else:
-                cells += [f"{q['median']:.2f} (median), {q['mean']:.2f} ± {q['sd']:.2f}",
-                          f"{q['w_positive']['n']} of {q['runs']}"]
+        row = res[i * L:(i + 1) * L]
+        cells = summ.cells(sw, row)
         if adaptive:
             cells.append(" / ".join(f"{r['mean_zeta'][0]:.2f}, {r['mean_zeta'][1]:.2f}" for r in row))
         lines.append(f"| {row[0]['variant']} | " + " | ".join(cells) + " |")

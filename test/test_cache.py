@@ -10,9 +10,9 @@ import pytest
 
 from .conftest import ROOT
 
-CODE = ("from dual_learner import config; from dual_learner.params import pack; "
+CODE = ("from dual_learner import config; from dual_learner.tasks.cartpole.dynamics import pack_plant; "
         "from dual_learner.tasks.cartpole.kernel import initial_velocities; import os; "
-        "print(repr(initial_velocities(pack(config.defaults(), cartpole=True).P, 1, 0, 0)), "
+        "print(repr(initial_velocities(pack_plant(config.defaults()), 1, 0, 0)), "
         "os.environ['NUMBA_CACHE_DIR'])")
 
 

@@ -148,9 +148,9 @@ def test_the_committed_slot_constants_are_the_schema_s():
     from dual_learner.tools import slots_gen
     with open(slots_gen.PATH) as f:
         assert f.read() == slots_gen.source()
-    assert (slots.P_SLOTS, slots.W_SLOTS) == config.slot_names()
-    assert [getattr(slots, n) for n in slots.P_SLOTS] == list(range(len(slots.P_SLOTS)))
-    assert [getattr(slots, n) for n in slots.W_SLOTS] == list(range(len(slots.W_SLOTS)))
+    assert {"P": slots.P_SLOTS, "C": slots.C_SLOTS, "W": slots.W_SLOTS} == config.slot_names()
+    for names in (slots.P_SLOTS, slots.C_SLOTS, slots.W_SLOTS):
+        assert [getattr(slots, n) for n in names] == list(range(len(names)))
 
 
 def test_packed_vectors_are_derived_from_the_schema():
@@ -158,9 +158,13 @@ def test_packed_vectors_are_derived_from_the_schema():
     arrays slot by slot); the code tables the kernels use list the schema's choices in order."""
     import math
 
+    import numpy as np
+
     from dual_learner import params
     from dual_learner.core.td import TERMINAL_ABSORBING
+    from dual_learner.tasks.cartpole.dynamics import pack_plant
     assert len(set(params.P_SLOTS)) == params.NP and len(set(params.W_SLOTS)) == params.NW
+    assert len(set(params.C_SLOTS)) == params.NC
     from dual_learner.core.actor import EXPLORATIONS
     from dual_learner.core.ico import REFLEX_TIMINGS, RULES
     from dual_learner.core.mixer import COMBINATIONS, SIGNALS
@@ -178,12 +182,17 @@ def test_packed_vectors_are_derived_from_the_schema():
         "actor_critic.alpha": 0.25, "cartpole_sim.theta_limit_deg": 30.0, "cartpole_sim.friction": False,
         "actor_critic.td_terminal": "absorbing", "cartpole_sim.input_range": [1.0, 2.0, 3.0, 4.0],
         "actor_critic.tau": 0.5})
-    P = params.pack(cfg).P
-    assert P[params.ALPHA] == 0.25 and P[params.TH_LIM] == math.radians(30.0)
-    assert P[params.MU_C] == P[params.MU_P] == 0.0 and P[params.TD_TERM] == TERMINAL_ABSORBING
-    assert list(P[params.R_X:params.R_THD + 1]) == [1.0, 2.0, 3.0, 4.0] and P[params.GAMMA] == 1.0 - 0.01 / 0.5
-    P = params.pack(cfg, init=(1.5, -6.0)).P
-    assert P[params.INIT_X] == 1.5 and P[params.INIT_TH] == math.radians(-6.0)
+    P, C = params.pack(cfg).P, pack_plant(cfg)
+    assert P[params.ALPHA] == 0.25 and C[params.C_TH_LIM] == math.radians(30.0)
+    assert C[params.C_MU_C] == C[params.C_MU_P] == 0.0 and P[params.TD_TERM] == TERMINAL_ABSORBING
+    assert list(C[params.C_R_X:params.C_R_THD + 1]) == [1.0, 2.0, 3.0, 4.0] and P[params.GAMMA] == 1.0 - 0.01 / 0.5
+    assert C[params.C_DT] == P[params.DT] == 0.01
+    C = pack_plant(cfg, init=(1.5, -6.0))
+    assert C[params.C_INIT_X] == 1.5 and C[params.C_INIT_TH] == math.radians(-6.0)
+    # The learners' vector holds no plant's slot, and packing it reads no plant's section.
+    assert not any(n.startswith(("C_", "W_")) for n in params.P_SLOTS)
+    robot = config.load(os.path.join(CONFIG, "robot.yaml"))
+    assert np.array_equal(params.pack(robot).P, params.pack(robot.with_overrides({"cartpole_sim.gravity": 1.0})).P)
     W, _ = params.pack_world(config.load(os.path.join(CONFIG, "robot.yaml")).with_overrides(
         {"robot_sim.goal": [-1.5, 1.25], "robot_sim.check_after": "never", "robot_sim.max_trial_time": 2.0}))
     assert (W[params.W_GX], W[params.W_GY]) == (-1.5, 1.25) and W[params.W_CHECK_AFTER] == 2

@@ -4,6 +4,7 @@ import pytest
 
 from dual_learner.engine.sweep import interleaved
 from dual_learner.tasks.cartpole.batch import run_batch
+from dual_learner.tasks.cartpole.dynamics import pack_plant
 from dual_learner.tasks.cartpole.experiments import areas
 from dual_learner.tasks.common import DIVERGED, LEARNERS, SUCCESS, learner_cfg
 
@@ -97,7 +98,8 @@ def test_divergence_reason(paper_cfg):
     rho = np.full(4, 1e308)
     w = np.zeros(4)
     v = np.zeros(162)
-    st, tr, steps, bases = run_one(pk.P, pk.grid, pk.reflexes, 1, 0, 0.0, 0.1, Learned(rho, w, v, np.zeros(2)),
+    st, tr, steps, bases = run_one(pk.P, pack_plant(cfg), pk.grid, pk.reflexes, (1, 0), (0.0, 0.1),
+                                   Learned(rho, w, v, np.zeros(2)),
                                    np.zeros((0, REC_COLS)), 0)
     assert st == DIVERGED and tr == 1 and bases == 162
 
@@ -171,7 +173,7 @@ def test_static_grid_shape_equals_runtime_shape(paper_cfg):
     for code in (shape_code(pk.counts), 0):
         res = Results(np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros(3, np.int64), np.zeros((3, 8)),
                       np.zeros((3, 30, REC_COLS)), np.zeros((3, 2)), np.zeros(3, np.int64))
-        run_many(pk.P, pk.grid, pk.reflexes, pk.seed, np.arange(3, dtype=np.int64), inits, res, code)
+        run_many(pk.P, pack_plant(cfg), pk.grid, pk.reflexes, pk.seed, np.arange(3, dtype=np.int64), inits, res, code)
         out.append(res)
     assert out[0][2].sum() > 1000
     for a, b in zip(*out):

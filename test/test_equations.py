@@ -170,22 +170,27 @@ def test_exploration_cap_and_eligibility_noise():
     key = noise.stream_key(3, 0, noise.STREAM_EXPLORATION)
     n = noise.normal(key, 5)
     w, x = np.array([0.5]), np.array([2.0])
-    # V = 25 between V_min 0 and V_max 50: factor 0.5, capped at 0.1; xi 5, scale 0.8.
-    args = (key, 5, 25.0, w, x, 0.3, 0.0, 0.8)
+    # V = 25 between V_min 0 and V_max 50: factor 0.5, capped at 0.1; xi 5, scale 0.8; e_filt 0.3.
+    mem = learners.AcMem(25.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0)
 
-    def xp(beta, cap, draw):
-        return learners.ExplParams(actor.EXPLORATION_DOYA, 5.0, 50.0, 0.0, beta, cap, draw, 0)
-    o, eps, n_used, e_filt, sigma = learners.ac_act(*args, xp(1.0, 1.0, False))  # white noise
+    def act(beta, cap, draw):
+        xp = learners.ExplParams(actor.EXPLORATION_DOYA, 5.0, 50.0, 0.0, beta, cap, draw, 0)
+        hp = learners.AcParams(actor.EXPLORATION_DOYA, 0.0, 0.0, 0.0, 0, 0.0, 0.0, 5.0, 0, 0.0, 0.0, False, False, xp)
+        assert learners.ac_draw(hp, key, 5) == n
+        o, m = learners.ac_act(hp, w, x, mem, n, 0.8)
+        assert (m.V, m.inv_z, m.s) == (mem.V, mem.inv_z, mem.s)
+        return o, m.eps, m.n, m.e_filt, m.sigma
+    o, eps, n_used, e_filt, sigma = act(1.0, 1.0, False)  # white noise
     assert sigma == pytest.approx(2.5) and n_used == n and e_filt == 0.3
     assert eps == pytest.approx(0.8 * 2.5 * n) and o == pytest.approx(eps + 1.0)
-    o, eps, _, _, sigma = learners.ac_act(*args, xp(1.0, 0.1, False))
+    o, eps, _, _, sigma = act(1.0, 0.1, False)
     assert sigma == pytest.approx(0.5) and eps == pytest.approx(0.8 * 0.5 * n)
     # Low-pass filter 0.01: the plant gets the filtered noise; Eq. 5 gets it (applied) or the draw.
     filt = 0.99 * 0.3 + 0.01 * n
-    o, eps, n_used, e_filt, _ = learners.ac_act(*args, xp(0.01, 1.0, False))
+    o, eps, n_used, e_filt, _ = act(0.01, 1.0, False)
     assert e_filt == pytest.approx(filt) and n_used == e_filt and eps == pytest.approx(0.8 * 2.5 * filt)
     assert o == pytest.approx(0.8 * 2.5 * filt + 1.0)
-    o2, eps, n_used, e_filt, _ = learners.ac_act(*args, xp(0.01, 1.0, True))
+    o2, eps, n_used, e_filt, _ = act(0.01, 1.0, True)
     assert o2 == o and e_filt == pytest.approx(filt) and n_used == n and eps == pytest.approx(0.8 * 2.5 * n)
 
 
@@ -259,7 +264,7 @@ def test_fused_update_equals_update_then_value():
     f0, f1 = np.empty(critic.scratch_size(g.counts, 0)), np.empty(critic.scratch_size(g.counts, 0))
     v2 = v.copy()
     V1 = critic.value_of(v, e1, z1, g.offsets, g.counts, 0.0, f1)
-    V = critic.update_value_of(v2, e0, z0, 0.25, e1, z1, V1, g.offsets, g.counts, 0.0, f0, f1)
+    V = critic.update_value_of(v2, 0.25, (e0, z0, f0), (e1, z1, f1), V1, g.offsets, g.counts, 0.0)
     assert v2 == pytest.approx(v + 0.25 * y0, rel=1e-12)
     assert V == pytest.approx((v + 0.25 * y0) @ y1, rel=1e-12)
 
@@ -290,10 +295,10 @@ def test_kept_factors_equal_recomputed(centres, prune):
         V_ref = critic.value_of(v_ref, e_new, z_new, g.offsets, g.counts, prune, f_new_ref)
         V_kept = critic.value_of(v_kept, e_new, z_new, g.offsets, g.counts, prune, f_new)
         gl = rng.normal()
-        V_ref = critic.update_value_of(v_ref, e_old, z_old, gl, e_new, z_new, V_ref, g.offsets, g.counts, prune,
-                                       f_old_ref, f_new_ref)
-        V_kept = critic.update_value_kept(v_kept, e_old, z_old, gl, e_new, z_new, V_kept, g.offsets, g.counts,
-                                          prune, f_old, f_new)
+        V_ref = critic.update_value_of(v_ref, gl, (e_old, z_old, f_old_ref), (e_new, z_new, f_new_ref), V_ref,
+                                       g.offsets, g.counts, prune)
+        V_kept = critic.update_value_kept(v_kept, gl, (e_old, z_old, f_old), (e_new, z_new, f_new), V_kept,
+                                          g.offsets, g.counts, prune)
         critic.keep_next(e_new, f_new, e_old, f_old, g.counts, prune)
         assert V_kept == V_ref
         assert np.array_equal(v_kept, v_ref)
@@ -358,14 +363,18 @@ def test_reflex_seen_before_the_step_as_the_authors_program():
     teaches nothing."""
     mask = np.ones((1, 2), np.int64)
     rho, seen = np.zeros(2), np.zeros(1)
+    ip, refl = learners.IcoParams(0.1, ico.RULE_AUTHORS, 0.0, True, False), ico.Reflexes(np.zeros(1), mask)
+
+    def ico_learn_seen(rho, z, seen, x0, learn):
+        learners.ico_act(ip, refl, rho, z, x0, seen, False, learn)
     # States seen before their steps: 0, 0, then -1 (into the band) with inputs (0.5, -0.8).
     for x0, z in ((0.0, (0.1, 0.1)), (0.0, (0.2, 0.2)), (-1.0, (0.5, -0.8))):
-        learners.ico_learn_seen(rho, np.array(z), seen, np.array([x0]), mask, 0.1, ico.RULE_AUTHORS, 0.0, True)
+        ico_learn_seen(rho, np.array(z), seen, np.array([x0]), True)
     assert rho == pytest.approx([0.05, 0.08]) and seen[0] == -1.0  # |dx0| |z| of the state in the band
     # The next trial's first state (outside the band): -1 -> 0, no onset; a second onset counts again.
-    learners.ico_learn_seen(rho, np.array([0.3, 0.3]), seen, np.array([0.0]), mask, 0.1, ico.RULE_AUTHORS, 0.0, True)
+    ico_learn_seen(rho, np.array([0.3, 0.3]), seen, np.array([0.0]), True)
     assert rho == pytest.approx([0.05, 0.08])
-    learners.ico_learn_seen(rho, np.array([1.0, 1.0]), seen, np.array([1.0]), mask, 0.1, ico.RULE_AUTHORS, 0.0, False)
+    ico_learn_seen(rho, np.array([1.0, 1.0]), seen, np.array([1.0]), False)
     assert rho == pytest.approx([0.05, 0.08]) and seen[0] == 1.0  # learning off (a check trial): only seen
 
 

@@ -261,7 +261,7 @@ def test_the_plant_step_on_lanes_equals_it_on_floats_and_keeps_the_lanes_that_do
     """dynamics.step, the one plant step of both kernels and the simulator role: in each lane what
     it gives on that lane's floats (state, reward, failure, finiteness), and a lane that does not
     step keeps its state and is judged on it."""
-    pl = dynamics.plant_params(pack(paper_cfg).P)
+    pl = dynamics.plant_params(dynamics.pack_plant(paper_cfg))
     rng = np.random.default_rng(5)
     bits = lambda v: np.asarray(v, np.float64).view(np.uint64)  # noqa: E731
     seen = set()

@@ -146,7 +146,7 @@ def test_pymunk_simulator_equals_engine(preset, combination):
                                     "robot_sim.check_headings_deg": [0.0], "robot_sim.stop_on_success": False,
                                     "/**.run": 3, **combination})
     log, weights, summary = run_in_process(cfg)
-    pk = pack(cfg, cartpole=False)
+    pk = pack(cfg)
     W, checks = pack_world(cfg)
     rho, w = np.zeros(2), np.zeros(2)
     rec = np.zeros((10, K.R_COLS))

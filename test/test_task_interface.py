@@ -94,3 +94,37 @@ def test_a_simulator_node_without_its_hooks_is_refused_where_it_is_defined():
 
             def trace_row(self):
                 return [0.0]
+
+
+def _cli(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "dual_learner.cli", *args], capture_output=True, text=True,
+                          env=_env(), cwd=cwd, timeout=900)
+
+
+def test_the_third_task_brings_its_subcommand_and_its_sweep_summary(tmp_path):
+    """The point task's commands module gives `dual-learner point_runs`, and a sweep of it is
+    summarised (the default summary: no inits, success share and trials), with no line of the
+    CLI or of sweep_file naming it."""
+    assert "point_runs" in _cli("--help").stdout
+    r = _cli("point_runs", "--runs", "2", "--out", str(tmp_path / "runs"))
+    assert r.returncode == 0, r.stderr[-2000:]
+    summary = json.loads((tmp_path / "runs" / "summary.json").read_text())
+    assert summary["runs"] == 2 and len(summary["trials"]) == 2
+    assert f"{summary['successes']} of 2 runs succeeded" in r.stdout
+    # A cart-pole file is refused by the point task's command, in one line.
+    r = _cli("point_runs", "--config", "paper", "--out", str(tmp_path / "x"))
+    assert r.returncode == 2 and "is a point experiment" in r.stderr and "Traceback" not in r.stderr
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"base: {POINT}\nvariants:\n  - {{label: the file}}\n  - {{label: mu 0, set: {{ico_learner.mu: 0.0}}}}\n"
+                     "learners: [ico]\nruns: 2\n")
+    r = _cli("sweep", str(sweep), "--out", str(tmp_path / "sweep"))
+    assert r.returncode == 0, r.stderr[-2000:]
+    res = json.loads((tmp_path / "sweep" / "summary.json").read_text())["results"]
+    assert [e["variant"] for e in res] == ["the file", "mu 0"]
+    assert all(0.0 <= e["success_rate"] <= 1.0 and "success_rate_se" in e for e in res)
+    assert "ICO alone: success ± se, mean trials" in (tmp_path / "sweep" / "table.md").read_text()
+    # Without ICO's learning the reflex alone never holds the mass: no run succeeds.
+    assert res[1]["success_rate"] == 0.0 and res[0]["success_rate"] > 0.0
+    sweep.write_text(f"base: {POINT}\ninits: {{grid: [2, 2]}}\n")
+    r = _cli("sweep", str(sweep), "--out", str(tmp_path / "bad"))
+    assert r.returncode == 2 and "the point task's runs start where its file says" in r.stderr

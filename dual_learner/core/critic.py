@@ -309,22 +309,26 @@ def overlap(e_old, inv_z_old, e_new, inv_z_new, offsets, counts):
 
 
 @njit(cache=True, inline="always")
-def update_value_of(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, counts, prune, f_old, f_new):
+def update_value_of(v, g, old, new, V_new, offsets, counts, prune):
     """v_j += g y_j(x) (Eq. 8 with g = lambda delta); returns V(x') with the updated v, given
-    V_new = V(x') before the update: V_new + g sum_j y_j(x) y_j(x'). f_old, f_new are scratch."""
+    V_new = V(x') before the update: V_new + g sum_j y_j(x) y_j(x'). old, new: (e, 1/Z, f) of x
+    and x', each f scratch."""
+    e_old, inv_z_old, f_old = old
+    e_new, inv_z_new, f_new = new
     if prune > 0.0:
         outer(e_old, inv_z_old, offsets, counts, prune, f_old)
         outer(e_new, inv_z_new, offsets, counts, prune, f_new)
     else:
         factors(e_old, inv_z_old, offsets, counts, f_old)
-    return update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, counts,
-                             prune, f_old, f_new)
+    return update_value_kept(v, g, old, new, V_new, offsets, counts, prune)
 
 
 @njit(cache=True, inline="always")
-def update_value_kept(v, e_old, inv_z_old, g, e_new, inv_z_new, V_new, offsets, counts, prune, f_old, f_new):
-    """`update_value_of` with f_old already holding what `value_of` of x wrote (and, with
-    pruning, f_new what `value_of` of x' wrote): the same arithmetic, without forming them again."""
+def update_value_kept(v, g, old, new, V_new, offsets, counts, prune):
+    """`update_value_of` with old's f already holding what `value_of` of x wrote (and, with
+    pruning, new's f what `value_of` of x' wrote): the same arithmetic, without forming them again."""
+    e_old, inv_z_old, f_old = old
+    e_new, inv_z_new, f_new = new
     critic_update(v, g, f_old, counts, prune)
     if prune > 0.0:
         return value(v, f_new)

@@ -1,11 +1,10 @@
 """What every task shares: the observation a simulator role gives the learners, the run statuses,
-the learner variants, two array helpers for the compiled runs, and the simulator roles' run
+the learner variants, and the simulator roles' run
 bookkeeping (the Task record and the learner variants are in task.py)."""
 from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from .task import LEARNERS, learner_cfg  # noqa: F401  (the learner variants, for the tasks' experiments)
 
@@ -15,19 +14,6 @@ RUNNING = -1  # the run goes on
 # the critic's v, and the combination's (zeta_ICO, zeta_RL).
 Learned = namedtuple("Learned", "rho w v zeta")
 STATUS_NAMES = {TRIAL_LIMIT: "trial_limit", SUCCESS: "success", DIVERGED: "diverged"}
-
-@njit(cache=True, inline="always")
-def pick(raw, scaled, use_raw, out):
-    src = raw if use_raw else scaled
-    for k in range(out.shape[0]):
-        out[k] = src[k]
-
-
-@njit(cache=True, inline="always")
-def copy(src, dst):
-    # An explicit loop: slice assignment costs reference counting on the hot path.
-    for k in range(dst.shape[0]):
-        dst[k] = src[k]
 
 
 @dataclass

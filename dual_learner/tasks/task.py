@@ -30,7 +30,8 @@ class Task:
     node: str             # its simulator node: a nodes.sim_node.SimNode subclass
     batch: str            # a module with sweep_job(cfg, inits, runs, chunk, label, chunk_dir) -> engine Job
     inputs: str           # input_scales(cfg, raw) -> the divisors of a learner's inputs
-    experiments: str      # a module with its experiments (the paper's figures, which the CLI runs)
+    experiments: str      # a module with its experiments (the paper's figures) and, for sweeps, SWEEP
+                          # (a sweep_file.SweepSummary; without one, the plain summary)
     weights: tuple        # names of the final weights a run gives (rho ..., w ...)
     plots: str = ""       # a module with its figures
     chunk: int = 25       # runs per chunk of a sweep: a few seconds of one core
@@ -38,6 +39,7 @@ class Task:
     executable: str = ""  # its installed simulator executable; empty: `task_sim <name>`
     add_bases: bool = False  # its kernel runs actor_critic.add_bases
     nodes: dict = field(default_factory=dict)  # its other nodes: executable -> "module:name"
+    commands: str = ""    # a light module with COMMANDS (dual_learner.commands.Command) and show(name, summary)
 
     def load(self, part):
         """One of its parts (a field's name), imported."""

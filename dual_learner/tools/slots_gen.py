@@ -9,19 +9,21 @@ from ..config import slot_names
 PATH = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "slots.py")
 
 
+TITLES = {"P": "the learners and the mixer", "C": "the cart-pole's plant", "W": "the robot's world"}
+
+
 def source():
-    P, W = slot_names()
+    vectors = slot_names()
 
     def consts(names):
         return "".join(f"{n} = {i}\n" for i, n in enumerate(names))
 
     def names(t):
         return "(\n" + "".join(f"    {n!r},\n" for n in t) + ")"
-    return ('"""The slots of the kernels\' packed vectors P and W (params.py), one constant each: generated from\n'
-            'the schema by `python -m dual_learner.tools.slots_gen`; do not edit."""\n\n'
-            f"# P: the cart-pole, the learners and the mixer\n{consts(P)}\n"
-            f"# W: the robot's world\n{consts(W)}\n"
-            f"P_SLOTS = {names(P)}\nW_SLOTS = {names(W)}\n")
+    return ('"""The slots of the kernels\' packed vectors P, C and W (params.py), one constant each: generated\n'
+            'from the schema by `python -m dual_learner.tools.slots_gen`; do not edit."""\n\n'
+            + "".join(f"# {v}: {TITLES[v]}\n{consts(ns)}\n" for v, ns in vectors.items())
+            + "".join(f"{v}_SLOTS = {names(ns)}\n" for v, ns in vectors.items()))
 
 
 def main():

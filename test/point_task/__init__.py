@@ -8,4 +8,4 @@ TASK = Task(
     name="point", section="point_sim", schema="test.point_task.schema", sim="test.point_task.sim:PointSim",
     node="test.point_task.node:PointSimNode", batch="test.point_task.batch",
     inputs="test.point_task.sim:input_scales", experiments="test.point_task.batch",
-    weights=("rho_x", "rho_v", "w_x", "w_v"), chunk=2, runs=3)
+    weights=("rho_x", "rho_v", "w_x", "w_v"), chunk=2, runs=3, commands="test.point_task.commands")

@@ -7,6 +7,7 @@ import numpy as np
 from ...engine.sweep import Chunk, Job, entry, interleaved, run_jobs
 from ...params import ZETA, pack
 from ...simd.borrow import shape_code
+from .dynamics import pack_plant
 from .kernel import REC_COLS, Results, run_many
 from .lane_kernel import eligible, run_lanes
 
@@ -24,12 +25,12 @@ def _kernel_for(pk, kernel, static_shape):
     return (run_lanes if covered and kernel != "scalar" else run_many), code
 
 
-def _kernel_call(pk, fn, code, runs, inits, n_rec):
+def _kernel_call(pk, C, fn, code, runs, inits, n_rec):
     n = len(runs)
     # bases: the critic's bases at each run's end (more where it adds them)
     out = Results(np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros((n, 8)),
                   np.zeros((n, n_rec, REC_COLS)), np.zeros((n, 2)), np.full(n, pk.M, np.int64))
-    args = (pk.P, pk.grid, pk.reflexes, pk.seed, np.ascontiguousarray(runs, dtype=np.int64),
+    args = (pk.P, C, pk.grid, pk.reflexes, pk.seed, np.ascontiguousarray(runs, dtype=np.int64),
             np.ascontiguousarray(inits, dtype=float), out)
     if fn is run_lanes:
         busy = np.zeros(2, np.int64)
@@ -74,24 +75,24 @@ def batch_job(cfg, inits_deg, runs, record_trials=False, chunk=25, label="runs",
     if len(runs) == 0:
         raise ValueError("no runs requested: the grid is empty")
     inits = np.column_stack([inits_deg[:, 0], np.radians(inits_deg[:, 1])])
-    pk = pack(cfg)
+    pk, C = pack(cfg), pack_plant(cfg)
     _kernel_for(pk, kernel, static_shape)  # a bad choice fails before any work
     n_rec = cfg["cartpole_sim"]["max_trials"] + 1 if record_trials else 0
-    key = (pk.P.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
+    key = (pk.P.tobytes() + C.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes() + pk.rho0.tobytes() + pk.mask.tobytes()
            + str(pk.seed).encode() + inits.tobytes() + runs.tobytes() + str(n_rec).encode())
     order = interleaved(len(runs), chunk)
-    return Job(_CartpoleChunk(pk, kernel, static_shape, runs[order], inits[order], n_rec), len(runs), key, chunk,
+    return Job(_CartpoleChunk(pk, C, kernel, static_shape, runs[order], inits[order], n_rec), len(runs), key, chunk,
                label, chunk_dir, order)
 
 
 class _CartpoleChunk(Chunk):
-    def __init__(self, pk, kernel, static_shape, runs, inits, n_rec):
-        self.pk, self.kernel, self.static_shape = pk, kernel, static_shape
+    def __init__(self, pk, C, kernel, static_shape, runs, inits, n_rec):
+        self.pk, self.C, self.kernel, self.static_shape = pk, C, kernel, static_shape
         self.runs, self.inits, self.n_rec = runs, inits, n_rec
 
     def __call__(self, a, b):
         fn, code = _kernel_for(self.pk, self.kernel, self.static_shape)
-        return _kernel_call(self.pk, fn, code, self.runs[a:b], self.inits[a:b], self.n_rec)
+        return _kernel_call(self.pk, self.C, fn, code, self.runs[a:b], self.inits[a:b], self.n_rec)
 
 
 def warm_up():

@@ -55,10 +55,10 @@ Plant = namedtuple("Plant", "dt g m_cart m_pole l_half mu_c mu_p x_lim th_lim")
 
 
 @njit(cache=True)
-def plant_params(P):
+def plant_params(C):
     """The packed parameters' Plant record."""
-    return Plant(P[L.DT], P[L.G], P[L.M_CART], P[L.M_POLE], P[L.L_HALF], P[L.MU_C], P[L.MU_P],
-                 P[L.X_LIM], P[L.TH_LIM])
+    return Plant(C[L.C_DT], C[L.C_G], C[L.C_M_CART], C[L.C_M_POLE], C[L.C_L_HALF], C[L.C_MU_C], C[L.C_MU_P],
+                 C[L.C_X_LIM], C[L.C_TH_LIM])
 
 
 @njit(cache=True, inline="always")
@@ -119,3 +119,24 @@ def energy(state, g=9.8, M=1.0, m=0.1, l=0.5):
     vy = -l * thd * np.sin(th)
     kin = 0.5 * M * xd ** 2 + 0.5 * m * (vx ** 2 + vy ** 2) + 0.5 * (m * (2 * l) ** 2 / 12.0) * thd ** 2
     return kin + m * g * l * np.cos(th)
+
+
+def pack_plant(cfg, init=None):
+    """The cart-pole's plant vector C (params.pack packs the learners'); init = (x [m], theta [deg])
+    overrides the file's initial condition. The learners must fit the plant: 4 inputs, one reflex."""
+    import math
+
+    from ...params import pack_vector
+    sim, ico, ac = cfg["cartpole_sim"], cfg["ico_learner"], cfg["actor_critic"]
+    if ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4:
+        raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
+                         "len(actor_critic.critic_counts) must be 4")
+    if len(ico["rho0"]) != 1:
+        raise ValueError("the cart-pole has one reflex: ico_learner.rho0 needs one value")
+    C = pack_vector(cfg, "C")
+    C[L.C_DT] = sim["dt"]
+    if not sim["friction"]:
+        C[L.C_MU_C] = C[L.C_MU_P] = 0.0
+    if init is not None:
+        C[L.C_INIT_X], C[L.C_INIT_TH] = init[0], math.radians(init[1])
+    return C

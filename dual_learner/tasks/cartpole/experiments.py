@@ -6,11 +6,14 @@ import time
 
 import numpy as np
 
+from ...config import ConfigError
 from ...engine.sweep import LAST_SWEEP, atomic_save, run_jobs
 from ...params import pack
 from ...provenance import finish, footer, now
+from ...sweep_file import SweepSummary
 from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
 from .batch import batch_job, run_batch
+from .dynamics import pack_plant
 from .kernel import REC_RHO, REC_STEPS, REC_W, rollout
 
 PAPER_AREAS = {"combined": 96.0, "actor_critic": 91.0, "ico": 75.0}
@@ -147,8 +150,8 @@ def fixed_weight_run(cfg, rho, w, init=(2.1, 11.0), steps=50000, use_ico=True, u
     until failure or `steps`."""
     pk = pack(cfg)
     trace = np.zeros((steps + 1, 6))
-    n = rollout(pk.P, np.asarray(rho, float), np.asarray(w, float), pk.rho0, init[0], math.radians(init[1]),
-                steps, use_ico, use_rl, trace)
+    n = rollout(pk.P, pack_plant(cfg), np.asarray(rho, float), np.asarray(w, float), pk.rho0,
+                (init[0], math.radians(init[1])), steps, use_ico, use_rl, trace)
     return trace[:n + 1]
 
 
@@ -219,3 +222,77 @@ WARM = {
     "scalar": ("authors_code", _warm_run, "kernel.run_many-"),  # options the lanes do not cover
     "rollout": ("paper", _warm_rollout, "kernel.rollout-"),  # fixed weights (Figs. 9-11)
 }
+
+
+class CartpoleSweep(SweepSummary):
+    """The cart-pole's sweeps: initial conditions (a grid like Fig. 6's, or points), each
+    (variant, learner)'s success-rate areas, and at points each point's share and trials."""
+    inits = True
+    default_inits = {"grid": [13, 25]}
+    head_cols = ("x_m", "theta_deg", "point")
+
+    def parse_inits(self, inits, source):
+        if not isinstance(inits, dict) or len(inits) != 1 or next(iter(inits)) not in ("grid", "points"):
+            raise ConfigError(f"{source}: inits: {{grid: [n_theta, n_x]}} or {{points: [[x_m, theta_deg], ...]}}")
+        if "grid" in inits:
+            g = inits["grid"]
+            if not (isinstance(g, list) and len(g) == 2 and all(isinstance(n, int) and n >= 1 for n in g)):
+                raise ConfigError(f"{source}: inits: grid: [n_theta, n_x], two counts of at least 1")
+            thetas, xs = grid_axes(*g)
+            T, X = np.meshgrid(thetas, xs, indexing="ij")
+            return np.column_stack([X.ravel(), T.ravel()]), (thetas, xs)
+        p = inits["points"]
+        ok = isinstance(p, list) and p and all(isinstance(q, list) and len(q) == 2 and
+                                              all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in q)
+                                              for q in p)
+        if not ok:
+            raise ConfigError(f"{source}: inits: points: a list of [x_m, theta_deg] pairs")
+        return np.array(p, dtype=float), None
+
+    def rows(self, sw, res, cols):
+        cols["x_m"] += sw.run_inits[:, 0].tolist()
+        cols["theta_deg"] += sw.run_inits[:, 1].tolist()
+        cols["point"] += np.repeat(np.arange(len(sw.inits)), sw.runs).tolist()
+        cols["run"] += np.arange(len(res["status"])).tolist()
+
+    def entry(self, sw, res, entry):
+        ok = res["status"] == SUCCESS
+        rate = ok.reshape(len(sw.inits), sw.runs).mean(axis=1)
+        rate_map = None
+        if sw.grid is not None:
+            rate = rate_map = rate.reshape(len(sw.grid[0]), len(sw.grid[1]))
+        entry["areas_percent"] = areas(rate)
+        entry["mean_trials_to_success"] = float(res["trials"][ok].mean()) if ok.any() else None
+        if sw.grid is None:
+            okp, trp = ok.reshape(len(sw.inits), sw.runs), res["trials"].reshape(len(sw.inits), sw.runs)
+            entry["points"] = [{"x_m": float(x), "theta_deg": float(th), "success_rate": float(o.mean()),
+                                "mean_trials_to_success": float(t[o].mean()) if o.any() else None}
+                               for (x, th), o, t in zip(sw.inits, okp, trp)]
+        return rate_map
+
+    def head(self, sw):
+        from ...plots import TITLES
+        if sw.grid is None:
+            return [f"{TITLES[ln]} at ({x:g} m, {th:g}°): success, trials" for ln in sw.learners for x, th in sw.inits]
+        return [h for ln in sw.learners for h in (f"{TITLES[ln]}: mean / any / ≥ 50 %", "mean trials to success")]
+
+    def cells(self, sw, row):
+        out = []
+        for r in row:
+            if sw.grid is None:
+                out += [f"{100 * q['success_rate']:.0f} %, {_trials(q['mean_trials_to_success'])}" for q in r["points"]]
+            else:
+                a = r["areas_percent"]
+                out += [f"{a['mean_rate']:.1f} / {a['any_success']:.1f} / {a['majority']:.1f}",
+                        _trials(r["mean_trials_to_success"])]
+        return out
+
+    def bar(self, r):
+        return r["areas_percent"]["mean_rate"], "area under the mean success rate [%]"
+
+
+def _trials(t):
+    return "-" if t is None else f"{t:.1f}"
+
+
+SWEEP = CartpoleSweep()

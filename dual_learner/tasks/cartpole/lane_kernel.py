@@ -25,14 +25,12 @@ import numpy as np
 from numba import literally, njit
 
 from ... import params as L
-from ...core.actor import actor_output
 from ...core.critic import CriticGrid, critic_update, n_bases, scratch_size
-from ...core.ico import BEFORE_STEP, Reflexes, ico_output, ico_update
-from ...core.learners import ac_begin, ac_learn, ac_learn_deferred, exploration_noise
-from ...core.mixer import mix
+from ...core.ico import Reflexes
+from ...core.learners import AcBufs, AcMem, Critic, ac_act, ac_begin, ac_learn, ac_learn_deferred, ico_act, ico_learn, mixer_out
 from ...core.noise import DRAW_SUM12, STREAM_EXPLORATION, box_muller, stream_key, sum12, uniform_pair
 from ...core.td import TIMING_PROGRAM
-from ...params import ac_params, explore_params, mixer_params
+from ...params import ac_params, ico_params, mixer_params
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ...simd.generic import put_weight, weight
@@ -55,18 +53,18 @@ def eligible(P, counts, code, rho0):
 # first states, and those of the deferred update), ICO's and the actor's weights, the per-lane
 # integers (rows I_*) and the noise keys.
 LaneScratch = namedtuple("LaneScratch", "v e_old e_new e_tmp f_old f_new f_tmp f_pend rho w ist keys")
-# Per lane from step to step: the state, its scaled observation, the reflex, V(x) and 1/Z(x), the
-# filtered noise, the exploration switch, 1.0 outside the second trial of the two-trial rule, 1.0
-# for a lane with a run, the learned sigma's parameter s, the reflex ICO saw last (before_step).
-LaneState = namedtuple("LaneState", "x xd th thd s0 s1 s2 s3 x0 V inv_z e_filt explore notcheck active s_sig seen")
-# The run's constants the three stages read, from P once.
+# Per lane from step to step: the state, its scaled observation, the reflex, the actor-critic's
+# values (core.learners.AcMem), the exploration switch, 1.0 outside the second trial of the
+# two-trial rule, 1.0 for a lane with a run, the reflex ICO saw last (before_step).
+LaneState = namedtuple("LaneState", "x xd th thd s0 s1 s2 s3 x0 mem explore notcheck active seen")
+# The run's constants the three stages read, from P once: the plant's, the learners'
+# (core.learners.IcoParams, AcParams, MixParams) and the lanes' own.
 LaneConsts = namedtuple("LaneConsts", "pl gain ref_x ref_th r_x r_xd r_th r_thd clip max_steps max_trials ico_on "
-                                      "ac_on ico_raw actor_raw critic_raw mu rule thresh before hp xp mx two_trial "
-                                      "for_good program deferred prune n_kept")
+                                      "ac_on ip hp mp two_trial for_good program deferred n_kept")
 
 
 @njit(cache=True, nogil=True)
-def run_lanes(P, grid, refl, seed, runs, inits, out, busy, code):
+def run_lanes(P, C, grid, refl, seed, runs, inits, out, busy, code):
     """`kernel.run_many` with the same arguments and results (but zetas and bases, which the
     parallel sum leaves as they are), four runs at a time; busy[0] gains the lane steps that
     stepped a run, busy[1] the lane steps there were (WIDTH a step)."""
@@ -79,7 +77,7 @@ def run_lanes(P, grid, refl, seed, runs, inits, out, busy, code):
     sc = LaneScratch(np.zeros((Mb, W)), np.zeros((n_e, W)), np.zeros((n_e, W)), np.zeros((n_e, W)),
                      np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)), np.zeros((n_f, W)),
                      np.zeros((4, W)), np.zeros((4, W)), np.zeros((5, W), np.int64), np.zeros(W, np.uint64))
-    _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code)
+    _lanes(P, C, grid, refl, (seed, runs, inits), out, sc, busy, code)
 
 
 # Rows of the per-lane integers.
@@ -95,34 +93,35 @@ def _observe(x, xd, th, thd, r_x, r_xd, r_th, r_thd, clip):
 
 
 @njit(cache=True, inline="always")
-def _consts(P, counts, Mb):
-    prune = P[L.PRUNE]
+def _consts(P, C, counts, Mb):
     hp = ac_params(P)
     program = hp.timing == TIMING_PROGRAM
     # What value_of of a state leaves in f for the next step: the factors, or with pruning all M
     # activations.
-    n_kept = Mb if prune > 0.0 else counts[0] * counts[1] + counts[2] * counts[3]
+    n_kept = Mb if hp.prune > 0.0 else counts[0] * counts[1] + counts[2] * counts[3]
     # The paper's timing without pruning: the critic's update of each step waits (g_pend, the
     # factors in f_pend) until the next step's RK4, which it does not feed, and the factor
     # buffers are swapped rather than copied. It runs before v is next read: the next value of
     # x', or a new trial's first value, or a new run's v = 0.
-    deferred = prune == 0.0 and not program
-    return LaneConsts(plant_params(P), P[L.GAIN], P[L.REF_X], P[L.REF_TH], P[L.R_X], P[L.R_XD], P[L.R_TH], P[L.R_THD],
-                      P[L.CLIP] != 0.0, int(P[L.MAX_STEPS]), int(P[L.MAX_TRIALS]), P[L.ICO_ON] != 0.0,
-                      P[L.AC_ON] != 0.0, P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0, P[L.MU],
-                      int(P[L.RULE]), P[L.THRESH], int(P[L.ICO_TIMING]) == BEFORE_STEP, hp, explore_params(P),
-                      mixer_params(P), P[L.TWO_TRIAL] != 0.0, int(P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS, program,
-                      deferred, prune, n_kept)
+    deferred = hp.prune == 0.0 and not program
+    return LaneConsts(plant_params(C), C[L.C_GAIN], C[L.C_REF_X], C[L.C_REF_TH], C[L.C_R_X], C[L.C_R_XD], C[L.C_R_TH], C[L.C_R_THD],
+                      C[L.C_CLIP] != 0.0, int(C[L.C_MAX_STEPS]), int(C[L.C_MAX_TRIALS]), P[L.ICO_ON] != 0.0,
+                      P[L.AC_ON] != 0.0, ico_params(P), hp, mixer_params(P), C[L.C_TWO_TRIAL] != 0.0,
+                      int(C[L.C_TWO_TRIAL]) == L.RULE_SECOND_SUCCESS, program, deferred, n_kept)
 
 
 @njit(cache=True, inline="always")
-def _refill(P, seed, runs, inits, c, st, vL, rhoA, wA, ist, keys, nxt, n_active):
-    """Free lanes take the next run; lanes between trials start one. Returns the lanes' state,
-    the lanes that start a trial, the next run to take and the lanes with a run."""
+def _refill(C, batch, c, st, sc, nxt, n_active):
+    """Free lanes take the next run of batch = (seed, runs, inits); lanes between trials start one.
+    Returns the lanes' state, the lanes that start a trial, the next run to take and the lanes
+    with a run."""
+    seed, runs, inits = batch
+    vL, rhoA, wA, ist, keys = sc.v, sc.rho, sc.w, sc.ist, sc.keys
     zero = lanes.splat(0.0)
     starting = zero
-    x, xd, th, thd, x0, V, e_filt = st.x, st.xd, st.th, st.thd, st.x0, st.V, st.e_filt
-    explore, notcheck, active, s_sig, seen = st.explore, st.notcheck, st.active, st.s_sig, st.seen
+    x, xd, th, thd, x0, mem = st.x, st.xd, st.th, st.thd, st.x0, st.mem
+    V, e_filt, s_sig = mem.V, mem.e_filt, mem.s
+    explore, notcheck, active, seen = st.explore, st.notcheck, st.active, st.seen
     n_runs = runs.shape[0]
     Mb = vL.shape[0]
     for k in range(W):
@@ -146,7 +145,7 @@ def _refill(P, seed, runs, inits, c, st, vL, rhoA, wA, ist, keys, nxt, n_active)
             active = lanes.with_lane(active, k, 1.0)
         if ist[I_RUN, k] >= 0 and ist[I_STEPS, k] < 0:
             i = ist[I_RUN, k]
-            xd0, thd0 = initial_velocities(P, seed, runs[i], ist[I_TRIAL, k])
+            xd0, thd0 = initial_velocities(C, seed, runs[i], ist[I_TRIAL, k])
             x = lanes.with_lane(x, k, inits[i, 0])
             xd = lanes.with_lane(xd, k, xd0)
             th = lanes.with_lane(th, k, inits[i, 1])
@@ -159,8 +158,8 @@ def _refill(P, seed, runs, inits, c, st, vL, rhoA, wA, ist, keys, nxt, n_active)
             notcheck = lanes.with_lane(notcheck, k, 0.0 if check else 1.0)
             ist[I_STEPS, k] = 0
             starting = lanes.with_lane(starting, k, 1.0)
-    st = LaneState(x, xd, th, thd, st.s0, st.s1, st.s2, st.s3, x0, V, st.inv_z, e_filt, explore, notcheck, active,
-                   s_sig, seen)
+    mem = AcMem(V, mem.inv_z, e_filt, s_sig, mem.eps, mem.sigma, mem.n)
+    st = LaneState(x, xd, th, thd, st.s0, st.s1, st.s2, st.s3, x0, mem, explore, notcheck, active, seen)
     return st, starting, nxt, n_active
 
 
@@ -198,7 +197,7 @@ def _retire(st, c, stepping, fail, fin, rhoA, wA, ist, out):
             for q in range(4):
                 recs[i, trial, REC_RHO + q] = rhoA[q, k]
                 recs[i, trial, REC_W + q] = wA[q, k]
-            recs[i, trial, REC_ZETA] = recs[i, trial, REC_ZETA + 1] = c.mx[0]  # the parallel sum's zeta
+            recs[i, trial, REC_ZETA] = recs[i, trial, REC_ZETA + 1] = c.mp.zeta  # the parallel sum's zeta
         trial += 1
         ist[I_TRIAL, k] = trial
         ist[I_STEPS, k] = -1
@@ -221,108 +220,100 @@ def _retire(st, c, stepping, fail, fin, rhoA, wA, ist, out):
             active = lanes.with_lane(active, k, 0.0)
             x, xd = lanes.with_lane(x, k, PARK[0]), lanes.with_lane(xd, k, PARK[1])
             th, thd = lanes.with_lane(th, k, PARK[2]), lanes.with_lane(thd, k, PARK[3])
-    st = LaneState(x, xd, th, thd, st.s0, st.s1, st.s2, st.s3, st.x0, st.V, st.inv_z, st.e_filt, st.explore,
-                   st.notcheck, active, st.s_sig, st.seen)
+    st = LaneState(x, xd, th, thd, st.s0, st.s1, st.s2, st.s3, st.x0, st.mem, st.explore, st.notcheck, active,
+                   st.seen)
     return st, ended, retired
 
 
 @njit(cache=True, inline="always")
 def _step(c, grid, refl, sc, st, starting, pending, g_pend):
-    """One step of every lane: a new trial's first value (ac_begin), O_ICO, the exploration, O_RL
-    and O_COM, the plant's step, the learners' updates. Returns the scratch (the deferred update's
-    buffers swapped), the lanes' state, the lanes that stepped, failed and stayed finite, and the
-    deferred critic update (pending, g_pend)."""
-    centres, inv_widths, offsets, counts = grid
-    rho0, mask = refl
+    """One step of every lane: a new trial's first value (ac_begin), ICO's, the actor-critic's and
+    the mixer's step at the state (core.learners: ico_act, ac_act, mixer_out), the plant's step,
+    the learners' steps over the transition (ac_learn or ac_learn_deferred, ico_learn). Returns
+    the scratch (the deferred update's buffers swapped), the lanes' state, the lanes that stepped,
+    failed and stayed finite, and the deferred critic update (pending, g_pend)."""
     vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, f_pend, rhoA, wA, ist, keys = sc
-    hp, xp, mx, prune = c.hp, c.xp, c.mx, c.prune
-    zero, one, quarter = lanes.splat(0.0), lanes.splat(1.0), lanes.splat(0.25)
+    ip, hp, mp = c.ip, c.hp, c.mp
+    cr = Critic(vL, grid, None)
+    zero = lanes.splat(0.0)
     x, xd, th, thd, s0, s1, s2, s3 = st.x, st.xd, st.th, st.thd, st.s0, st.s1, st.s2, st.s3
-    x0, V, inv_z, e_filt, s_sig, seen = st.x0, st.V, st.inv_z, st.e_filt, st.s_sig, st.seen
+    x0, mem, seen = st.x0, st.mem, st.seen
     explore, notcheck, active = st.explore, st.notcheck, st.active
     if lanes.any_set(starting):
         s0, s1, s2, s3 = _observe(x, xd, th, thd, c.r_x, c.r_xd, c.r_th, c.r_thd, c.clip)
         if c.ac_on:
             # ac_begin of the new trials' first states, kept only in their lanes.
-            uc = (x, xd, th, thd) if c.critic_raw else (s0, s1, s2, s3)
-            iz, Vs = ac_begin(vL, uc, centres, inv_widths, offsets, counts, prune, e_tmp, f_tmp, hp.timing)
-            for j in range(centres.shape[0]):
+            uc = (x, xd, th, thd) if hp.critic_raw else (s0, s1, s2, s3)
+            m = ac_begin(hp, cr, uc, e_tmp, f_tmp, mem)
+            for j in range(grid.centres.shape[0]):
                 put_weight(e_old, j, lanes.where(starting, weight(e_tmp, j), weight(e_old, j)))
             for j in range(c.n_kept):
                 put_weight(f_old, j, lanes.where(starting, weight(f_tmp, j), weight(f_old, j)))
-            inv_z = lanes.where(starting, iz, inv_z)
-            V = lanes.where(starting, Vs, V)
+            mem = AcMem(lanes.where(starting, m.V, mem.V), lanes.where(starting, m.inv_z, mem.inv_z), mem.e_filt,
+                        mem.s, mem.eps, mem.sigma, mem.n)
     # Inputs of ICO (z) and of the actor (ua).
-    z0, z1 = (x, xd) if c.ico_raw else (s0, s1)
-    z2, z3 = (th, thd) if c.ico_raw else (s2, s3)
-    a0, a1 = (x, xd) if c.actor_raw else (s0, s1)
-    a2, a3 = (th, thd) if c.actor_raw else (s2, s3)
-    # O_ICO (Eq. 1), exploration (Eq. 4) and O_RL (Eq. 3), O_COM (Eq. 10): ico.ico_output,
-    # learners.ac_act (the draw lane by lane), mixer.mix.
+    z = (x, xd, th, thd) if ip.raw else (s0, s1, s2, s3)
+    ua = (x, xd, th, thd) if hp.actor_raw else (s0, s1, s2, s3)
     o_ico = zero
     if c.ico_on:
-        o_ico = ico_output(rho0, (x0,), rhoA, (z0, z1, z2, z3))
-        if c.before:  # Eq. 2 at this state, before its step, after O_ICO (learners.ico_learn_seen)
-            ico_update(rhoA, (z0, z1, z2, z3), (seen,), (x0,), mask, c.mu, c.rule, c.thresh,
-                       lanes.where(notcheck, active, 0.0))
-            seen = x0
+        o_ico, seen = ico_act(ip, refl, rhoA, z, (x0,), (seen,), True, lanes.where(notcheck, active, 0.0))
+        seen = seen[0]
     o_rl = zero
-    eps = sigma = zero
     if c.ac_on:
-        # The draws' uniforms lane by lane (idle lanes: arguments inside log's and cos's inline
-        # ranges), Box-Muller on the four at once; or the program's sum of twelve, lane by lane.
-        if xp.unit == DRAW_SUM12:
-            n = zero
-            for k in range(W):
-                if ist[I_RUN, k] >= 0:
-                    n = lanes.with_lane(n, k, sum12(keys[k], ist[I_TOTAL, k]))
-        else:
-            u1, u2 = one, quarter
-            for k in range(W):
-                if ist[I_RUN, k] >= 0:
-                    a, b = uniform_pair(keys[k], ist[I_TOTAL, k])
-                    u1, u2 = lanes.with_lane(u1, k, a), lanes.with_lane(u2, k, b)
-            n = box_muller(u1, u2)
-        applied, eps, n, e_filt, sigma = exploration_noise(n, V, e_filt, s_sig, explore, xp)
-        o_rl = actor_output(applied, wA, (a0, a1, a2, a3))
-    F = c.gain * mix(o_ico, o_rl, c.ico_on, c.ac_on, mx[0], mx[1])  # the parallel sum only
+        o_rl, mem = ac_act(hp, wA, ua, mem, _draws(hp, ist, keys), explore)
+    F = c.gain * mixer_out(mp, o_ico, o_rl, c.ico_on, c.ac_on, False, (mp.zeta, mp.zeta))  # the parallel sum only
     # A lane whose F is not finite ends its run before the step (as kernel._run).
     stepping = lanes.where(active, lanes.finite(F), 0.0)
     F = lanes.where(stepping, F, 0.0)
     x, xd, th, thd, R, fail, fin = step(x, xd, th, thd, F, c.pl, stepping)
     if pending:
-        critic_update(vL, g_pend, f_pend, counts, prune)
+        critic_update(vL, g_pend, f_pend, grid.counts, hp.prune)
         pending = False
     s0, s1, s2, s3 = _observe(x, xd, th, thd, c.r_x, c.r_xd, c.r_th, c.r_thd, c.clip)
     if c.ac_on:
-        # Factors of x', TD error (Eq. 9), actor (Eq. 5, in the lanes that stepped), critic (Eq. 8).
-        uc = (x, xd, th, thd) if c.critic_raw else (s0, s1, s2, s3)
-        ua = (a0, a1, a2, a3)
-        if c.program:  # the actor learns with the inputs of x'
-            ua = (x, xd, th, thd) if c.actor_raw else (s0, s1, s2, s3)
+        # The actor learns in the lanes that stepped; with the inputs of x' under the program's timing.
+        uc = (x, xd, th, thd) if hp.critic_raw else (s0, s1, s2, s3)
+        if c.program:
+            ua = (x, xd, th, thd) if hp.actor_raw else (s0, s1, s2, s3)
         if c.deferred:
-            _, V, s_sig, inv_z, g_pend = ac_learn_deferred(vL, wA, e_old, inv_z, e_new, f_new, uc, centres,
-                                                           inv_widths, offsets, counts, ua, R, fail, V, eps,
-                                                           sigma, s_sig, stepping, hp)
+            _, mem, g_pend = ac_learn_deferred(hp, cr, wA, AcBufs(e_old, e_new, f_old, f_new, uc, ua), mem, R, fail,
+                                               stepping)
             pending = True
             f_pend, f_old, f_new = f_old, f_new, f_pend
             e_old, e_new = e_new, e_old
         else:
-            _, V, s_sig, inv_z = ac_learn(vL, wA, e_old, inv_z, e_new, f_old, f_new, uc, centres, inv_widths,
-                                          offsets, counts, prune, ua, R, fail, V, eps, sigma, s_sig, True,
-                                          stepping, hp)
+            _, mem = ac_learn(hp, cr, wA, AcBufs(e_old, e_new, f_old, f_new, uc, ua), mem, R, fail, True, stepping)
     x0n = reflex(x, th, c.ref_x, c.ref_th)
-    if c.ico_on and not c.before:
+    if c.ico_on:
         # Eq. 2 where the rule lets it learn, outside two-trial checks.
-        ico_update(rhoA, (z0, z1, z2, z3), (x0,), (x0n,), mask, c.mu, c.rule, c.thresh,
-                   lanes.where(notcheck, stepping, 0.0))
+        ico_learn(ip, refl, rhoA, z, (x0,), (x0n,), lanes.where(notcheck, stepping, 0.0))
     sc = LaneScratch(vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, f_pend, rhoA, wA, ist, keys)
-    st = LaneState(x, xd, th, thd, s0, s1, s2, s3, x0n, V, inv_z, e_filt, explore, notcheck, active, s_sig, seen)
+    st = LaneState(x, xd, th, thd, s0, s1, s2, s3, x0n, mem, explore, notcheck, active, seen)
     return sc, st, stepping, fail, fin, pending, g_pend
 
 
+@njit(cache=True, inline="always")
+def _draws(hp, ist, keys):
+    """Each lane's unit draw (idle lanes: arguments inside log's and cos's inline ranges): the
+    uniforms lane by lane and Box-Muller on the four at once, or the program's sum of twelve lane
+    by lane."""
+    if hp.xp.unit == DRAW_SUM12:
+        n = lanes.splat(0.0)
+        for k in range(W):
+            if ist[I_RUN, k] >= 0:
+                n = lanes.with_lane(n, k, sum12(keys[k], ist[I_TOTAL, k]))
+        return n
+    u1, u2 = lanes.splat(1.0), lanes.splat(0.25)
+    for k in range(W):
+        if ist[I_RUN, k] >= 0:
+            a, b = uniform_pair(keys[k], ist[I_TOTAL, k])
+            u1, u2 = lanes.with_lane(u1, k, a), lanes.with_lane(u2, k, b)
+    return box_muller(u1, u2)
+
+
 @njit(cache=True, nogil=True)
-def _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code):
+def _lanes(P, C, grid, refl, batch, out, sc, busy, code):
+    # batch: (seed, the runs' indices, their initial conditions)
     literally(code)
     # Every array as a view without an owner (simd.borrow); with a shape code, the grid's counts
     # and offsets are constants.
@@ -330,7 +321,8 @@ def _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code):
     grid = CriticGrid(borrowed(centres), borrowed(inv_widths), static_offsets(code, offsets),
                       static_counts(code, counts))
     refl = Reflexes(borrowed(refl.rho0), borrowed(refl.mask))
-    P, runs, inits = borrowed(P), borrowed(runs), borrowed(inits)
+    seed, runs, inits = batch
+    P, C, runs, inits = borrowed(P), borrowed(C), borrowed(runs), borrowed(inits)
     out = Results(borrowed(out.status), borrowed(out.trials), borrowed(out.steps), borrowed(out.weights),
                   borrowed(out.recs), out.zetas, out.bases)
     sc = LaneScratch(borrowed(sc.v), borrowed(sc.e_old), borrowed(sc.e_new), borrowed(sc.e_tmp), borrowed(sc.f_old),
@@ -338,8 +330,8 @@ def _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code):
                      borrowed(sc.ist), borrowed(sc.keys))
     # The arrays written here are bound to names: a store through the record's field
     # (`sc.ist[i, k] = x`) was lost in this function as compiled (the lanes never started).
-    vL, rhoA, wA, ist, keys = sc.v, sc.rho, sc.w, sc.ist, sc.keys
-    c = _consts(P, grid.counts, vL.shape[0])
+    vL, rhoA, wA, ist = sc.v, sc.rho, sc.w, sc.ist
+    c = _consts(P, C, grid.counts, vL.shape[0])
     pending = False
     ended = True  # a lane has ended a trial (or has no run yet): lanes to start or refill
     g_pend = lanes.splat(0.0)
@@ -347,7 +339,7 @@ def _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code):
     # Idle lanes keep a parked state (not stepped; its values avoid the arguments, such as sin(0)
     # and exp(-0), that send exp, sin and cos to libm).
     st = LaneState(lanes.splat(PARK[0]), lanes.splat(PARK[1]), lanes.splat(PARK[2]), lanes.splat(PARK[3]),
-                   zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero)
+                   zero, zero, zero, zero, zero, AcMem(zero, zero, zero, zero, zero, zero, zero), zero, zero, zero, zero)
     nxt = 0
     n_active = 0
     lane_steps = loops = 0
@@ -358,9 +350,9 @@ def _lanes(P, grid, refl, seed, runs, inits, out, sc, busy, code):
         if ended:
             # Refill, after the pending update: a new trial's first value reads v, a new run sets it to 0.
             if pending:
-                critic_update(vL, g_pend, sc.f_pend, grid.counts, c.prune)
+                critic_update(vL, g_pend, sc.f_pend, grid.counts, c.hp.prune)
                 pending = False
-            st, starting, nxt, n_active = _refill(P, seed, runs, inits, c, st, vL, rhoA, wA, ist, keys, nxt, n_active)
+            st, starting, nxt, n_active = _refill(C, (seed, runs, inits), c, st, sc, nxt, n_active)
             ended = False
         if n_active == 0:
             break

@@ -4,9 +4,9 @@ import math
 import numpy as np
 
 from ... import params as L
-from ...params import pack
+from ...params import pack, pack_vector
 from ..common import Observation, SimRole
-from .dynamics import plant_params, reflex, step, trial_result
+from .dynamics import pack_plant, plant_params, reflex, step, trial_result
 from .kernel import initial_velocities, observe
 from .kernel import input_scales as _scales
 
@@ -17,13 +17,14 @@ class CartPoleSim(SimRole):
     def __init__(self, cfg):
         self.pk = pack(cfg)
         self.P = self.pk.P
-        self.plant = plant_params(self.P)
+        self.C = pack_plant(cfg)
+        self.plant = plant_params(self.C)
         self.seed = cfg["cartpole_sim"]["seed"]
         self.run = cfg["cartpole_sim"]["run"]
-        self.max_steps = int(self.P[L.MAX_STEPS])
-        self.max_trials = int(self.P[L.MAX_TRIALS])
-        self.two_trial = self.P[L.TWO_TRIAL] != 0.0
-        self.for_good = int(self.P[L.TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
+        self.max_steps = int(self.C[L.C_MAX_STEPS])
+        self.max_trials = int(self.C[L.C_MAX_TRIALS])
+        self.two_trial = self.C[L.C_TWO_TRIAL] != 0.0
+        self.for_good = int(self.C[L.C_TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
         self.total = 0
         self.trial = 0
         self.checking = False
@@ -33,9 +34,9 @@ class CartPoleSim(SimRole):
         self._start_trial()
 
     def _start_trial(self):
-        xd, thd = initial_velocities(self.P, self.seed, self.run, self.trial)
+        xd, thd = initial_velocities(self.C, self.seed, self.run, self.trial)
         self.obs_trial = self.trial  # the trial's index on all its observations, the last included
-        self.state = (self.P[L.INIT_X], xd, self.P[L.INIT_TH], thd)
+        self.state = (self.C[L.C_INIT_X], xd, self.C[L.C_INIT_TH], thd)
         self.steps = 0
         self.reward = 0.0
         self.first = True
@@ -45,13 +46,13 @@ class CartPoleSim(SimRole):
     def observation(self):
         raw, sc = np.empty(4), np.empty(4)
         x, xd, th, thd = self.state
-        observe(x, xd, th, thd, self.P, raw, sc)
-        x0 = np.array([reflex(x, th, self.P[L.REF_X], self.P[L.REF_TH])])
+        observe(x, xd, th, thd, self.C, raw, sc)
+        x0 = np.array([reflex(x, th, self.C[L.C_REF_X], self.C[L.C_REF_TH])])
         return Observation(raw, sc, x0, self.reward, self.first, self.terminal, self.last, self.checking,
                            self.obs_trial, self.total)
 
     def force(self, o_com):
-        return self.P[L.GAIN] * o_com
+        return self.C[L.C_GAIN] * o_com
 
     def step(self, o_com):
         """Apply the command; returns the trial summary when the trial ended, else None.
@@ -98,5 +99,5 @@ class CartPoleSim(SimRole):
 def input_scales(cfg, raw):
     """The divisors of a learner's inputs: 1 for raw states, else the scaling ranges."""
     out = np.empty(4)
-    _scales(pack(cfg, cartpole=False).P, raw, out)
+    _scales(pack_vector(cfg, "C"), raw, out)
     return out

@@ -7,4 +7,5 @@ TASK = Task(
     batch="dual_learner.tasks.robot.batch", inputs="dual_learner.tasks.robot.sim:input_scales",
     experiments="dual_learner.tasks.robot.experiments", plots="dual_learner.tasks.robot.plots",
     weights=("rho_G", "rho_B", "w_G", "w_B"), chunk=5, runs=50, executable="robot_sim",
-    nodes={"base_bridge": "dual_learner.tasks.robot.bridge_node:BaseBridgeNode"})
+    nodes={"base_bridge": "dual_learner.tasks.robot.bridge_node:BaseBridgeNode"},
+    commands="dual_learner.tasks.robot.commands")

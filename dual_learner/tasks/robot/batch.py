@@ -29,7 +29,7 @@ def robot_job(cfg, runs, record_trials=False, chunk=5, label="runs", chunk_dir=N
     runs = np.asarray(runs, dtype=np.int64).reshape(-1)
     if len(runs) == 0:
         raise ValueError("no runs requested")
-    pk = pack(cfg, cartpole=False)
+    pk = pack(cfg)
     if pk.rho0.size != 2 or cfg["ico_learner"]["n_inputs"] != 2 or cfg["actor_critic"]["n_inputs"] != 2:
         raise ValueError("the robot task has 2 inputs (phi_G, phi_B) and 2 reflexes: ico_learner.n_inputs, "
                          "ico_learner.rho0 and actor_critic.n_inputs must say so")

@@ -10,6 +10,7 @@ from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, run_jobs
 from ...params import W_MAX_STEPS, pack, pack_world
 from ...provenance import finish, footer, now, provenance, write_params
 from ...stats import orderings, quartiles, share
+from ...sweep_file import SweepSummary
 from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
 from .batch import robot_job, run_robot_batch
 from .kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
@@ -154,7 +155,7 @@ def fig15(cfg, out, run=0):
 def trajectories(cfg, rho, w, headings_deg, use_ico=True, use_rl=True):
     """Paths from the start at each heading (relative to the mean), exploration and learning off.
     Returns [(end name, trace (steps+1, T_COLS))]."""
-    pk = pack(cfg, cartpole=False)
+    pk = pack(cfg)
     W, _ = pack_world(cfg)
     n = int(W[W_MAX_STEPS]) + 1
     out = []
@@ -241,3 +242,41 @@ def _warm_runs(cfg):
 
 # The kernels `dual-learner paper` may compile ahead (dual_learner/warm.py), as in the cart-pole's.
 WARM = {"trials": ("robot_eq5_draw", _warm_runs, "kernel.rollout_robot-")}
+
+
+class RobotSweep(SweepSummary):
+    """The robot's sweeps (as Fig. 14): each (variant, learner)'s success share and mean learning
+    trials to the first passed success test, and the combined learner's weight ratio."""
+    tail_cols = ("success_trial", "arrivals")
+    trials_key = "success_trial"
+
+    def rows(self, sw, res, cols):
+        super().rows(sw, res, cols)
+        cols["success_trial"] += res["success_trial"].tolist()
+        cols["arrivals"] += res["arrivals"].tolist()
+
+    def entry(self, sw, res, entry):
+        super().entry(sw, res, entry)
+        ok = res["status"] == SUCCESS
+        if ok.any():
+            entry["weight_ratio"] = ratio_stats(res["weights"][ok])
+
+    def head(self, sw):
+        head = super().head(sw)
+        if "combined" in sw.learners:
+            head += ["combined ratio (ρ_G + w_G)/(ρ_B + w_B)", "combined runs with w_G, w_B > 0"]
+        return head
+
+    def cells(self, sw, row):
+        cells = super().cells(sw, row)
+        if "combined" in sw.learners:
+            q = row[sw.learners.index("combined")].get("weight_ratio")
+            if q is None or q["n"] == 0:
+                cells += ["-", "-"]
+            else:
+                cells += [f"{q['median']:.2f} (median), {q['mean']:.2f} ± {q['sd']:.2f}",
+                          f"{q['w_positive']['n']} of {q['runs']}"]
+        return cells
+
+
+SWEEP = RobotSweep()

@@ -9,13 +9,11 @@ from numba import njit
 
 from ... import params as L
 from ...core.critic import n_bases, scratch_size
-from ...core.ico import BEFORE_STEP
-from ...core.learners import ac_begin, ac_learn, act, decay_scale, ico_learn, ico_learn_seen
-from ...core.mixer import ADAPTIVE, SEQUENTIAL, adapt_signal, adapt_zeta, ico_to_actor, zeta_total
+from ...core.learners import AcBufs, Critic, Gates, Learners, StepBufs, ac_mem, decay_scale, learners_act, learners_begin, learners_learn
+from ...core.mixer import ADAPTIVE, SEQUENTIAL, ico_to_actor
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
-from ...core.td import TIMING_PROGRAM
-from ...params import ac_params, combination_params, explore_params, mixer_params
-from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, Learned, copy, pick
+from ...params import ac_params, ico_params, mixer_params
+from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, Learned
 from .world import (
     END_GOAL,
     END_INVALID,
@@ -81,48 +79,26 @@ def start_heading(W, seed, run, trial):
 
 
 @njit(cache=True, nogil=True)
-def robot_trial(P, W, grid, refl, key, heading, learned, total, arrivals, s_sig, ico_act, ac_active, check, scratch,
-                trace):
-    """One trial from the start point at `heading`. check: exploration and ICO learning off, and the
-    actor-critic learns only if learn_in_check. trace (steps x T_COLS, or 0 rows) receives the path.
-    Returns (end, steps, total, s_sig, arrived): arrived if the trial ended at a terminal step with
-    positive reward (a goal arrival, which lowers the exploration). zeta: (zeta_ICO, zeta_RL) of the
-    adaptive combination, learned in place outside check trials."""
-    centres, inv_widths, offsets, counts = grid
-    rho0, mask = refl
-    rho, w, v, zeta = learned
-    y_old, y_new, e_old, e_new, raw, sc, z, ua, uc, x0, x0_n, seen = scratch
-    before = int(P[L.ICO_TIMING]) == BEFORE_STEP
+def robot_trial(P, W, lr, g, b, obs, key, heading, state, trace):
+    """One trial from the start point at `heading`, with the learners lr (core.learners.Learners),
+    the trial's gates g (`gates`), the per-step arrays b (core.learners.StepBufs) and obs = (raw,
+    scaled). state: (total steps, the actor-critic's AcMem). trace (steps x T_COLS, or 0 rows)
+    receives the path. Returns (end, steps, total, mem, arrived): arrived if the trial ended at a
+    terminal step with positive reward (a goal arrival, which lowers the exploration)."""
+    total, mem = state
+    raw, sc = obs
     dt = P[L.DT]
-    ico_raw, actor_raw, critic_raw = P[L.ICO_RAW] != 0.0, P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
-    prune = P[L.PRUNE]
-    hp, xp, mx = ac_params(P), explore_params(P), mixer_params(P)
-    program = hp.timing == TIMING_PROGRAM
-    comb, _, eta, signal = combination_params(P)
-    weighted = comb == ADAPTIVE and ico_act and ac_active
-    learn_ac = (not check) or P[L.LEARN_CHECK] != 0.0
-    scale = 0.0 if check else decay_scale(arrivals, P[L.DECAY])
     speed, base, uclip, half, radius = W[L.W_SPEED], W[L.W_BASE], W[L.W_UCLIP], W[L.W_HALF], W[L.W_RADIUS]
     max_steps = int(W[L.W_MAX_STEPS])
     x, y, a = W[L.W_SX], W[L.W_SY], heading
-    dg_prev, db_prev = sense(x, y, a, W, raw, sc, x0)
+    dg_prev, db_prev = sense(x, y, a, W, raw, sc, b.x0)
     reward_mode = int(W[L.W_REWARD_MODE])
-    V = 0.0
-    inv_z = 0.0
-    if ac_active:
-        pick(raw, sc, critic_raw, uc)
-        inv_z, V = ac_begin(v, uc, centres, inv_widths, offsets, counts, prune, e_old, y_old, hp.timing)
-    e_filt = 0.0
+    mem = learners_begin(lr, g, b, obs, mem)
     steps = 0
     end = END_NONE
     arrived = False
     while True:
-        pick(raw, sc, ico_raw, z)
-        pick(raw, sc, actor_raw, ua)
-        u, o_ico, o_rl, eps, n, e_filt, sigma = act(rho0, x0, rho, z, ico_act, key, total, V, w, ua, e_filt, s_sig,
-                                                    scale, ac_active, xp, mx, weighted, zeta)
-        if before:  # Eq. 2 at this state, before its step (ico_learner.reflex_timing)
-            ico_learn_seen(rho, z, seen, x0, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH], ico_act and not check)
+        u, o_ico, o_rl, mem = learners_act(lr, g, b, obs, mem, key, total)
         trace_row(trace, steps, dt, x, y, a, raw, u)
         if not math.isfinite(u):
             end = END_INVALID
@@ -131,30 +107,32 @@ def robot_trial(P, W, grid, refl, key, heading, learned, total, arrivals, s_sig,
         x, y, a = advance(x, y, a, vf, om, dt)
         total += 1
         steps += 1
-        dg, db = sense(x, y, a, W, raw, sc, x0_n)
+        dg, db = sense(x, y, a, W, raw, sc, b.x0_n)
         end = trial_end(dg, db, touches_wall(x, y, half, radius), steps, max_steps, W[L.W_RESET_D])
         R = reward_step(dg, db, dg_prev, db_prev, W[L.W_REWARD_D], reward_mode)
         dg_prev, db_prev = dg, db
         terminal = terminal_end(end)
         arrived = terminal and R > 0.0
-        delta = 0.0
-        if ac_active:
-            pick(raw, sc, critic_raw, uc)
-            if program:
-                pick(raw, sc, actor_raw, ua)
-            delta, V, s_sig, inv_z = ac_learn(
-                v, w, e_old, inv_z, e_new, y_old, y_new, uc, centres, inv_widths, offsets, counts, prune, ua,
-                R, terminal, V, eps, sigma, s_sig, learn_ac, True, hp)
-        if ico_act and not check and not before:
-            ico_learn(rho, z, x0, x0_n, mask, P[L.MU], int(P[L.RULE]), P[L.THRESH])
-        if weighted and not check:
-            zeta[0], zeta[1] = adapt_zeta(zeta[0], zeta[1], o_ico, o_rl, adapt_signal(signal, R, x0_n, delta), eta,
-                                          zeta_total(mx[0]))
-        copy(x0_n, x0)
+        _, mem = learners_learn(lr, g, b, obs, mem, R, terminal, (o_ico, o_rl))
         if end != END_NONE:
             break
     trace_row(trace, steps, dt, x, y, a, raw, 0.0)
-    return end, steps, total, s_sig, arrived
+    return end, steps, total, mem, arrived
+
+
+@njit(cache=True, inline="always")
+def gates(P, mp, ico_act, ac_active, check, arrivals):
+    """A trial's gates (core.learners.Gates): in a check trial exploration and ICO learning are off
+    and the actor-critic learns only if learn_in_check; the exploration decays with the arrivals."""
+    return Gates(ico_act, ac_active, mp.comb == ADAPTIVE and ico_act and ac_active, not check,
+                 (not check) or P[L.LEARN_CHECK] != 0.0, 0.0 if check else decay_scale(arrivals, P[L.DECAY]))
+
+
+@njit(cache=True, inline="always")
+def learners_of(P, grid, refl, learned):
+    """The run's learners (core.learners.Learners) from P and the weights `learned`."""
+    return Learners(ico_params(P), ac_params(P), mixer_params(P), refl, learned.rho, learned.w,
+                    Critic(learned.v, grid, None), learned.zeta)
 
 
 @njit(cache=True, inline="always")
@@ -164,10 +142,11 @@ def input_scales(raw):
 
 
 @njit(cache=True)
-def make_scratch(n_centres, counts):
+def make_bufs(n_centres, counts):
+    """The per-step arrays (core.learners.StepBufs) and the observation (raw, scaled) of a run."""
     n_f = scratch_size(counts, 0)
-    return (np.empty(n_f), np.empty(n_f), np.empty(n_centres), np.empty(n_centres),
-            np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.empty(2), np.zeros(2), np.zeros(2), np.zeros(2))
+    ac = AcBufs(np.empty(n_centres), np.empty(n_centres), np.empty(n_f), np.empty(n_f), np.empty(2), np.empty(2))
+    return StepBufs(np.empty(2), np.zeros(2), np.zeros(2), np.zeros(2), ac), (np.empty(2), np.empty(2))
 
 
 @njit(cache=True, nogil=True)
@@ -177,7 +156,8 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
     learning trials at the first passed success test (0: none), total steps, learning trials, goal
     arrivals)."""
     rho, w, zeta = learned.rho, learned.w, learned.zeta
-    scratch = make_scratch(grid.centres.shape[0], grid.counts)
+    lr = learners_of(P, grid, refl, learned)
+    b, obs = make_bufs(grid.centres.shape[0], grid.counts)
     no_trace = np.empty((0, 7))
     key = stream_key(seed, run, STREAM_EXPLORATION)
     ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
@@ -190,11 +170,12 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
     total = np.int64(0)
     arrivals = np.int64(0)
     learning, checking = np.bool_(False), np.bool_(True)
-    s_sig = 0.0
+    mem = ac_mem(0.0)
     n_all = 0  # learning and check trials: the start_trial gates count both, as the graph's do
     first_pass = 0
     trial = 0
-    comb, switch, _, _ = combination_params(P)
+    mp = lr.mp
+    comb, switch = mp.comb, mp.switch
     zeta[0] = zeta[1] = P[L.ZETA]
     switched = False
     while trial < max_trials:
@@ -207,9 +188,9 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
                 switched = True
             ico_act = ico_act and not switched
             ac_active = ac_active and switched
-        end, steps, total, s_sig, arrived = robot_trial(
-            P, W, grid, refl, key, start_heading(W, seed, run, trial), learned, total, arrivals, s_sig, ico_act,
-            ac_active, learning, scratch, no_trace)
+        end, steps, total, mem, arrived = robot_trial(
+            P, W, lr, gates(P, mp, ico_act, ac_active, learning, arrivals), b, obs, key,
+            start_heading(W, seed, run, trial), (total, mem), no_trace)
         trial += 1
         n_all += 1
         if ac_active and arrived:
@@ -224,9 +205,9 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
             for j in range(checks.shape[0]):
                 ico_act = ico_on and n_all >= P[L.ICO_START] and not (comb == SEQUENTIAL and switched)
                 ac_active = ac_on and n_all >= P[L.AC_START] and not (comb == SEQUENTIAL and not switched)
-                c_end, _, total, s_sig, _ = robot_trial(
-                    P, W, grid, refl, key, W[L.W_HEAD] + checks[j], learned, total, arrivals, s_sig, ico_act,
-                    ac_active, checking, scratch, no_trace)
+                c_end, _, total, mem, _ = robot_trial(
+                    P, W, lr, gates(P, mp, ico_act, ac_active, checking, arrivals), b, obs, key,
+                    W[L.W_HEAD] + checks[j], (total, mem), no_trace)
                 n_all += 1
                 if c_end != END_GOAL:
                     break
@@ -272,7 +253,8 @@ def rollout_robot(P, W, grid, refl, rho, w, heading, use_ico, use_rl, trace):
     Q = P.copy()
     Q[L.LEARN_CHECK] = 0.0
     learned = Learned(rho.copy(), w.copy(), np.zeros(n_bases(grid.counts)), np.full(2, P[L.ZETA]))
-    end, steps, _, _, _ = robot_trial(Q, W, grid, refl, np.uint64(0), heading, learned, np.int64(0), np.int64(0),
-                                      0.0, use_ico, use_rl, np.bool_(True),
-                                      make_scratch(grid.centres.shape[0], grid.counts), trace)
+    lr = learners_of(Q, grid, refl, learned)
+    b, obs = make_bufs(grid.centres.shape[0], grid.counts)
+    g = gates(Q, lr.mp, use_ico, use_rl, np.bool_(True), np.int64(0))
+    end, steps, _, _, _ = robot_trial(Q, W, lr, g, b, obs, np.uint64(0), heading, (np.int64(0), ac_mem(0.0)), trace)
     return end, steps

@@ -25,7 +25,7 @@ class RobotSim:
         self.R = R
         self.cfg = cfg
         c = cfg["robot_sim"]
-        self.pk = pack(cfg, cartpole=False)
+        self.pk = pack(cfg)
         self.P = self.pk.P
         self.W, self.checks = pack_world(cfg)
         self.dt = c["dt"]
