@@ -35,9 +35,10 @@ def save(fig, path, dpi=110):
     os.replace(tmp, path)
 
 
-def plot_sweep(sw, summary, maps, path):
+def plot_sweep(sw, summary, maps, path, summ):
     """A sweep at a glance: for a cart-pole grid, each (variant, learner)'s success-rate map; else
-    each variant's success (the area under the mean rate, or the robot's success rate) per learner."""
+    each variant's success (summ.bar: the area under the mean rate, or the success rate) per learner;
+    summ: the task's tasks.common.SweepSummary."""
     res = summary["results"]
     L, V = len(sw.learners), len(sw.variants)
     if maps and V * L <= 60:
@@ -62,8 +63,7 @@ def plot_sweep(sw, summary, maps, path):
         fig.colorbar(im, ax=axes, label="success rate", shrink=0.5)
         save(fig, path)
         return
-    from .sweep_file import summary_of
-    bar = summary_of(sw.task).bar
+    bar = summ.bar
     fig, ax = plt.subplots(figsize=(8, 0.5 + 0.32 * V * L + 0.2 * V))
     height = 0.8 / L
     for j, ln in enumerate(sw.learners):
@@ -78,16 +78,15 @@ def plot_sweep(sw, summary, maps, path):
     save(fig, path)
 
 
-def plot_sweep_curves(sw, done, path):
+def plot_sweep_curves(sw, done, path, summ):
     """Learning curves of a sweep without a grid: the share of runs that have succeeded against the
     trials, a line per (variant, learner), a panel per initial point (the cart-pole) or one (the robot)."""
     L = len(sw.learners)
     points = [None] if sw.inits is None else list(range(len(sw.inits)))
     fig, axes = plt.subplots(1, len(points), figsize=(6.0 * len(points), 4.0), squeeze=False)
     from .config import sim_section
-    from .sweep_file import summary_of
     max_trials = sw.base[sim_section(sw.base)]["max_trials"]
-    trials_key = summary_of(sw.task).trials_key
+    trials_key = summ.trials_key
     t = np.arange(0, max_trials + 1)
     for ax, p in zip(axes[0], points):
         for k, res in enumerate(done):

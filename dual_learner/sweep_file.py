@@ -17,8 +17,10 @@ a list of points), and the runs per point:
     inits: {grid: [13, 25]}          # or {points: [[1.0, -1.0], [-1.8, -5.0]]}  (x in m, theta in deg)
     runs: 5
 
-A robot base (/**.task robot) takes no `inits`: its runs start as its file says, `runs` per
-learner, as in Fig. 14. Every (variant, learner) runs on the batch engine at once, one pool for
+What a task's sweep takes and how it is summarised is the task's (its experiments module's SWEEP,
+a SweepSummary): the cart-pole's runs start at `inits`; a robot base (/**.task robot), or a task
+without a SWEEP, takes no `inits`: its runs start as its file says, `runs` per learner, as in
+Fig. 14. Every (variant, learner) runs on the batch engine at once, one pool for
 all, with its chunks kept under DIR/chunks, so that rerunning the same command resumes.
 """
 import itertools
@@ -33,7 +35,7 @@ from . import config as config_mod
 from . import tasks
 from .config import ConfigError
 from .engine.sweep import LAST_SWEEP, atomic_json, atomic_save, atomic_write_text, run_jobs
-from .tasks.common import STATUS_NAMES, SUCCESS
+from .tasks.common import STATUS_NAMES, SweepSummary
 
 KEYS = ("base", "variants", "vary", "learners", "inits", "runs")
 
@@ -139,56 +141,8 @@ def from_dict(doc, source, preset_paths):
     return Sweep(cfg, task, names, variants, list(learners), pts, grid, runs, source)
 
 
-class SweepSummary:
-    """How a task's sweeps are read and summarised (its experiments module's SWEEP; a task without
-    one gets this). The default: runs that start where the file says (no `inits`), each (variant,
-    learner)'s success share with its standard error and mean trials to success."""
-    inits = False            # whether a sweep file names initial conditions (parse_inits)
-    default_inits = None
-    head_cols = ()           # the task's Parquet columns before run, status, trials, steps
-    tail_cols = ()           # and after them
-    trials_key = "trials"    # the results' trials to success
-
-    def parse_inits(self, doc, source):
-        """(initial conditions, grid axes or None) from a sweep file's `inits`."""
-        raise NotImplementedError
-
-    def rows(self, sw, res, cols):
-        """The task's columns (and run) of one (variant, learner)'s rows."""
-        cols["run"] += np.arange(len(res["status"])).tolist()
-
-    def entry(self, sw, res, entry):
-        """The task's summary of one (variant, learner), into entry; returns its success-rate map
-        (for a grid of initial conditions) or None."""
-        from .stats import share
-        ok = res["status"] == SUCCESS
-        tr = res[self.trials_key]
-        entry["success_rate"] = float(ok.mean())
-        entry["success_rate_se"] = share(int(ok.sum()), len(ok))["se"]
-        entry["mean_trials_to_success"] = float(tr[ok].mean()) if ok.any() else None
-        return None
-
-    def head(self, sw):
-        """The table's columns of the results, one or more per learner, and after them."""
-        from .plots import TITLES
-        return [f"{TITLES[ln]}: success ± se, mean trials" for ln in sw.learners]
-
-    def cells(self, sw, row):
-        """The cells of one variant's row (row: its results, a learner each)."""
-        out = []
-        for r in row:
-            mt = r["mean_trials_to_success"]
-            out.append(f"{100 * r['success_rate']:.0f} ± {100 * r['success_rate_se']:.0f} %, "
-                       f"{'-' if mt is None else f'{mt:.0f}'}")
-        return out
-
-    def bar(self, r):
-        """(the plotted success [%] of one result, its axis label)."""
-        return 100 * r["success_rate"], "success rate [%]"
-
-
 def summary_of(task):
-    """The task's SweepSummary (its experiments module's SWEEP, or the default)."""
+    """The task's SweepSummary (tasks.common; its experiments module's SWEEP, or the default)."""
     return getattr(tasks.get(task).load("experiments"), "SWEEP", None) or SweepSummary()
 
 
@@ -263,9 +217,9 @@ def run(sw, out, threads=None):
         atomic_save(os.path.join(out, "maps.npz"), theta_deg=sw.grid[0], x_m=sw.grid[1], **maps)
     atomic_write_text(os.path.join(out, "table.md"), table(sw, summary))
     from .plots import plot_sweep, plot_sweep_curves
-    plot_sweep(sw, summary, maps, os.path.join(out, "sweep.png"))
+    plot_sweep(sw, summary, maps, os.path.join(out, "sweep.png"), summ)
     if sw.grid is None:
-        plot_sweep_curves(sw, done, os.path.join(out, "curves.png"))
+        plot_sweep_curves(sw, done, os.path.join(out, "curves.png"), summ)
     atomic_json(os.path.join(out, "summary.json"), summary)
     return summary
 

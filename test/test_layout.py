@@ -84,7 +84,7 @@ def _room(module):
 
 # Lowest first; a room imports only rooms of its own layer or below.
 LAYERS = [
-    {"simd", "schema", "slots", "io", "notice", "stats", "tasks(registry)", "experiments"},
+    {"simd", "schema", "slots", "io", "notice", "stats", "tasks(registry)", "experiments", "commands"},
     {"core"},
     {"config"},
     {"params", "provenance", "plots"},

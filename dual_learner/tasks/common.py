@@ -1,5 +1,5 @@
 """What every task shares: the observation a simulator role gives the learners, the run statuses,
-the learner variants, and the simulator roles' run
+the learner variants, the sweeps' default summary, and the simulator roles' run
 bookkeeping (the Task record and the learner variants are in task.py)."""
 from collections import namedtuple
 from dataclasses import dataclass
@@ -46,3 +46,51 @@ class SimRole:
         if not self.done:
             self._start_trial()
 
+
+class SweepSummary:
+    """How a task's sweeps (dual_learner/sweep_file.py) are read and summarised: its experiments
+    module's SWEEP, an instance of this or of a subclass; a task without one gets this. The
+    default: runs that start where the file says (no `inits`), each (variant, learner)'s success
+    share with its standard error and mean trials to success."""
+    inits = False            # whether a sweep file names initial conditions (parse_inits)
+    default_inits = None
+    head_cols = ()           # the task's Parquet columns before run, status, trials, steps
+    tail_cols = ()           # and after them
+    trials_key = "trials"    # the results' trials to success
+
+    def parse_inits(self, doc, source):
+        """(initial conditions, grid axes or None) from a sweep file's `inits`."""
+        raise NotImplementedError
+
+    def rows(self, sw, res, cols):
+        """The task's columns (and run) of one (variant, learner)'s rows."""
+        cols["run"] += np.arange(len(res["status"])).tolist()
+
+    def entry(self, sw, res, entry):
+        """The task's summary of one (variant, learner), into entry; returns its success-rate map
+        (for a grid of initial conditions) or None."""
+        from ..stats import share
+        ok = res["status"] == SUCCESS
+        tr = res[self.trials_key]
+        entry["success_rate"] = float(ok.mean())
+        entry["success_rate_se"] = share(int(ok.sum()), len(ok))["se"]
+        entry["mean_trials_to_success"] = float(tr[ok].mean()) if ok.any() else None
+        return None
+
+    def head(self, sw):
+        """The table's columns of the results, one or more per learner, and after them."""
+        from ..plots import TITLES
+        return [f"{TITLES[ln]}: success ± se, mean trials" for ln in sw.learners]
+
+    def cells(self, sw, row):
+        """The cells of one variant's row (row: its results, a learner each)."""
+        out = []
+        for r in row:
+            mt = r["mean_trials_to_success"]
+            out.append(f"{100 * r['success_rate']:.0f} ± {100 * r['success_rate_se']:.0f} %, "
+                       f"{'-' if mt is None else f'{mt:.0f}'}")
+        return out
+
+    def bar(self, r):
+        """(the plotted success [%] of one result, its axis label)."""
+        return 100 * r["success_rate"], "success rate [%]"

@@ -10,8 +10,7 @@ from ...config import ConfigError
 from ...engine.sweep import LAST_SWEEP, atomic_save, run_jobs
 from ...params import pack
 from ...provenance import finish, footer, now
-from ...sweep_file import SweepSummary
-from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
+from ..common import LEARNERS, STATUS_NAMES, SUCCESS, SweepSummary, learner_cfg
 from .batch import batch_job, run_batch
 from .dynamics import pack_plant
 from .kernel import REC_RHO, REC_STEPS, REC_W, rollout

@@ -99,9 +99,8 @@ def input_scales(C, raw, out):
 @njit(cache=True, nogil=True)
 def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
     # ids: (seed, run index); init: (x, theta [rad]); scratch: a Scratch with the added bases' Extras.
-    # Every array as a view without an owner (simd.borrow): no atomic reference counting in
-    # the step loop. The caller keeps each array alive. With a shape code, the grid's counts
-    # and offsets are constants.
+    # Every array as a view without an owner (simd.borrow): no atomic reference counting in the step
+    # loop (the caller keeps each array alive). With a shape code, the grid's shape is constant.
     literally(code)
     centres, inv_widths, offsets, counts = grid
     grid = CriticGrid(borrowed(centres), borrowed(inv_widths), static_offsets(code, offsets),
@@ -128,8 +127,7 @@ def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
     zeta[0] = zeta[1] = mp.zeta
     switched = False
     mem = ac_mem(0.0)
-    total = 0
-    trial = 0
+    total = trial = 0
     checking = False  # the two-trial rules' second trial: exploration and ICO learning off
     n_rec = rec.shape[0]
     while trial < max_trials:
@@ -137,11 +135,7 @@ def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
         ac_active = ac_on and trial >= P[L.AC_START]
         if mp.comb == SEQUENTIAL:
             if not switched and not checking and trial >= mp.switch:
-                # ICO's weights become the actor's; from here the actor-critic learns alone.
-                s_ico, s_act = np.empty(4), np.empty(4)
-                input_scales(C, lr.ip.raw, s_ico)
-                input_scales(C, lr.hp.actor_raw, s_act)
-                ico_to_actor(rho, s_ico, s_act, w)
+                handover(C, lr.ip.raw, lr.hp.actor_raw, rho, w)
                 switched = True
             ico_act = ico_act and not switched
             ac_active = ac_active and switched
@@ -152,9 +146,7 @@ def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
         observe(x, xd, th, thd, C, obs[0], obs[1])
         x0[0] = reflex(x, th, ref_x, ref_th)
         mem = learners_begin(lr, g, b, obs, mem)
-        steps = 0
-        ok = True
-        diverged = False
+        steps, ok, diverged = 0, True, False
         # No array variable is rebound inside the step loop: rebinding costs reference counting.
         while True:
             o_com, o_ico, o_rl, mem = learners_act(lr, g, b, obs, mem, key, total)
@@ -179,13 +171,29 @@ def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
         if trial < n_rec:
             record_trial(rec[trial], steps, rho, w, zeta)
         trial += 1
-        for k in range(4):
-            if not (math.isfinite(rho[k]) and math.isfinite(w[k])):
-                diverged = True
+        diverged = diverged or not finite_weights(rho, w)
         status, checking = trial_result(diverged, ok, checking, two_trial, for_good, trial, max_trials)
         if status != RUNNING:
             return status, trial, total
     return TRIAL_LIMIT, trial, total
+
+
+@njit(cache=True, inline="always")
+def handover(C, ico_raw, actor_raw, rho, w):
+    """The sequential combination's switch: ICO's weights become the actor's (core.mixer.ico_to_actor);
+    from here the actor-critic learns alone."""
+    s_ico, s_act = np.empty(4), np.empty(4)
+    input_scales(C, ico_raw, s_ico)
+    input_scales(C, actor_raw, s_act)
+    ico_to_actor(rho, s_ico, s_act, w)
+
+
+@njit(cache=True, inline="always")
+def finite_weights(rho, w):
+    for k in range(rho.shape[0]):
+        if not (math.isfinite(rho[k]) and math.isfinite(w[k])):
+            return False
+    return True
 
 
 @njit(cache=True, inline="always")

@@ -10,8 +10,7 @@ from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, run_jobs
 from ...params import W_MAX_STEPS, pack, pack_world
 from ...provenance import finish, footer, now, provenance, write_params
 from ...stats import orderings, quartiles, share
-from ...sweep_file import SweepSummary
-from ..common import LEARNERS, STATUS_NAMES, SUCCESS, learner_cfg
+from ..common import LEARNERS, STATUS_NAMES, SUCCESS, SweepSummary, learner_cfg
 from .batch import robot_job, run_robot_batch
 from .kernel import R_CHECKS, R_END, R_RHO, R_STEPS, R_TOTAL, R_W, T_COLS, rollout_robot
 from .world import END_GOAL, END_NAMES
