@@ -134,7 +134,7 @@ def build_parser():
     s.add_argument("--scale", choices=("quick", "paper"), default="quick",
                    help="the paper's grids and run counts, or a few minutes' worth (default: quick)")
     s.add_argument("--only", default=None, metavar="NAME,NAME",
-                   help="these experiments only (dual_learner/experiments.py's EXPERIMENTS: fig6, fig7, fig7_paper_range15, "
+                   help="these experiments only (dual_learner/paper_experiments.py's EXPERIMENTS: fig6, fig7, fig7_paper_range15, "
                         "fig7_authors_code, fig8..., fig9..., fig12, fig13, fig14, fig14_robot, fig14_group_code, fig15, "
                         "fig15_robot)")
     s.add_argument("--threads", type=positive, default=None, help="worker threads (default: all cores)")
@@ -156,7 +156,7 @@ def _connect(args):
     """--dask: connect the engine's sweeps to Dask (a ConfigError when it cannot)."""
     if getattr(args, "dask", None) is None:
         return
-    from .engine.sweep import use_dask
+    from .engine.jobs import use_dask
     try:
         use_dask(args.dask)
     except ImportError:
@@ -215,7 +215,7 @@ def main(argv=None):
 
 
 def _close_dask():
-    sweep = sys.modules.get("dual_learner.engine.sweep")  # not imported: no client to close
+    sweep = sys.modules.get("dual_learner.engine.jobs")  # not imported: no client to close
     if sweep is not None:
         sweep.close_dask()
 
@@ -315,7 +315,7 @@ def _task_command(args):
             cfg = cfg.with_overrides({"/**.combination": args.combination})
         if task != t.name:
             raise ConfigError(f"{cfg.source}: /**.task is {task!r}, but {args.cmd} is a {t.name} experiment")
-        from .params import pack
+        from .packing import pack
         pack(cfg)
         if c.check:
             c.check(cfg, args)

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import yaml
 
 from . import tasks
-from .schema import SIM_PROTOCOL, ConfigError, Param, _p  # noqa: F401  (re-exported: the schema's types)
+from .param_spec import SIM_PROTOCOL, ConfigError, Param, _p  # noqa: F401  (re-exported: the schema's types)
 
 WILDCARD = "/**"
 
@@ -46,10 +46,10 @@ SIM_SECTIONS = {t.name: t.section for t in tasks.every()}
 
 
 def _tasks_sections():
-    """Every task's parameter sections (its schema module's SECTIONS), in the registry's order."""
+    """Every task's parameter sections (its sections module's SECTIONS), in the registry's order."""
     out = {}
     for t in tasks.every():
-        out.update(t.load("schema").SECTIONS)
+        out.update(t.load("sections").SECTIONS)
     return out
 
 SCHEMA = {
@@ -148,7 +148,7 @@ SECTIONS = tuple(SCHEMA)
 # timeouts and publishing rates. Every other parameter shapes the run (the plant, the grid, the
 # inputs, seeds, files, modes) and is read-only once the node runs.
 LIVE = {
-    **{sec: names for t in tasks.every() for sec, names in t.load("schema").LIVE.items()},
+    **{sec: names for t in tasks.every() for sec, names in t.load("sections").LIVE.items()},
     "ico_learner": {"mu", "threshold"},
     "actor_critic": {"alpha", "lam", "tau", "xi", "v_max", "v_min", "sigma_rate", "noise_filter", "noise_decay",
                      "exploration_cap", "td_clip", "w_reset"},
@@ -173,8 +173,8 @@ def live_table():
     return "\n".join(lines) + "\n"
 
 
-# The kernels' packed vectors (params.py): P holds the slotted parameters, W the robot's world
-# (slots named W_*), in schema order; then the values that several parameters make.
+# The kernels' packed vectors (packing.py): the slotted parameters in schema order, then the values
+# that several parameters make.
 DERIVED_P = ("DT", "ICO_ON", "AC_ON", "GAMMA", "COMB", "SWITCH")
 DERIVED_W = ("W_HALF", "W_MAX_STEPS")
 
@@ -494,7 +494,7 @@ def cross_check(cfg):
                               "program's critic, whose activations are formed whole)")
         if not tasks.of(cfg).add_bases:
             raise ConfigError(f"{src}: actor_critic.add_bases: the cart-pole's kernel only")
-    tasks.of(cfg).load("schema").check(cfg)
+    tasks.of(cfg).load("sections").check(cfg)
     try:
         critic_grid(cfg)
     except ValueError as exc:

@@ -15,8 +15,8 @@ import sys
 import tempfile
 import time
 
-from .experiments import EXPERIMENTS, SCALES  # noqa: F401  (re-exported)
 from .notice import REPORT_ENV
+from .paper_experiments import EXPERIMENTS, SCALES  # noqa: F401  (re-exported)
 
 
 def parse_only(text):

@@ -377,7 +377,7 @@ def table_sweep(folders):
 
 def table_claims(folders):
     """The paper's claims checked against a `dual-learner paper` folder (its experiments' rows)."""
-    from .experiments import EXPERIMENTS
+    from .paper_experiments import EXPERIMENTS
     rows = ["| experiment | " + " | ".join(HEADS) + " |", "|---|---|---|---|---|---|"]
     for root in folders:
         for name, (title, *_rest) in EXPERIMENTS.items():

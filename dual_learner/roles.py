@@ -7,14 +7,13 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from . import params as L
-from . import tasks
+from . import slots, tasks
 from .core.critic import Extras, scratch_size
 from .core.learners import AcBufs, AcMem, Critic, ac_act, ac_begin, ac_draw, ac_learn, decay_scale, ico_act, ico_learn, mixer_learn, mixer_out
 from .core.mixer import ADAPTIVE, COMBINATIONS, SEQUENTIAL, ico_to_actor
 from .core.noise import STREAM_EXPLORATION, stream_key
 from .core.td import TIMING_PROGRAM
-from .params import ac_params, ico_params, mixer_params, pack
+from .packing import ac_params, ico_params, mixer_params, pack
 from .tasks.common import Observation  # noqa: F401  (the roles' message; tasks and nodes import it from there)
 
 
@@ -25,8 +24,8 @@ class IcoLearner:
         self.pk = pack(cfg)
         P = self.P = self.pk.P
         n = cfg["ico_learner"]["n_inputs"]
-        self.use_raw = P[L.ICO_RAW] != 0.0
-        self.start = P[L.ICO_START]
+        self.use_raw = P[slots.ICO_RAW] != 0.0
+        self.start = P[slots.ICO_START]
         self.handover = Handover(cfg)
         rho = np.zeros(n) if rho is None else np.array(rho, dtype=float)
         if rho.shape != (n,):
@@ -92,16 +91,16 @@ class ActorCritic:
                              f"({n}), got {len(cfg['actor_critic']['critic_counts'])}")
         P = self.P = pk.P
         self.key = np.uint64(stream_key(cfg["actor_critic"]["seed"], cfg["actor_critic"]["run"], STREAM_EXPLORATION))
-        self.actor_raw, self.critic_raw = P[L.ACTOR_RAW] != 0.0, P[L.CRITIC_RAW] != 0.0
-        self.start = P[L.AC_START]
+        self.actor_raw, self.critic_raw = P[slots.ACTOR_RAW] != 0.0, P[slots.CRITIC_RAW] != 0.0
+        self.start = P[slots.AC_START]
         self.handover = Handover(cfg)
         Mb = pk.M
         # The bases the critic adds while learning (add_bases): room for K beyond the grid's M,
         # as the kernel has (tasks.cartpole.kernel.run_one); added: the centres added so far.
         K = max(0, cfg["actor_critic"]["max_bases"] - Mb) if cfg["actor_critic"]["add_bases"] else 0
         D = len(pk.counts)
-        inv_w = np.array([pk.inv_widths[pk.offsets[d]] / P[L.ADD_WIDTH] for d in range(D)])
-        self.ext = Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), P[L.ADD_ACT], P[L.ADD_TD])
+        inv_w = np.array([pk.inv_widths[pk.offsets[d]] / P[slots.ADD_WIDTH] for d in range(D)])
+        self.ext = Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), P[slots.ADD_ACT], P[slots.ADD_TD])
         if added is not None and len(added):
             added = np.asarray(added, dtype=float).reshape(-1, D)
             if len(added) > K:
@@ -200,13 +199,13 @@ def ac_observation_step(r, key, uc, ua, first, last, terminal, reward, check, st
         mem = ac_begin(hp, r.cr, uc, r.e_old, r.y_old, mem)
     else:
         ua_learn = ua if hp.timing == TIMING_PROGRAM else r.ua_prev
-        learn = (not check) or P[L.LEARN_CHECK] != 0.0
+        learn = (not check) or P[slots.LEARN_CHECK] != 0.0
         S[S_DELTA], mem = ac_learn(hp, r.cr, r.w, AcBufs(r.e_old, r.e_new, r.y_old, r.y_new, uc, ua_learn), mem,
                                    reward, terminal, learn, True)
     S[S_PREV] = 0.0
     o_rl = 0.0
     if not last:
-        scale = 0.0 if check else decay_scale(S[S_ARR], P[L.DECAY])
+        scale = 0.0 if check else decay_scale(S[S_ARR], P[slots.DECAY])
         o_rl, mem = ac_act(hp, r.w, ua, mem, ac_draw(hp, key, step), scale)
         ua_prev = r.ua_prev  # stored through a name (a store through a field can be lost)
         for k in range(ua.shape[0]):
@@ -254,7 +253,7 @@ class Mixer:
     def __init__(self, cfg):
         self.P = pack(cfg).P
         self.adaptive = COMBINATIONS[cfg["mixer"]["combination"]] == ADAPTIVE
-        self.zeta = np.full(2, self.P[L.ZETA])
+        self.zeta = np.full(2, self.P[slots.ZETA])
         self.mp = mixer_params(self.P)  # made once: the mixer's step runs every step
         self.last = None  # (o_ico, o_rl) of a weighted step, for the update after it
 

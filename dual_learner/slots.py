@@ -1,4 +1,4 @@
-"""The slots of the kernels' packed vectors P, C and W (params.py), one constant each: generated
+"""The slots of the kernels' packed vectors P, C and W (packing.py), one constant each: generated
 from the schema by `python -m dual_learner.tools.slots_gen`; do not edit."""
 
 # P: the learners and the mixer

@@ -34,7 +34,7 @@ import yaml
 from . import config as config_mod
 from . import tasks
 from .config import ConfigError
-from .engine.sweep import LAST_SWEEP, atomic_json, atomic_save, atomic_write_text, run_jobs
+from .engine.jobs import LAST_SWEEP, atomic_json, atomic_save, atomic_write_text, run_jobs
 from .tasks.common import STATUS_NAMES, SweepSummary
 
 KEYS = ("base", "variants", "vary", "learners", "inits", "runs")

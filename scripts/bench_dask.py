@@ -12,7 +12,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 from dual_learner import cli, sweep_file  # noqa: E402
-from dual_learner.engine.sweep import close_dask, use_dask  # noqa: E402
+from dual_learner.engine.jobs import close_dask, use_dask  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 

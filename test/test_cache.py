@@ -79,7 +79,7 @@ def test_compile_time_is_counted_and_left_out_of_a_sweeps_estimate(monkeypatch, 
     from numba import njit
 
     from dual_learner import notice
-    from dual_learner.engine.sweep import Progress
+    from dual_learner.engine.jobs import Progress
 
     def f(x):
         return x * 2 + 1

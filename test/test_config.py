@@ -160,11 +160,11 @@ def test_packed_vectors_are_derived_from_the_schema():
 
     import numpy as np
 
-    from dual_learner import params
+    from dual_learner import packing
     from dual_learner.core.td import TERMINAL_ABSORBING
-    from dual_learner.tasks.cartpole.dynamics import pack_plant
-    assert len(set(params.P_SLOTS)) == params.NP and len(set(params.W_SLOTS)) == params.NW
-    assert len(set(params.C_SLOTS)) == params.NC
+    from dual_learner.tasks.cartpole.dynamics import SUCCESS_RULES, pack_plant
+    assert len(set(packing.P_SLOTS)) == packing.NP and len(set(packing.W_SLOTS)) == packing.NW
+    assert len(set(packing.C_SLOTS)) == packing.NC
     from dual_learner.core.actor import EXPLORATIONS
     from dual_learner.core.ico import REFLEX_TIMINGS, RULES
     from dual_learner.core.mixer import COMBINATIONS, SIGNALS
@@ -172,7 +172,7 @@ def test_packed_vectors_are_derived_from_the_schema():
     from dual_learner.tasks.robot.world import CHECK_AFTER, REWARD_MODES, SUCCESS_TESTS
     code_tables = {("ico_learner", "rule"): RULES, ("ico_learner", "reflex_timing"): REFLEX_TIMINGS,
                    ("actor_critic", "exploration"): EXPLORATIONS, ("actor_critic", "td_terminal"): TERMINALS,
-                   ("actor_critic", "td_timing"): TIMINGS, ("cartpole_sim", "success_rule"): params.SUCCESS_RULES,
+                   ("actor_critic", "td_timing"): TIMINGS, ("cartpole_sim", "success_rule"): SUCCESS_RULES,
                    ("robot_sim", "check_after"): CHECK_AFTER, ("robot_sim", "reward_mode"): REWARD_MODES,
                    ("robot_sim", "success_test"): SUCCESS_TESTS, ("mixer", "adapt_signal"): SIGNALS,
                    ("mixer", "combination"): COMBINATIONS}
@@ -182,21 +182,21 @@ def test_packed_vectors_are_derived_from_the_schema():
         "actor_critic.alpha": 0.25, "cartpole_sim.theta_limit_deg": 30.0, "cartpole_sim.friction": False,
         "actor_critic.td_terminal": "absorbing", "cartpole_sim.input_range": [1.0, 2.0, 3.0, 4.0],
         "actor_critic.tau": 0.5})
-    P, C = params.pack(cfg).P, pack_plant(cfg)
-    assert P[params.ALPHA] == 0.25 and C[params.C_TH_LIM] == math.radians(30.0)
-    assert C[params.C_MU_C] == C[params.C_MU_P] == 0.0 and P[params.TD_TERM] == TERMINAL_ABSORBING
-    assert list(C[params.C_R_X:params.C_R_THD + 1]) == [1.0, 2.0, 3.0, 4.0] and P[params.GAMMA] == 1.0 - 0.01 / 0.5
-    assert C[params.C_DT] == P[params.DT] == 0.01
+    P, C = packing.pack(cfg).P, pack_plant(cfg)
+    assert P[packing.ALPHA] == 0.25 and C[packing.C_TH_LIM] == math.radians(30.0)
+    assert C[packing.C_MU_C] == C[packing.C_MU_P] == 0.0 and P[packing.TD_TERM] == TERMINAL_ABSORBING
+    assert list(C[packing.C_R_X:packing.C_R_THD + 1]) == [1.0, 2.0, 3.0, 4.0] and P[packing.GAMMA] == 1.0 - 0.01 / 0.5
+    assert C[packing.C_DT] == P[packing.DT] == 0.01
     C = pack_plant(cfg, init=(1.5, -6.0))
-    assert C[params.C_INIT_X] == 1.5 and C[params.C_INIT_TH] == math.radians(-6.0)
+    assert C[packing.C_INIT_X] == 1.5 and C[packing.C_INIT_TH] == math.radians(-6.0)
     # The learners' vector holds no plant's slot, and packing it reads no plant's section.
-    assert not any(n.startswith(("C_", "W_")) for n in params.P_SLOTS)
+    assert not any(n.startswith(("C_", "W_")) for n in packing.P_SLOTS)
     robot = config.load(os.path.join(CONFIG, "robot.yaml"))
-    assert np.array_equal(params.pack(robot).P, params.pack(robot.with_overrides({"cartpole_sim.gravity": 1.0})).P)
-    W, _ = params.pack_world(config.load(os.path.join(CONFIG, "robot.yaml")).with_overrides(
+    assert np.array_equal(packing.pack(robot).P, packing.pack(robot.with_overrides({"cartpole_sim.gravity": 1.0})).P)
+    W, _ = packing.pack_world(config.load(os.path.join(CONFIG, "robot.yaml")).with_overrides(
         {"robot_sim.goal": [-1.5, 1.25], "robot_sim.check_after": "never", "robot_sim.max_trial_time": 2.0}))
-    assert (W[params.W_GX], W[params.W_GY]) == (-1.5, 1.25) and W[params.W_CHECK_AFTER] == 2
-    assert W[params.W_MAX_STEPS] == 200
+    assert (W[packing.W_GX], W[packing.W_GY]) == (-1.5, 1.25) and W[packing.W_CHECK_AFTER] == 2
+    assert W[packing.W_MAX_STEPS] == 200
 
 
 def _file(tmp_path, name, doc):

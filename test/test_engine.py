@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from dual_learner.engine.sweep import interleaved
+from dual_learner.engine.jobs import interleaved
 from dual_learner.tasks.cartpole.batch import run_batch
 from dual_learner.tasks.cartpole.dynamics import pack_plant
 from dual_learner.tasks.cartpole.experiments import areas
@@ -91,7 +91,7 @@ def test_diverging_run_recorded_not_raised(paper_cfg):
 
 
 def test_divergence_reason(paper_cfg):
-    from dual_learner.params import pack
+    from dual_learner.packing import pack
     from dual_learner.tasks.cartpole.kernel import REC_COLS, Learned, run_one
     cfg = _small(paper_cfg)
     pk = pack(cfg)
@@ -141,7 +141,7 @@ def test_resume_from_chunks(paper_cfg, tmp_path):
 def test_progress_rate_ignores_resumed_runs():
     import io
 
-    from dual_learner.engine.sweep import Progress
+    from dual_learner.engine.jobs import Progress
     out = io.StringIO()
     p = Progress(100, "t", stream=out)
     p.resume(90)
@@ -162,7 +162,7 @@ def test_shape_code_round_trip_and_limits():
 def test_static_grid_shape_equals_runtime_shape(paper_cfg):
     """The kernel compiled for the grid's shape and the one reading it at run time perform the
     same arithmetic: every output bitwise equal."""
-    from dual_learner.params import pack
+    from dual_learner.packing import pack
     from dual_learner.simd.borrow import shape_code
     from dual_learner.tasks.cartpole.kernel import REC_COLS, Results, run_many
     cfg = paper_cfg.with_overrides({"cartpole_sim.max_trials": 30})

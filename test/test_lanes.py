@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dual_learner import params as L
+from dual_learner import slots as S
 from dual_learner.core import actor, ico, learners, mixer, td
-from dual_learner.params import pack
+from dual_learner.packing import pack
 from dual_learner.simd import generic, lanes
 from dual_learner.simd.borrow import shape_code
 from dual_learner.simd.lanes import WIDTH as W
@@ -96,8 +96,8 @@ def test_lanes_equal_for_the_authors_program(authors_cfg, learner):
                         pack(authors_cfg).rho0)
     cfg = _cfg(authors_cfg, {"cartpole_sim.max_trial_steps": 1500, "actor_critic.add_bases": False}, learner)
     pk = pack(cfg)
-    assert pk.P[L.PRUNE] > 0.0 and int(pk.P[L.EXPL]) == actor.EXPLORATION_LEARNED
-    assert int(pk.P[L.ICO_TIMING]) == ico.BEFORE_STEP
+    assert pk.P[S.PRUNE] > 0.0 and int(pk.P[S.EXPL]) == actor.EXPLORATION_LEARNED
+    assert int(pk.P[S.ICO_TIMING]) == ico.BEFORE_STEP
     assert eligible(pk.P, pk.counts, shape_code(pk.counts), pk.rho0)
     inits = INITS + INITS[:3]
     kw = dict(record_trials=True, threads=1, progress=False)

@@ -52,14 +52,14 @@ def test_each_task_folder_provides_what_design_lists():
     from dual_learner import tasks
     for task in ("cartpole", "robot"):
         files = set(os.listdir(os.path.join(PKG, "tasks", task)))
-        assert {"__init__.py", "schema.py", "kernel.py", "batch.py", "sim.py", "node.py", "experiments.py",
-                "plots.py"} <= files, task
+        assert {"__init__.py", "sections.py", "kernel.py", "batch.py", "sim.py", "node.py", "experiments.py",
+                "plots.py", "commands.py"} <= files, task
         assert files & {"dynamics.py", "world.py"}, task
         t = tasks.get(task)
-        for part in ("schema", "sim", "node", "batch", "inputs", "experiments", "plots"):
+        for part in ("sections", "sim", "node", "batch", "inputs", "experiments", "plots", "commands"):
             assert getattr(t, part).startswith(f"dual_learner.tasks.{task}."), (task, part)
             assert t.load(part) is not None
-        assert t.load("schema").SECTIONS[t.section][0].name == "mode"  # the simulator protocol first
+        assert t.load("sections").SECTIONS[t.section][0].name == "mode"  # the simulator protocol first
 
 
 def _module(path):
@@ -84,10 +84,10 @@ def _room(module):
 
 # Lowest first; a room imports only rooms of its own layer or below.
 LAYERS = [
-    {"simd", "schema", "slots", "io", "notice", "stats", "tasks(registry)", "experiments", "commands"},
+    {"simd", "param_spec", "slots", "io", "notice", "stats", "tasks(registry)", "paper_experiments", "commands"},
     {"core"},
     {"config"},
-    {"params", "provenance", "plots"},
+    {"packing", "provenance", "plots"},
     {"engine"},
     {"tasks.common"},
     {"task"},

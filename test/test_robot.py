@@ -11,7 +11,7 @@ import pytest
 from dual_learner import config
 from dual_learner.cli import preset_paths
 from dual_learner.config import ConfigError
-from dual_learner.params import pack, pack_world
+from dual_learner.packing import pack, pack_world
 from dual_learner.roles import run_in_process
 from dual_learner.tasks.common import Learned
 from dual_learner.tasks.robot import kernel as K

@@ -125,7 +125,7 @@ def test_threads_a_local_cluster_and_a_killed_worker_give_one_table(tmp_path, ca
     import signal
 
     from dual_learner import sweep_file
-    from dual_learner.engine.sweep import DASK, close_dask, use_dask
+    from dual_learner.engine.jobs import DASK, close_dask, use_dask
     path = _write(tmp_path, MANY)
     assert cli.main(["sweep", path, "--out", str(tmp_path / "threads")]) == 0
     assert cli.main(["sweep", path, "--out", str(tmp_path / "cluster"), "--dask", "local:2"]) == 0
@@ -169,7 +169,7 @@ def test_a_slurm_cluster_writes_its_job_script_and_takes_the_sweeps():
     # As far as SLURM can be tested here: the README's cluster object builds, its job script starts
     # Dask workers for its scheduler, and --dask's client connects to that scheduler.
     jq = pytest.importorskip("dask_jobqueue")
-    from dual_learner.engine.sweep import DASK, close_dask, use_dask
+    from dual_learner.engine.jobs import DASK, close_dask, use_dask
     cluster = jq.SLURMCluster(cores=8, processes=8, memory="16GB", walltime="02:00:00",
                               job_extra_directives=["--partition=short"])
     try:

@@ -25,7 +25,7 @@ class Task:
     defines one as TASK; the registry (tasks/__init__.py) lists it."""
     name: str
     section: str          # its simulator's parameter section, also the simulator node's name
-    schema: str           # a module with SECTIONS (its parameter sections), LIVE and check(cfg)
+    sections: str         # a module with SECTIONS (its parameter sections), LIVE and check(cfg)
     sim: str              # its simulator role: a class taking the Config
     node: str             # its simulator node: a nodes.sim_node.SimNode subclass
     batch: str            # a module with sweep_job(cfg, inits, runs, chunk, label, chunk_dir) -> engine Job

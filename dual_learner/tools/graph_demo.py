@@ -157,7 +157,7 @@ def main(argv=None):
 def _save(out, g, trials, weights, kinds, summary, wall, started):
     """summary.json: the run's summary (None when interrupted), every finished trial's summary and
     the learners' weights after it (rho, w: the rows the engine's run gives, to compare)."""
-    from ..engine.sweep import atomic_json
+    from ..engine.jobs import atomic_json
     from ..provenance import provenance, write_params
     per = {k: np.array([weights[i][k] for i in sorted(weights) if i < len(trials) and k in weights[i]])
            for k in ("rho", "w")}

@@ -20,7 +20,7 @@ def source():
 
     def names(t):
         return "(\n" + "".join(f"    {n!r},\n" for n in t) + ")"
-    return ('"""The slots of the kernels\' packed vectors P, C and W (params.py), one constant each: generated\n'
+    return ('"""The slots of the kernels\' packed vectors P, C and W (packing.py), one constant each: generated\n'
             'from the schema by `python -m dual_learner.tools.slots_gen`; do not edit."""\n\n'
             + "".join(f"# {v}: {TITLES[v]}\n{consts(ns)}\n" for v, ns in vectors.items())
             + "".join(f"{v}_SLOTS = {names(ns)}\n" for v, ns in vectors.items()))

@@ -5,7 +5,7 @@ it runs on the batch engine, through the in-process roles, and as a graph of sep
 from dual_learner.tasks.task import Task
 
 TASK = Task(
-    name="point", section="point_sim", schema="test.point_task.schema", sim="test.point_task.sim:PointSim",
+    name="point", section="point_sim", sections="test.point_task.sections", sim="test.point_task.sim:PointSim",
     node="test.point_task.node:PointSimNode", batch="test.point_task.batch",
     inputs="test.point_task.sim:input_scales", experiments="test.point_task.batch",
     weights=("rho_x", "rho_v", "w_x", "w_v"), chunk=2, runs=3, commands="test.point_task.commands")

@@ -3,7 +3,7 @@ this (tasks/*/kernel.py); this one runs its roles in-process, which is enough to
 taking a task from outside: chunks on the pool, kept and resumed."""
 import numpy as np
 
-from dual_learner.engine.sweep import Job, run_jobs
+from dual_learner.engine.jobs import Job, run_jobs
 from dual_learner.roles import run_in_process
 from dual_learner.tasks.common import SUCCESS, TRIAL_LIMIT
 

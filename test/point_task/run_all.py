@@ -10,7 +10,7 @@ import numpy as np
 
 def main(path, graph_run):
     from dual_learner import config, tasks
-    from dual_learner.engine.sweep import LAST_SWEEP
+    from dual_learner.engine.jobs import LAST_SWEEP
     from dual_learner.roles import run_in_process
     from dual_learner.tasks.task import LEARNERS, learner_cfg
 

@@ -2,7 +2,7 @@
 from ..task import Task
 
 TASK = Task(
-    name="cartpole", section="cartpole_sim", schema="dual_learner.tasks.cartpole.schema",
+    name="cartpole", section="cartpole_sim", sections="dual_learner.tasks.cartpole.sections",
     sim="dual_learner.tasks.cartpole.sim:CartPoleSim", node="dual_learner.tasks.cartpole.node:CartPoleSimNode",
     batch="dual_learner.tasks.cartpole.batch", inputs="dual_learner.tasks.cartpole.sim:input_scales",
     experiments="dual_learner.tasks.cartpole.experiments", plots="dual_learner.tasks.cartpole.plots",

@@ -4,8 +4,8 @@ import threading
 
 import numpy as np
 
-from ...engine.sweep import Chunk, Job, entry, interleaved, run_jobs
-from ...params import ZETA, pack
+from ...engine.jobs import Chunk, Job, entry, interleaved, run_jobs
+from ...packing import ZETA, pack
 from ...simd.borrow import shape_code
 from .dynamics import pack_plant
 from .kernel import REC_COLS, Results, run_many

@@ -5,10 +5,14 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from ... import params as L
+from ... import slots as S
 from ...simd.generic import absolute, both, either, is_finite, select
 from ...simd.libm import sincos
 from ..common import DIVERGED, RUNNING, SUCCESS, TRIAL_LIMIT
+
+# C[S.C_TWO_TRIAL]: cartpole_sim.success_rule (trial_result).
+RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
+SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
 
 
 @njit(cache=True, inline="always")
@@ -57,8 +61,8 @@ Plant = namedtuple("Plant", "dt g m_cart m_pole l_half mu_c mu_p x_lim th_lim")
 @njit(cache=True)
 def plant_params(C):
     """The packed parameters' Plant record."""
-    return Plant(C[L.C_DT], C[L.C_G], C[L.C_M_CART], C[L.C_M_POLE], C[L.C_L_HALF], C[L.C_MU_C], C[L.C_MU_P],
-                 C[L.C_X_LIM], C[L.C_TH_LIM])
+    return Plant(C[S.C_DT], C[S.C_G], C[S.C_M_CART], C[S.C_M_POLE], C[S.C_L_HALF], C[S.C_MU_C], C[S.C_MU_P],
+                 C[S.C_X_LIM], C[S.C_TH_LIM])
 
 
 @njit(cache=True, inline="always")
@@ -122,11 +126,11 @@ def energy(state, g=9.8, M=1.0, m=0.1, l=0.5):
 
 
 def pack_plant(cfg, init=None):
-    """The cart-pole's plant vector C (params.pack packs the learners'); init = (x [m], theta [deg])
+    """The cart-pole's plant vector C (packing.pack packs the learners'); init = (x [m], theta [deg])
     overrides the file's initial condition. The learners must fit the plant: 4 inputs, one reflex."""
     import math
 
-    from ...params import pack_vector
+    from ...packing import pack_vector
     sim, ico, ac = cfg["cartpole_sim"], cfg["ico_learner"], cfg["actor_critic"]
     if ico["n_inputs"] != 4 or ac["n_inputs"] != 4 or len(ac["critic_counts"]) != 4:
         raise ValueError("the cart-pole has 4 inputs: ico_learner.n_inputs, actor_critic.n_inputs and "
@@ -134,9 +138,9 @@ def pack_plant(cfg, init=None):
     if len(ico["rho0"]) != 1:
         raise ValueError("the cart-pole has one reflex: ico_learner.rho0 needs one value")
     C = pack_vector(cfg, "C")
-    C[L.C_DT] = sim["dt"]
+    C[S.C_DT] = sim["dt"]
     if not sim["friction"]:
-        C[L.C_MU_C] = C[L.C_MU_P] = 0.0
+        C[S.C_MU_C] = C[S.C_MU_P] = 0.0
     if init is not None:
-        C[L.C_INIT_X], C[L.C_INIT_TH] = init[0], math.radians(init[1])
+        C[S.C_INIT_X], C[S.C_INIT_TH] = init[0], math.radians(init[1])
     return C

@@ -7,8 +7,8 @@ import time
 import numpy as np
 
 from ...config import ConfigError
-from ...engine.sweep import LAST_SWEEP, atomic_save, run_jobs
-from ...params import pack
+from ...engine.jobs import LAST_SWEEP, atomic_save, run_jobs
+from ...packing import pack
 from ...provenance import finish, footer, now
 from ..common import LEARNERS, STATUS_NAMES, SUCCESS, SweepSummary, learner_cfg
 from .batch import batch_job, run_batch

@@ -6,17 +6,17 @@ from collections import namedtuple
 import numpy as np
 from numba import literally, njit
 
-from ... import params as L
+from ... import slots as S
 from ...core.actor import actor_output
 from ...core.critic import CriticGrid, Extras, n_bases, scratch_size
 from ...core.ico import Reflexes, ico_output
 from ...core.learners import AcBufs, Critic, Gates, Learners, StepBufs, ac_mem, learners_act, learners_begin, learners_learn
 from ...core.mixer import ADAPTIVE, SEQUENTIAL, ico_to_actor, mix
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
-from ...params import ac_params, ico_params, mixer_params
+from ...packing import ac_params, ico_params, mixer_params
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ..common import RUNNING, TRIAL_LIMIT, Learned
-from .dynamics import failed, plant_params, reflex, scale, step, trial_result
+from .dynamics import RULE_SECOND_SUCCESS, failed, plant_params, reflex, scale, step, trial_result
 
 # Columns of the per-trial record: steps, rho, w, and the combination's output weights.
 REC_STEPS, REC_RHO, REC_W, REC_ZETA = 0, 1, 5, 9
@@ -29,22 +29,22 @@ def observe(x, xd, th, thd, C, raw, scaled):
     raw[1] = xd
     raw[2] = th
     raw[3] = thd
-    clip = C[L.C_CLIP] != 0.0
-    scaled[0] = scale(x, C[L.C_R_X], clip)
-    scaled[1] = scale(xd, C[L.C_R_XD], clip)
-    scaled[2] = scale(th, C[L.C_R_TH], clip)
-    scaled[3] = scale(thd, C[L.C_R_THD], clip)
+    clip = C[S.C_CLIP] != 0.0
+    scaled[0] = scale(x, C[S.C_R_X], clip)
+    scaled[1] = scale(xd, C[S.C_R_XD], clip)
+    scaled[2] = scale(th, C[S.C_R_TH], clip)
+    scaled[3] = scale(thd, C[S.C_R_THD], clip)
 
 
 @njit(cache=True)
 def initial_velocities(C, seed, run, trial):
     """Initial (x_dot, theta_dot): Gaussian or uniform noise, once per run or per trial."""
     key = stream_key(seed, run, STREAM_INITIAL)
-    c = trial if C[L.C_INIT_PER_TRIAL] != 0.0 else 0
-    if C[L.C_INIT_UNIFORM] != 0.0:
+    c = trial if C[S.C_INIT_PER_TRIAL] != 0.0 else 0
+    if C[S.C_INIT_UNIFORM] != 0.0:
         u1, u2 = uniform_pair(key, c)
-        return C[L.C_INIT_SD_XD] * (2.0 * u1 - 1.0), C[L.C_INIT_SD_THD] * (2.0 * u2 - 1.0)
-    return C[L.C_INIT_SD_XD] * normal(key, 2 * c), C[L.C_INIT_SD_THD] * normal(key, 2 * c + 1)
+        return C[S.C_INIT_SD_XD] * (2.0 * u1 - 1.0), C[S.C_INIT_SD_THD] * (2.0 * u2 - 1.0)
+    return C[S.C_INIT_SD_XD] * normal(key, 2 * c), C[S.C_INIT_SD_THD] * normal(key, 2 * c + 1)
 
 
 # What run_many fills, a row per run: status, trials, steps, weights (rho, w), the per-trial
@@ -74,8 +74,8 @@ def run_one(P, C, grid, refl, ids, init, learned, rec, code):
     # first centre, times add_width_scale.
     inv_w = np.empty(D)
     for d in range(D):
-        inv_w[d] = inv_widths[offsets[d]] / P[L.ADD_WIDTH]
-    ext = Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), P[L.ADD_ACT], P[L.ADD_TD])
+        inv_w[d] = inv_widths[offsets[d]] / P[S.ADD_WIDTH]
+    ext = Extras(np.zeros((K, D)), inv_w, np.zeros(1, np.int64), np.zeros(1), P[S.ADD_ACT], P[S.ADD_TD])
     # Allocated and kept alive here, so that _run may use views of them without an owner.
     n_f = scratch_size(counts, K)
     scratch = Scratch(np.empty(n_f), np.empty(n_f), np.empty(n_e), np.empty(n_e), np.empty(4), np.empty(4),
@@ -87,13 +87,13 @@ def run_one(P, C, grid, refl, ids, init, learned, rec, code):
 @njit(cache=True, inline="always")
 def n_added(P, counts):
     """Room for the bases the critic adds while learning (actor_critic.add_bases): max_bases - M."""
-    return max(0, int(P[L.MAX_BASES]) - n_bases(counts)) if P[L.ADD_BASES] != 0.0 else 0
+    return max(0, int(P[S.MAX_BASES]) - n_bases(counts)) if P[S.ADD_BASES] != 0.0 else 0
 
 
 @njit(cache=True, inline="always")
 def input_scales(C, raw, out):
     """The divisors of the inputs a learner reads: the scaling ranges, or 1 for raw states."""
-    out[0], out[1], out[2], out[3] = (1.0, 1.0, 1.0, 1.0) if raw else (C[L.C_R_X], C[L.C_R_XD], C[L.C_R_TH], C[L.C_R_THD])
+    out[0], out[1], out[2], out[3] = (1.0, 1.0, 1.0, 1.0) if raw else (C[S.C_R_X], C[S.C_R_XD], C[S.C_R_TH], C[S.C_R_THD])
 
 
 @njit(cache=True, nogil=True)
@@ -120,10 +120,10 @@ def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
     seed, run = ids
     key = stream_key(seed, run, STREAM_EXPLORATION)
     pl = plant_params(C)
-    gain, ref_x, ref_th = C[L.C_GAIN], C[L.C_REF_X], C[L.C_REF_TH]
-    max_steps, max_trials = int(C[L.C_MAX_STEPS]), int(C[L.C_MAX_TRIALS])
-    ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
-    two_trial, for_good = C[L.C_TWO_TRIAL] != 0.0, int(C[L.C_TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
+    gain, ref_x, ref_th = C[S.C_GAIN], C[S.C_REF_X], C[S.C_REF_TH]
+    max_steps, max_trials = int(C[S.C_MAX_STEPS]), int(C[S.C_MAX_TRIALS])
+    ico_on, ac_on = P[S.ICO_ON] != 0.0, P[S.AC_ON] != 0.0
+    two_trial, for_good = C[S.C_TWO_TRIAL] != 0.0, int(C[S.C_TWO_TRIAL]) == RULE_SECOND_SUCCESS
     zeta[0] = zeta[1] = mp.zeta
     switched = False
     mem = ac_mem(0.0)
@@ -131,8 +131,8 @@ def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
     checking = False  # the two-trial rules' second trial: exploration and ICO learning off
     n_rec = rec.shape[0]
     while trial < max_trials:
-        ico_act = ico_on and trial >= P[L.ICO_START]
-        ac_active = ac_on and trial >= P[L.AC_START]
+        ico_act = ico_on and trial >= P[S.ICO_START]
+        ac_active = ac_on and trial >= P[S.AC_START]
         if mp.comb == SEQUENTIAL:
             if not switched and not checking and trial >= mp.switch:
                 handover(C, lr.ip.raw, lr.hp.actor_raw, rho, w)
@@ -232,21 +232,21 @@ def rollout(P, C, rho, w, rho0, init, steps, use_ico, use_rl, trace):
     sc = np.empty(4)
     x0 = np.zeros(1)
     x, xd, th, thd = init[0], 0.0, init[1], 0.0
-    dt = C[L.C_DT]
+    dt = C[S.C_DT]
     pl = plant_params(C)
     for i in range(steps + 1):
         observe(x, xd, th, thd, C, raw, sc)
-        x0[0] = reflex(x, th, C[L.C_REF_X], C[L.C_REF_TH])
-        o_ico = ico_output(rho0, x0, rho, raw if P[L.ICO_RAW] != 0.0 else sc)
-        o_rl = actor_output(0.0, w, raw if P[L.ACTOR_RAW] != 0.0 else sc)
-        F = C[L.C_GAIN] * mix(o_ico, o_rl, use_ico, use_rl, P[L.ZETA], P[L.ZETA_ALONE] != 0.0)
+        x0[0] = reflex(x, th, C[S.C_REF_X], C[S.C_REF_TH])
+        o_ico = ico_output(rho0, x0, rho, raw if P[S.ICO_RAW] != 0.0 else sc)
+        o_rl = actor_output(0.0, w, raw if P[S.ACTOR_RAW] != 0.0 else sc)
+        F = C[S.C_GAIN] * mix(o_ico, o_rl, use_ico, use_rl, P[S.ZETA], P[S.ZETA_ALONE] != 0.0)
         trace[i, 0] = i * dt
         trace[i, 1] = x
         trace[i, 2] = xd
         trace[i, 3] = th
         trace[i, 4] = thd
         trace[i, 5] = F
-        if i == steps or (i > 0 and failed(x, th, C[L.C_X_LIM], C[L.C_TH_LIM])):
+        if i == steps or (i > 0 and failed(x, th, C[S.C_X_LIM], C[S.C_TH_LIM])):
             trace[i, 5] = 0.0
             return i
         x, xd, th, thd, _, _, _ = step(x, xd, th, thd, F, pl, True)

@@ -24,18 +24,18 @@ from collections import namedtuple
 import numpy as np
 from numba import literally, njit
 
-from ... import params as L
+from ... import slots as S
 from ...core.critic import CriticGrid, critic_update, n_bases, scratch_size
 from ...core.ico import Reflexes
 from ...core.learners import AcBufs, AcMem, Critic, ac_act, ac_begin, ac_learn, ac_learn_deferred, ico_act, ico_learn, mixer_out
 from ...core.noise import DRAW_SUM12, STREAM_EXPLORATION, box_muller, stream_key, sum12, uniform_pair
 from ...core.td import TIMING_PROGRAM
-from ...params import ac_params, ico_params, mixer_params
+from ...packing import ac_params, ico_params, mixer_params
 from ...simd import lanes
 from ...simd.borrow import borrowed, static_counts, static_offsets
 from ...simd.generic import put_weight, weight
 from ..common import RUNNING
-from .dynamics import plant_params, reflex, scale, step, trial_result
+from .dynamics import RULE_SECOND_SUCCESS, plant_params, reflex, scale, step, trial_result
 from .kernel import REC_RHO, REC_STEPS, REC_W, REC_ZETA, Results, initial_velocities
 
 W = lanes.WIDTH
@@ -43,9 +43,9 @@ W = lanes.WIDTH
 
 def eligible(P, counts, code, rho0):
     """Whether run_lanes covers this configuration (else use kernel.run_many)."""
-    return (code != 0 and len(counts) == 4 and P[L.ICO_START] == 0.0 and P[L.AC_START] == 0.0
-            and len(rho0) == 1 and P[L.COMB] == 0.0  # the parallel combination only
-            and P[L.ADD_BASES] == 0.0)  # per-run basis counts: one run at a time
+    return (code != 0 and len(counts) == 4 and P[S.ICO_START] == 0.0 and P[S.AC_START] == 0.0
+            and len(rho0) == 1 and P[S.COMB] == 0.0  # the parallel combination only
+            and P[S.ADD_BASES] == 0.0)  # per-run basis counts: one run at a time
 
 
 # The four lanes' scratch: the critic's weights (a row per basis, a lane per run), the
@@ -104,10 +104,10 @@ def _consts(P, C, counts, Mb):
     # buffers are swapped rather than copied. It runs before v is next read: the next value of
     # x', or a new trial's first value, or a new run's v = 0.
     deferred = hp.prune == 0.0 and not program
-    return LaneConsts(plant_params(C), C[L.C_GAIN], C[L.C_REF_X], C[L.C_REF_TH], C[L.C_R_X], C[L.C_R_XD], C[L.C_R_TH], C[L.C_R_THD],
-                      C[L.C_CLIP] != 0.0, int(C[L.C_MAX_STEPS]), int(C[L.C_MAX_TRIALS]), P[L.ICO_ON] != 0.0,
-                      P[L.AC_ON] != 0.0, ico_params(P), hp, mixer_params(P), C[L.C_TWO_TRIAL] != 0.0,
-                      int(C[L.C_TWO_TRIAL]) == L.RULE_SECOND_SUCCESS, program, deferred, n_kept)
+    return LaneConsts(plant_params(C), C[S.C_GAIN], C[S.C_REF_X], C[S.C_REF_TH], C[S.C_R_X], C[S.C_R_XD], C[S.C_R_TH], C[S.C_R_THD],
+                      C[S.C_CLIP] != 0.0, int(C[S.C_MAX_STEPS]), int(C[S.C_MAX_TRIALS]), P[S.ICO_ON] != 0.0,
+                      P[S.AC_ON] != 0.0, ico_params(P), hp, mixer_params(P), C[S.C_TWO_TRIAL] != 0.0,
+                      int(C[S.C_TWO_TRIAL]) == RULE_SECOND_SUCCESS, program, deferred, n_kept)
 
 
 @njit(cache=True, inline="always")

@@ -5,7 +5,7 @@ from sensor_msgs.msg import JointState
 from ...nodes import topics
 from ...nodes.messages import Template
 from ...nodes.sim_node import SimNode
-from ...params import DT
+from ...packing import DT
 
 
 class CartPoleSimNode(SimNode):

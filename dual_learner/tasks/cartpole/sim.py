@@ -3,10 +3,10 @@ import math
 
 import numpy as np
 
-from ... import params as L
-from ...params import pack, pack_vector
+from ... import slots as S
+from ...packing import pack, pack_vector
 from ..common import Observation, SimRole
-from .dynamics import pack_plant, plant_params, reflex, step, trial_result
+from .dynamics import RULE_SECOND_SUCCESS, pack_plant, plant_params, reflex, step, trial_result
 from .kernel import initial_velocities, observe
 from .kernel import input_scales as _scales
 
@@ -21,10 +21,10 @@ class CartPoleSim(SimRole):
         self.plant = plant_params(self.C)
         self.seed = cfg["cartpole_sim"]["seed"]
         self.run = cfg["cartpole_sim"]["run"]
-        self.max_steps = int(self.C[L.C_MAX_STEPS])
-        self.max_trials = int(self.C[L.C_MAX_TRIALS])
-        self.two_trial = self.C[L.C_TWO_TRIAL] != 0.0
-        self.for_good = int(self.C[L.C_TWO_TRIAL]) == L.RULE_SECOND_SUCCESS
+        self.max_steps = int(self.C[S.C_MAX_STEPS])
+        self.max_trials = int(self.C[S.C_MAX_TRIALS])
+        self.two_trial = self.C[S.C_TWO_TRIAL] != 0.0
+        self.for_good = int(self.C[S.C_TWO_TRIAL]) == RULE_SECOND_SUCCESS
         self.total = 0
         self.trial = 0
         self.checking = False
@@ -36,7 +36,7 @@ class CartPoleSim(SimRole):
     def _start_trial(self):
         xd, thd = initial_velocities(self.C, self.seed, self.run, self.trial)
         self.obs_trial = self.trial  # the trial's index on all its observations, the last included
-        self.state = (self.C[L.C_INIT_X], xd, self.C[L.C_INIT_TH], thd)
+        self.state = (self.C[S.C_INIT_X], xd, self.C[S.C_INIT_TH], thd)
         self.steps = 0
         self.reward = 0.0
         self.first = True
@@ -47,12 +47,12 @@ class CartPoleSim(SimRole):
         raw, sc = np.empty(4), np.empty(4)
         x, xd, th, thd = self.state
         observe(x, xd, th, thd, self.C, raw, sc)
-        x0 = np.array([reflex(x, th, self.C[L.C_REF_X], self.C[L.C_REF_TH])])
+        x0 = np.array([reflex(x, th, self.C[S.C_REF_X], self.C[S.C_REF_TH])])
         return Observation(raw, sc, x0, self.reward, self.first, self.terminal, self.last, self.checking,
                            self.obs_trial, self.total)
 
     def force(self, o_com):
-        return self.C[L.C_GAIN] * o_com
+        return self.C[S.C_GAIN] * o_com
 
     def step(self, o_com):
         """Apply the command; returns the trial summary when the trial ended, else None.

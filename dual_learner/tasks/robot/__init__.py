@@ -2,7 +2,7 @@
 from ..task import Task
 
 TASK = Task(
-    name="robot", section="robot_sim", schema="dual_learner.tasks.robot.schema",
+    name="robot", section="robot_sim", sections="dual_learner.tasks.robot.sections",
     sim="dual_learner.tasks.robot.sim:RobotSim", node="dual_learner.tasks.robot.node:make",
     batch="dual_learner.tasks.robot.batch", inputs="dual_learner.tasks.robot.sim:input_scales",
     experiments="dual_learner.tasks.robot.experiments", plots="dual_learner.tasks.robot.plots",

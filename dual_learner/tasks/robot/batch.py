@@ -1,8 +1,8 @@
 """The robot's learning runs (Sec. 5.2) as the batch engine's Jobs."""
 import numpy as np
 
-from ...engine.sweep import Chunk, Job, run_jobs
-from ...params import pack, pack_world
+from ...engine.jobs import Chunk, Job, run_jobs
+from ...packing import pack, pack_world
 from .kernel import R_COLS, RobotResults, run_many_robot
 
 

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from ... import params as L
-from ...params import pack_world
+from ... import slots as S
+from ...packing import pack_world
 from ..common import Observation
 from . import world as R
 from .trials import RobotTrials
@@ -52,7 +52,7 @@ class BaseBridge:
     # -- the world --------------------------------------------------------------------------------
     def move(self, which, x, y):
         """The goal (`goal`) or the avoided object (`blue`) moved to (x, y) in the odom frame."""
-        ix, iy = (L.W_GX, L.W_GY) if which == "goal" else (L.W_BX, L.W_BY)
+        ix, iy = (S.W_GX, S.W_GY) if which == "goal" else (S.W_BX, S.W_BY)
         self.W[ix], self.W[iy] = float(x), float(y)
 
     def sense(self, pose):
@@ -72,13 +72,13 @@ class BaseBridge:
         base's limits; (0, 0) for a non-finite u. Returns (v, omega, finite)."""
         if not math.isfinite(u):
             return 0.0, 0.0, False
-        v, om = R.drive(u, self.W[L.W_SPEED], self.W[L.W_BASE], self.W[L.W_UCLIP])
+        v, om = R.drive(u, self.W[S.W_SPEED], self.W[S.W_BASE], self.W[S.W_UCLIP])
         return (min(self.max_linear, max(-self.max_linear, v)), min(self.max_angular, max(-self.max_angular, om)),
                 True)
 
     # -- between trials ---------------------------------------------------------------------------
     def at_start(self, pose):
-        return math.hypot(pose[0] - self.W[L.W_SX], pose[1] - self.W[L.W_SY]) <= self.reset_tolerance
+        return math.hypot(pose[0] - self.W[S.W_SX], pose[1] - self.W[S.W_SY]) <= self.reset_tolerance
 
     def reset_done(self, pose):
         """The base shows the start position after a reset: the next trial's heading is chosen (a
@@ -122,9 +122,9 @@ class BaseBridge:
             self.total += 1
             self.steps += 1
             end = R.trial_end(D[0], D[1], self.at_wall(pose, scan_min), self.steps, self.max_steps,
-                              self.W[L.W_RESET_D])
-            reward = R.reward_step(D[0], D[1], self.D_prev[0], self.D_prev[1], self.W[L.W_REWARD_D],
-                                   int(self.W[L.W_REWARD_MODE]))
+                              self.W[S.W_RESET_D])
+            reward = R.reward_step(D[0], D[1], self.D_prev[0], self.D_prev[1], self.W[S.W_REWARD_D],
+                                   int(self.W[S.W_REWARD_MODE]))
             terminal = bool(R.terminal_end(end))
             if end != R.END_NONE:
                 last = True

@@ -6,8 +6,8 @@ import time
 
 import numpy as np
 
-from ...engine.sweep import LAST_SWEEP, atomic_json, atomic_save, run_jobs
-from ...params import W_MAX_STEPS, pack, pack_world
+from ...engine.jobs import LAST_SWEEP, atomic_json, atomic_save, run_jobs
+from ...packing import W_MAX_STEPS, pack, pack_world
 from ...provenance import finish, footer, now, provenance, write_params
 from ...stats import orderings, quartiles, share
 from ..common import LEARNERS, STATUS_NAMES, SUCCESS, SweepSummary, learner_cfg

@@ -7,12 +7,12 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from ... import params as L
+from ... import slots as S
 from ...core.critic import n_bases, scratch_size
 from ...core.learners import AcBufs, Critic, Gates, Learners, StepBufs, ac_mem, decay_scale, learners_act, learners_begin, learners_learn
 from ...core.mixer import ADAPTIVE, SEQUENTIAL, ico_to_actor
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, stream_key, uniform_pair
-from ...params import ac_params, ico_params, mixer_params
+from ...packing import ac_params, ico_params, mixer_params
 from ..common import DIVERGED, RUNNING, TRIAL_LIMIT, Learned
 from .world import (
     END_GOAL,
@@ -45,16 +45,16 @@ T_COLS = 7
 @njit(cache=True, inline="always")
 def sense(x, y, a, W, raw, sc, x0):
     """phi_G, phi_B [rad] into raw, phi / pi into sc, the two reflexes into x0; returns (D_G, D_B)."""
-    pg = bearing(x, y, a, W[L.W_GX], W[L.W_GY])
-    pb = bearing(x, y, a, W[L.W_BX], W[L.W_BY])
-    dg = proximity(x, y, W[L.W_GX], W[L.W_GY], W[L.W_SENSE])
-    db = proximity(x, y, W[L.W_BX], W[L.W_BY], W[L.W_SENSE])
+    pg = bearing(x, y, a, W[S.W_GX], W[S.W_GY])
+    pb = bearing(x, y, a, W[S.W_BX], W[S.W_BY])
+    dg = proximity(x, y, W[S.W_GX], W[S.W_GY], W[S.W_SENSE])
+    db = proximity(x, y, W[S.W_BX], W[S.W_BY], W[S.W_SENSE])
     raw[0] = pg
     raw[1] = pb
     sc[0] = pg / math.pi
     sc[1] = pb / math.pi
-    x0[0] = reflex_of(pg, dg, W[L.W_REWARD_D], W[L.W_REFLEX_GAIN])
-    x0[1] = reflex_of(pb, db, W[L.W_REWARD_D], W[L.W_REFLEX_GAIN])
+    x0[0] = reflex_of(pg, dg, W[S.W_REWARD_D], W[S.W_REFLEX_GAIN])
+    x0[1] = reflex_of(pb, db, W[S.W_REWARD_D], W[S.W_REFLEX_GAIN])
     return dg, db
 
 
@@ -75,7 +75,7 @@ def trace_row(trace, steps, dt, x, y, a, raw, u):
 def start_heading(W, seed, run, trial):
     """A learning trial's start heading, uniform within +-heading_range of the mean."""
     u1, _ = uniform_pair(stream_key(seed, run, STREAM_INITIAL), trial)
-    return W[L.W_HEAD] + W[L.W_HRANGE] * (2.0 * u1 - 1.0)
+    return W[S.W_HEAD] + W[S.W_HRANGE] * (2.0 * u1 - 1.0)
 
 
 @njit(cache=True, nogil=True)
@@ -87,12 +87,12 @@ def robot_trial(P, W, lr, g, b, obs, key, heading, state, trace):
     terminal step with positive reward (a goal arrival, which lowers the exploration)."""
     total, mem = state
     raw, sc = obs
-    dt = P[L.DT]
-    speed, base, uclip, half, radius = W[L.W_SPEED], W[L.W_BASE], W[L.W_UCLIP], W[L.W_HALF], W[L.W_RADIUS]
-    max_steps = int(W[L.W_MAX_STEPS])
-    x, y, a = W[L.W_SX], W[L.W_SY], heading
+    dt = P[S.DT]
+    speed, base, uclip, half, radius = W[S.W_SPEED], W[S.W_BASE], W[S.W_UCLIP], W[S.W_HALF], W[S.W_RADIUS]
+    max_steps = int(W[S.W_MAX_STEPS])
+    x, y, a = W[S.W_SX], W[S.W_SY], heading
     dg_prev, db_prev = sense(x, y, a, W, raw, sc, b.x0)
-    reward_mode = int(W[L.W_REWARD_MODE])
+    reward_mode = int(W[S.W_REWARD_MODE])
     mem = learners_begin(lr, g, b, obs, mem)
     steps = 0
     end = END_NONE
@@ -108,8 +108,8 @@ def robot_trial(P, W, lr, g, b, obs, key, heading, state, trace):
         total += 1
         steps += 1
         dg, db = sense(x, y, a, W, raw, sc, b.x0_n)
-        end = trial_end(dg, db, touches_wall(x, y, half, radius), steps, max_steps, W[L.W_RESET_D])
-        R = reward_step(dg, db, dg_prev, db_prev, W[L.W_REWARD_D], reward_mode)
+        end = trial_end(dg, db, touches_wall(x, y, half, radius), steps, max_steps, W[S.W_RESET_D])
+        R = reward_step(dg, db, dg_prev, db_prev, W[S.W_REWARD_D], reward_mode)
         dg_prev, db_prev = dg, db
         terminal = terminal_end(end)
         arrived = terminal and R > 0.0
@@ -125,7 +125,7 @@ def gates(P, mp, ico_act, ac_active, check, arrivals):
     """A trial's gates (core.learners.Gates): in a check trial exploration and ICO learning are off
     and the actor-critic learns only if learn_in_check; the exploration decays with the arrivals."""
     return Gates(ico_act, ac_active, mp.comb == ADAPTIVE and ico_act and ac_active, not check,
-                 (not check) or P[L.LEARN_CHECK] != 0.0, 0.0 if check else decay_scale(arrivals, P[L.DECAY]))
+                 (not check) or P[S.LEARN_CHECK] != 0.0, 0.0 if check else decay_scale(arrivals, P[S.DECAY]))
 
 
 @njit(cache=True, inline="always")
@@ -160,10 +160,10 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
     b, obs = make_bufs(grid.centres.shape[0], grid.counts)
     no_trace = np.empty((0, 7))
     key = stream_key(seed, run, STREAM_EXPLORATION)
-    ico_on, ac_on = P[L.ICO_ON] != 0.0, P[L.AC_ON] != 0.0
-    check_after, test, need = int(W[L.W_CHECK_AFTER]), int(W[L.W_SUCCESS_TEST]), int(W[L.W_STREAK])
+    ico_on, ac_on = P[S.ICO_ON] != 0.0, P[S.AC_ON] != 0.0
+    check_after, test, need = int(W[S.W_CHECK_AFTER]), int(W[S.W_SUCCESS_TEST]), int(W[S.W_STREAK])
     streak = 0
-    max_trials = int(W[L.W_MAX_TRIALS])
+    max_trials = int(W[S.W_MAX_TRIALS])
     n_rec = rec.shape[0]
     # Typed int64 and boolean from the start, not as literals: numba compiles robot_trial once per
     # literal it sees (also for the literal types of an unfinished inference), about 27 s each.
@@ -176,15 +176,15 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
     trial = 0
     mp = lr.mp
     comb, switch = mp.comb, mp.switch
-    zeta[0] = zeta[1] = P[L.ZETA]
+    zeta[0] = zeta[1] = P[S.ZETA]
     switched = False
     while trial < max_trials:
-        ico_act = ico_on and n_all >= P[L.ICO_START]
-        ac_active = ac_on and n_all >= P[L.AC_START]
+        ico_act = ico_on and n_all >= P[S.ICO_START]
+        ac_active = ac_on and n_all >= P[S.AC_START]
         if comb == SEQUENTIAL:
             if n_all >= switch and not switched:
                 # ICO's weights become the actor's (inputs phi, or phi / pi); the actor-critic goes on alone.
-                ico_to_actor(rho, input_scales(P[L.ICO_RAW] != 0.0), input_scales(P[L.ACTOR_RAW] != 0.0), w)
+                ico_to_actor(rho, input_scales(P[S.ICO_RAW] != 0.0), input_scales(P[S.ACTOR_RAW] != 0.0), w)
                 switched = True
             ico_act = ico_act and not switched
             ac_active = ac_active and switched
@@ -203,11 +203,11 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
         if not bad and checks_next:
             passed = 0
             for j in range(checks.shape[0]):
-                ico_act = ico_on and n_all >= P[L.ICO_START] and not (comb == SEQUENTIAL and switched)
-                ac_active = ac_on and n_all >= P[L.AC_START] and not (comb == SEQUENTIAL and not switched)
+                ico_act = ico_on and n_all >= P[S.ICO_START] and not (comb == SEQUENTIAL and switched)
+                ac_active = ac_on and n_all >= P[S.AC_START] and not (comb == SEQUENTIAL and not switched)
                 c_end, _, total, mem, _ = robot_trial(
                     P, W, lr, gates(P, mp, ico_act, ac_active, checking, arrivals), b, obs, key,
-                    W[L.W_HEAD] + checks[j], (total, mem), no_trace)
+                    W[S.W_HEAD] + checks[j], (total, mem), no_trace)
                 n_all += 1
                 if c_end != END_GOAL:
                     break
@@ -226,7 +226,7 @@ def run_robot(P, W, checks, grid, refl, seed, run, learned, rec):
                 r[R_ZETA + k] = zeta[k]
         if bad:
             return DIVERGED, first_pass, total, trial, arrivals
-        status = run_status(first_pass, W[L.W_STOP] != 0.0, trial, max_trials)
+        status = run_status(first_pass, W[S.W_STOP] != 0.0, trial, max_trials)
         if status != RUNNING:
             return status, first_pass, total, trial, arrivals
     return TRIAL_LIMIT, first_pass, total, trial, arrivals
@@ -251,8 +251,8 @@ def rollout_robot(P, W, grid, refl, rho, w, heading, use_ico, use_rl, trace):
     """Fixed weights, no exploration, no learning (Figs. 17-20): one trial from the start at
     `heading` [rad]; trace receives the path. Returns (end, steps)."""
     Q = P.copy()
-    Q[L.LEARN_CHECK] = 0.0
-    learned = Learned(rho.copy(), w.copy(), np.zeros(n_bases(grid.counts)), np.full(2, P[L.ZETA]))
+    Q[S.LEARN_CHECK] = 0.0
+    learned = Learned(rho.copy(), w.copy(), np.zeros(n_bases(grid.counts)), np.full(2, P[S.ZETA]))
     lr = learners_of(Q, grid, refl, learned)
     b, obs = make_bufs(grid.centres.shape[0], grid.counts)
     g = gates(Q, lr.mp, use_ico, use_rl, np.bool_(True), np.int64(0))

@@ -21,7 +21,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Trigger
 
-from ... import params as L
+from ... import slots as S
 from ...nodes import topics
 from ...nodes.messages import Template
 from ...nodes.parameters import ParamError, SchemaNode
@@ -148,10 +148,10 @@ class RobotBaseNode(SchemaNode):
         W = self.sim.W
         heading = start_heading(W, self.cfg["robot_sim"]["seed"], self.cfg["robot_sim"]["run"], self.resets)
         self.resets += 1
-        self.sim.place(W[L.W_SX], W[L.W_SY], heading)
+        self.sim.place(W[S.W_SX], W[S.W_SY], heading)
         self.v = self.om = 0.0
         resp.success = True
-        resp.message = f"at ({W[L.W_SX]:.3f}, {W[L.W_SY]:.3f}), heading {math.degrees(heading):.1f} deg"
+        resp.message = f"at ({W[S.W_SX]:.3f}, {W[S.W_SY]:.3f}), heading {math.degrees(heading):.1f} deg"
         self.get_logger().info("reset: placed " + resp.message)
         return resp
 

@@ -3,8 +3,8 @@ import math
 
 import numpy as np
 
-from ... import params as L
-from ...params import pack
+from ... import slots as S
+from ...packing import pack
 from ..common import Observation
 from .trials import RobotTrials
 
@@ -20,7 +20,7 @@ class RobotSim:
     def __init__(self, cfg):
         import pymunk
 
-        from ...params import pack_world
+        from ...packing import pack_world
         from . import world as R
         self.R = R
         self.cfg = cfg
@@ -30,7 +30,7 @@ class RobotSim:
         self.W, self.checks = pack_world(cfg)
         self.dt = c["dt"]
         self.ir_range = c["ir_range"]
-        self.max_steps = int(self.W[L.W_MAX_STEPS])
+        self.max_steps = int(self.W[S.W_MAX_STEPS])
         self.space = pymunk.Space()
         half = 0.5 * c["arena_size"]
         corners = [(-half, -half), (half, -half), (half, half), (-half, half)]
@@ -62,7 +62,7 @@ class RobotSim:
 
     def _start_trial(self):
         heading = self.trials.next_heading()
-        self.place(self.W[L.W_SX], self.W[L.W_SY], heading)
+        self.place(self.W[S.W_SX], self.W[S.W_SY], heading)
         self.heading0 = heading
         self.obs_trial = self.trial
         self.steps = 0
@@ -90,7 +90,7 @@ class RobotSim:
     def velocity(self, u):
         """(forward speed, yaw rate) for the command u."""
         W = self.W
-        return self.R.drive(u, W[L.W_SPEED], W[L.W_BASE], W[L.W_UCLIP])
+        return self.R.drive(u, W[S.W_SPEED], W[S.W_BASE], W[S.W_UCLIP])
 
     def move(self, v, om):
         """One step of dt at forward speed v and yaw rate om (pymunk integrates the pose)."""
@@ -144,8 +144,8 @@ class RobotSim:
         dg_prev, db_prev = self.D
         self._sense()
         dg, db = self.D
-        end = R.trial_end(dg, db, self.touching_wall(), self.steps, self.max_steps, W[L.W_RESET_D])
-        self.reward = R.reward_step(dg, db, dg_prev, db_prev, W[L.W_REWARD_D], int(W[L.W_REWARD_MODE]))
+        end = R.trial_end(dg, db, self.touching_wall(), self.steps, self.max_steps, W[S.W_RESET_D])
+        self.reward = R.reward_step(dg, db, dg_prev, db_prev, W[S.W_REWARD_D], int(W[S.W_REWARD_MODE]))
         self.terminal = bool(R.terminal_end(end))
         if end == R.END_NONE:
             return None

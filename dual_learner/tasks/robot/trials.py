@@ -4,7 +4,7 @@ trial's summary and the run's status. robot_sim's role (sim.py) and the base bri
 their trials with it; the batch kernel (kernel.run_robot) applies the same world rules."""
 import math
 
-from ... import params as L
+from ... import slots as S
 from ..common import RUNNING, STATUS_NAMES
 from . import world as R
 
@@ -30,7 +30,7 @@ class RobotTrials:
         success test runs, else a learning trial's drawn one (kernel.start_heading)."""
         from .kernel import start_heading
         self.checking = bool(self.queue)
-        return (self.W[L.W_HEAD] + self.queue[0] if self.checking
+        return (self.W[S.W_HEAD] + self.queue[0] if self.checking
                 else start_heading(self.W, self.seed, self.run, self.learning))
 
     def end(self, end, steps, heading, total):
@@ -49,8 +49,8 @@ class RobotTrials:
             self.learning += 1
             passed = self.first_pass
             checks, self.streak, self.first_pass = R.learning_trial_done(
-                end, self.first_pass, self.streak, self.learning, int(self.W[L.W_CHECK_AFTER]),
-                int(self.W[L.W_SUCCESS_TEST]), int(self.W[L.W_STREAK]))
+                end, self.first_pass, self.streak, self.learning, int(self.W[S.W_CHECK_AFTER]),
+                int(self.W[S.W_SUCCESS_TEST]), int(self.W[S.W_STREAK]))
             if checks:
                 self.queue = list(self.checks)
             if self.first_pass and not passed:

@@ -1,5 +1,5 @@
 """The point mass's parameter section."""
-from dual_learner.schema import SIM_PROTOCOL, ConfigError, _p
+from dual_learner.param_spec import SIM_PROTOCOL, ConfigError, _p
 
 SECTIONS = {
     "point_sim": SIM_PROTOCOL + [

@@ -1,6 +1,6 @@
 """A parameter's description (its type, range, meaning and packed slot) and the simulator-node
 protocol every task's simulator section begins with. The task folders describe their own sections
-with these (tasks/<task>/schema.py); config.py assembles the whole schema."""
+with these (tasks/<task>/sections.py); config.py assembles the whole schema."""
 from dataclasses import dataclass
 
 
@@ -19,8 +19,8 @@ class Param:
     lo_open: bool = False
     choices: tuple = ()
     length: int = None  # exact length for arrays, if fixed
-    # Its slot (or, for an array, slots) in the kernels' packed vectors (params.py): P, or the
-    # robot's world vector W for names that begin with W_. None: not packed as it is.
+    # Its slot (or, for an array, slots) in the kernels' packed vectors (packing.py): P, or a
+    # task's plant vector by the name's prefix (config.VECTORS: C_, W_). None: not packed as it is.
     slot: object = None
 
 

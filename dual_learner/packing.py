@@ -25,9 +25,6 @@ FIELDS = {v: packed_fields(v) for v in VECTORS}
 if {"P": P_SLOTS, "C": C_SLOTS, "W": W_SLOTS} != slot_names():
     raise ImportError("dual_learner/slots.py is not the schema's slots: run python -m dual_learner.tools.slots_gen")
 NP, NC, NW = len(P_SLOTS), len(C_SLOTS), len(W_SLOTS)
-# C[S.C_TWO_TRIAL]: cartpole_sim.success_rule.
-RULE_SINGLE, RULE_TWO_TRIAL, RULE_SECOND_SUCCESS = 0, 1, 2
-SUCCESS_RULES = {"single": RULE_SINGLE, "two_trial": RULE_TWO_TRIAL, "second_success": RULE_SECOND_SUCCESS}
 # The codes the kernels read for a string parameter are its index among the schema's choices;
 # the named tables of the core and the tasks list them in that order (test_config checks).
 

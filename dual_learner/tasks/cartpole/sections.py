@@ -1,5 +1,5 @@
 """The cart-pole's sections of the experiment schema (Sec. 5.1), its live parameters and its checks."""
-from ...schema import SIM_PROTOCOL, ConfigError, _p
+from ...param_spec import SIM_PROTOCOL, ConfigError, _p
 
 SECTIONS = {
     "cartpole_sim": SIM_PROTOCOL + [

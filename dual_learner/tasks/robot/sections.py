@@ -2,7 +2,7 @@
 real base), their live parameters and the arena's checks."""
 import math
 
-from ...schema import SIM_PROTOCOL, ConfigError, _p
+from ...param_spec import SIM_PROTOCOL, ConfigError, _p
 
 SECTIONS = {
     "robot_sim": SIM_PROTOCOL + [
