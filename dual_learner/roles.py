@@ -40,6 +40,15 @@ class IcoLearner:
     def rho(self):
         return self.r.rho
 
+    @property
+    def mu(self):
+        """Eq. 2's rate as the next step uses it (P, retuned live)."""
+        return self.P[slots.MU]
+
+    @property
+    def thresh(self):
+        return self.P[slots.THRESH]
+
     def retune(self, cfg):
         """Live parameters (config.LIVE) from the next step on: the compiled step reads P."""
         self.P[:] = pack(cfg).P
