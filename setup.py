@@ -23,7 +23,10 @@ setup(
         "ros": ["ros-rclpy", "ros-std-msgs", "ros-sensor-msgs", "ros-geometry-msgs", "ros-nav-msgs",
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
-        "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow", "dask[distributed]", "dask-jobqueue"],
+        "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow", "dask[distributed]", "dask-jobqueue",
+                 "gymnasium"],
+        # dual_learner.gym: the paper's plants as Gymnasium environments.
+        "gym": ["gymnasium"],
         # dual-learner sweep writes its table as Parquet; docs/SWEEPS.md opens it with pandas.
         "sweep": ["pyarrow", "pandas"],
         # --dask: sweeps on a LocalCluster or a running scheduler.

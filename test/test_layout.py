@@ -94,7 +94,7 @@ LAYERS = [
     {"roles"},
     {"nodes"},
     {"task(nodes)"},
-    {"sweep_file", "paper", "warm", "report", "launching", "tools", "cli", "dual_learner"},
+    {"sweep_file", "paper", "warm", "report", "launching", "tools", "cli", "gym", "dual_learner"},
 ]
 
 

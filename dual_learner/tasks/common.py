@@ -94,3 +94,16 @@ class SweepSummary:
     def bar(self, r):
         """(the plotted success [%] of one result, its axis label)."""
         return 100 * r["success_rate"], "success rate [%]"
+
+
+class RunDraws:
+    """A Gymnasium environment's run and trial (its task's gym_env): reset(seed=r) starts run r of
+    the file's seed, and every reset after it the next trial, so the environment draws what the
+    batch engine draws for that run's trials."""
+
+    def _next_trial(self, seed):
+        if seed is not None:
+            self.run, self.trial = int(seed), 0
+        else:
+            self.trial += 1
+        return self.run, self.trial

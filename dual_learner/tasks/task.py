@@ -40,6 +40,8 @@ class Task:
     add_bases: bool = False  # its kernel runs actor_critic.add_bases
     nodes: dict = field(default_factory=dict)  # its other nodes: executable -> "module:name"
     commands: str = ""    # a light module with COMMANDS (dual_learner.commands.Command) and show(name, summary)
+    env: str = ""         # its Gymnasium environment: a gymnasium.Env taking the Config ("module:Class")
+    env_id: str = ""      # and its id in Gymnasium's registry (dual_learner.gym registers it)
 
     def load(self, part):
         """One of its parts (a field's name), imported."""

@@ -7,4 +7,5 @@ TASK = Task(
     batch="dual_learner.tasks.cartpole.batch", inputs="dual_learner.tasks.cartpole.sim:input_scales",
     experiments="dual_learner.tasks.cartpole.experiments", plots="dual_learner.tasks.cartpole.plots",
     weights=("rho_x", "rho_xd", "rho_th", "rho_thd", "w_x", "w_xd", "w_th", "w_thd"),
-    chunk=200, runs=5, executable="cartpole_sim", add_bases=True, commands="dual_learner.tasks.cartpole.commands")
+    chunk=200, runs=5, executable="cartpole_sim", add_bases=True, commands="dual_learner.tasks.cartpole.commands",
+    env="dual_learner.tasks.cartpole.gym_env:CartPoleEnv", env_id="dual_learner/CartPole-v0")

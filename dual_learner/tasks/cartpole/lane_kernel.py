@@ -288,6 +288,8 @@ def _step(c, grid, refl, sc, st, starting, pending, g_pend):
         # Eq. 2 where the rule lets it learn, outside two-trial checks.
         ico_learn(ip, refl, rhoA, z, (x0,), (x0n,), lanes.where(notcheck, stepping, 0.0))
     sc = LaneScratch(vL, e_old, e_new, e_tmp, f_old, f_new, f_tmp, f_pend, rhoA, wA, ist, keys)
+    # eps, sigma and the draw live within a step: not carried to the next (fewer values in registers).
+    mem = AcMem(mem.V, mem.inv_z, mem.e_filt, mem.s, zero, zero, zero)
     st = LaneState(x, xd, th, thd, s0, s1, s2, s3, x0n, mem, explore, notcheck, active, seen)
     return sc, st, stepping, fail, fin, pending, g_pend
 

@@ -8,4 +8,5 @@ TASK = Task(
     experiments="dual_learner.tasks.robot.experiments", plots="dual_learner.tasks.robot.plots",
     weights=("rho_G", "rho_B", "w_G", "w_B"), chunk=5, runs=50, executable="robot_sim",
     nodes={"base_bridge": "dual_learner.tasks.robot.bridge_node:BaseBridgeNode"},
+    env="dual_learner.tasks.robot.gym_env:MobileRobotEnv", env_id="dual_learner/MobileRobot-v0",
     commands="dual_learner.tasks.robot.commands")
