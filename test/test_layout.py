@@ -146,3 +146,22 @@ def test_only_the_registry_and_each_task_folder_name_a_task():
         here, there = mod.split("."), name.split(".")
         if len(there) > 2 and there[1] == "tasks" and there[2] not in ("task", "common"):
             assert len(here) > 2 and here[1] == "tasks" and here[2] == there[2], f"{mod} imports {name}"
+
+
+def test_no_step_function_takes_more_than_ten_parameters():
+    """The learners' steps take records (core/learners.py): no function of core/, the kernels or
+    roles.py takes more than ten parameters or runs over 80 lines (issue 39 had 10 and 2)."""
+    import glob
+    files = (glob.glob(os.path.join(PKG, "core", "*.py")) + glob.glob(os.path.join(PKG, "tasks", "*", "kernel*.py"))
+             + glob.glob(os.path.join(PKG, "tasks", "*", "lane_kernel.py")) + [os.path.join(PKG, "roles.py")])
+    many, long_ = [], []
+    for path in files:
+        for node in ast.walk(ast.parse(open(path).read())):
+            if isinstance(node, ast.FunctionDef):
+                a = node.args
+                n = len(a.posonlyargs) + len(a.args) + len(a.kwonlyargs) - int(bool(a.args) and a.args[0].arg == "self")
+                if n > 10:
+                    many.append((os.path.relpath(path, ROOT), node.name, n))
+                if node.end_lineno - node.lineno + 1 > 80:
+                    long_.append((os.path.relpath(path, ROOT), node.name, node.end_lineno - node.lineno + 1))
+    assert len(files) >= 12 and not many and not long_, (many, long_)
