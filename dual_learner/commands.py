@@ -53,3 +53,17 @@ def fmt(v, spec=".1f"):
 
 def weights(v):
     return "(" + ", ".join(f"{x:.3g}" for x in v) + ")"
+
+
+def run_line(ln, s):
+    """One learner's line of a single run's summary (fig8, fig12, fig15): status, trials, the first
+    passed success test, the final weights and when they settled."""
+    conv = s.get("converged_after")
+    extra = f"  weights settle after trial {conv['trial']}" if conv else ""
+    if "final_rho" in s:
+        final = f"rho {weights(s['final_rho'])}  w {weights(s['final_w'])}"
+    else:
+        final = "final " + ", ".join(f"{k} {v:.3g}" for k, v in s["final"].items())
+    first = s.get("first_success_trial")
+    when = f" (success test first passed after {first})" if first else ""
+    return f"  {ln:18s} {s['status']:11s} {s['trials']:5d} trials{when}  {final}{extra}"

@@ -2,7 +2,7 @@
 summaries. Light: each command imports the experiments when it runs."""
 import os
 
-from ...commands import Command, combination_option, dask_option, fmt, learners_option, positive, weights
+from ...commands import Command, combination_option, dask_option, fmt, learners_option, positive, run_line
 
 
 def _ex():
@@ -92,10 +92,7 @@ def show(name, summary):
                       f"{fmt(s['mean_trials_to_success'])}")
     elif name in ("fig8", "fig12"):
         for ln, s in summary.get("learners", summary.get("orders", {})).items():
-            conv = s.get("converged_after")
-            extra = f"  weights settle after trial {conv['trial']}" if conv else ""
-            print(f"  {ln:18s} {s['status']:11s} {s['trials']:5d} trials  rho {weights(s['final_rho'])}  "
-                  f"w {weights(s['final_w'])}{extra}")
+            print(run_line(ln, s))
     elif name == "fig9":
         for key, c in summary["cases"].items():
             end = ("balanced for the whole run" if c["balanced"] else

@@ -1,6 +1,6 @@
 """The robot's subcommands of `dual-learner` (Figs. 13-20) and their printed summaries. Light:
 each command imports the experiments when it runs."""
-from ...commands import Command, combination_option, dask_option, fmt, learners_option, positive, weights
+from ...commands import Command, combination_option, dask_option, fmt, learners_option, positive, run_line
 
 # The default preset: the one that comes closest to Fig. 14 (docs/REPORT.md).
 PRESET = "robot_eq5_draw"
@@ -67,15 +67,7 @@ def show(name, summary):
             print(f"  {key}: goal reached: {rates}")
     elif name == "fig15":
         for ln, s in summary["learners"].items():
-            conv = s.get("converged_after")
-            extra = f"  weights settle after trial {conv['trial']}" if conv else ""
-            if "final_rho" in s:
-                final = f"rho {weights(s['final_rho'])}  w {weights(s['final_w'])}"
-            else:
-                final = "final " + ", ".join(f"{k} {v:.3g}" for k, v in s["final"].items())
-            first = s.get("first_success_trial")
-            when = f" (success test first passed after {first})" if first else ""
-            print(f"  {ln:18s} {s['status']:11s} {s['trials']:5d} trials{when}  {final}{extra}")
+            print(run_line(ln, s))
     elif name == "fig13":
         g = summary["geometry"]
         print(f"  arena {g['arena_size_m']} m, start {g['start_m']}, goal {g['goal_m']} (bearing "
