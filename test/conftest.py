@@ -35,12 +35,22 @@ def pytest_sessionstart(session):
     session.config._warm = warm.start(warm.uncached())
 
 
-def pytest_sessionfinish(session):
+def pytest_sessionfinish(session, exitstatus):
     from dual_learner import warm
     warm.stop(getattr(session.config, "_warm", None))
+    session.config._exitstatus = int(exitstatus)
 
 
-ROS_FILES = {"test_graph.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py", "test_bridge_graph.py"}
+@pytest.hookimpl(trylast=True)
+def pytest_unconfigure(config):
+    """The graph tests' harness nodes are parked (tools/harness.py, _Parked): the process leaves
+    without their middleware teardown, once everything else has been reported."""
+    import sys
+    if "dual_learner.tools.harness" in sys.modules:
+        sys.modules["dual_learner.tools.harness"].exit_keeping_parked(getattr(config, "_exitstatus", 1))
+
+
+ROS_FILES = {"test_graph.py", "test_gym_task.py", "test_ros_face.py", "test_robot_graph.py", "test_ros2_run.py", "test_bridge_graph.py"}
 
 
 @pytest.fixture(scope="session")

@@ -6,6 +6,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -267,3 +268,58 @@ def test_the_harness_leaves_no_temporary_folder_unless_a_block_fails(capsys):
             raise RuntimeError("a failing block")
     assert os.path.exists(os.path.join(d, "params.yaml")) and f"logs are kept in {d}" in capsys.readouterr().err
     shutil.rmtree(d)
+
+
+def _graph_nodes(node):
+    return [n for n in node.get_node_names_and_namespaces() if n[0] != "harness"]
+
+
+def test_a_parked_harness_node_is_taken_again_only_once_its_domain_is_empty():
+    # The fixture's graphs park their harness node (tools/harness.py, _Parked). A node of the
+    # stopped graph still in the domain (here a stand-in participant) keeps the parked one from
+    # the next graph; once it has left, the next graph takes a parked node, clean of the last
+    # graph's entities.
+    import rclpy
+
+    from dual_learner.tools import harness
+    ns = "/park_test"
+    a = Graph(PAPER, nodes=[], namespace=ns, park=True).start()
+    a.record("observation", JointState)
+    node_a, dom_a = a.node, a.domain_id
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=dom_a)
+    ghost = rclpy.create_node("ghost", namespace=ns, context=ctx)
+    a.wait_for(lambda: _graph_nodes(node_a), 60, "the stand-in seen")
+    a.stop()
+    b = Graph(PAPER, nodes=[], namespace=ns, park=True)
+    assert b.domain_id != dom_a
+    b.start()
+    node_b = b.node
+    assert node_b is not node_a
+    b.stop()
+    ghost.destroy_node()
+    ctx.try_shutdown()
+    deadline = time.monotonic() + 60
+    while _graph_nodes(node_a) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _graph_nodes(node_a), "the stand-in's departure not seen"
+    c = Graph(PAPER, nodes=[], namespace=ns, park=True).start()
+    assert c.node in (node_a, node_b) and c.domain_id == {node_a: dom_a, node_b: b.domain_id}[c.node]
+    assert c.count_subscribers("observation") == 0 and c.record("trial_summary", String) == []
+    assert c.count_subscribers("trial_summary") == 1
+    c.stop()
+    assert any(e[4] is c.node for e in harness._PARKED.entries)
+
+
+def test_a_process_with_parked_harness_nodes_keeps_the_suites_exit_status(tmp_path):
+    (tmp_path / "test_p.py").write_text(
+        "from dual_learner.tools.harness import Graph\n"
+        f"PAPER = {PAPER!r}\n"
+        "def test_ok():\n"
+        "    Graph(PAPER, nodes=[], park=True).start().stop()\n"
+        "def test_fails():\n"
+        "    assert False, 'a failing test'\n")
+    for k, rc, said in (("test_ok", 0, "1 passed"), ("test_ok or test_fails", 1, "1 failed, 1 passed")):
+        p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "test.conftest", "-k", k, str(tmp_path)],
+                           cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert p.returncode == rc and said in p.stdout, p.stdout + p.stderr

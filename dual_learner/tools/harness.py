@@ -62,6 +62,74 @@ def claim_domain():
 
 
 TEARDOWN_BOUND_S = 30.0  # the longest the harness node's teardown may take (see Graph._shutdown_ros)
+MAX_PARKED = 12  # parked harness nodes kept at most (see _Parked); the oldest beyond it is torn down
+
+
+class _Parked:
+    """The harness nodes of stopped graphs kept alive in this process (Graph(park=True), the test
+    fixture), for a later graph in the same namespace: tearing down a node and its context, once
+    per graph, rarely segfaults inside the middleware (seen once in a CI run, in rclpy's
+    destroy_node of the node handle), and a test process that starts many graphs meets it. A parked
+    node keeps its context, domain and lock; the entities a graph made on it are destroyed at
+    the park. It is taken again only once its graph holds no node but itself: the last graph's
+    nodes leave without the middleware's teardown, so their participants stay in the parked one's
+    discovery until their lease expires, and a graph that counted their publishers would start
+    unconnected. A process with parked nodes leaves by exit_keeping_parked."""
+
+    def __init__(self):
+        self.entries = []  # (namespace, domain_id, lock, ctx, node, executor, baseline), oldest first
+
+    def park(self, entry):
+        self.entries.append(entry)
+        while len(self.entries) > MAX_PARKED:
+            ns, dom, lock, ctx, node, executor, _ = self.entries.pop(0)
+            if _teardown(ctx, node, executor, dom):
+                release_domain(lock)
+
+    def take(self, namespace):
+        for i, e in enumerate(self.entries):
+            ns, node = e[0], e[4]
+            if ns == namespace and not [n for n in node.get_node_names_and_namespaces() if n != ("harness", ns)]:
+                return self.entries.pop(i)
+        return None
+
+
+_PARKED = _Parked()
+
+
+def exit_keeping_parked(status):
+    """Leave the process at once with `status` if harness nodes are parked (no middleware teardown
+    at the interpreter's exit either); else return."""
+    if _PARKED.entries:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+
+
+def _entities(node):
+    return {"publisher": set(node.publishers), "subscription": set(node.subscriptions),
+            "client": set(node.clients), "service": set(node.services), "timer": set(node.timers),
+            "guard_condition": set(node.guards)}
+
+
+def _teardown(ctx, node, executor, domain_id):
+    """A harness node's teardown, bounded: Fast DDS can deadlock while it deletes a writer (its
+    event thread and a listener wait for the participant's discovery mutex; seen once in a
+    loaded CI run; eProsima/Fast-DDS#6502). A teardown that has not ended within
+    TEARDOWN_BOUND_S is left behind in its thread, which keeps the participant alive, and
+    its domain is not to be released. Returns whether the teardown ended."""
+    def down():
+        executor.shutdown()
+        node.destroy_node()
+        ctx.try_shutdown()
+    t = threading.Thread(target=down, daemon=True, name="harness-teardown")
+    t.start()
+    t.join(TEARDOWN_BOUND_S)
+    if t.is_alive():
+        print(f"harness: the middleware's teardown of the harness node did not end within {TEARDOWN_BOUND_S:.0f} s "
+              f"(a Fast DDS deadlock); left behind, ROS domain {domain_id} kept", file=sys.stderr, flush=True)
+        return False
+    return True
 
 
 def release_domain(fd):
@@ -94,11 +162,14 @@ class Recorder(list):
 
 class Graph:
     def __init__(self, params_file, overrides=None, namespace=None, nodes=None, domain_id=None,
-                 installed_prefix=None, log_dir=None, record=None):
+                 installed_prefix=None, log_dir=None, record=None, park=False):
         """params_file: a file, or a list applied in order (an overlay after its base). record: a
         folder (new) into which the `recorder` node writes the run as a rosbag2 bag. log_dir: where
         the nodes' logs and the resolved parameters go; without it a temporary folder, removed when
-        a `with Graph(...)` block ends without an error (kept, and named on stderr, after one)."""
+        a `with Graph(...)` block ends without an error (kept, and named on stderr, after one).
+        park: at its stop the harness's own node is kept for a later graph of this process, and
+        one kept earlier is taken if it can be (_Parked; the process then leaves by
+        exit_keeping_parked)."""
         from .. import config
         cfg = config.load(params_file)
         self._own_dir = log_dir is None
@@ -126,7 +197,11 @@ class Graph:
         if record is not None:
             self.nodes.append("recorder")
         self._domain_lock = None
-        if domain_id is None:
+        self._park = park and domain_id is None
+        self._reused = _PARKED.take(self.namespace) if self._park else None
+        if self._reused is not None:
+            domain_id, self._domain_lock = self._reused[1], self._reused[2]
+        elif domain_id is None:
             domain_id, self._domain_lock = claim_domain()
         self.domain_id = domain_id
         self.installed_prefix = installed_prefix
@@ -223,11 +298,16 @@ class Graph:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-        self._ctx = rclpy.Context()
-        rclpy.init(context=self._ctx, domain_id=self.domain_id)
-        self._node = rclpy.create_node("harness", namespace=self.namespace, context=self._ctx)
-        self._executor = SingleThreadedExecutor(context=self._ctx)
-        self._executor.add_node(self._node)
+        if self._reused is not None:
+            self._ctx, self._node, self._executor, self._baseline = self._reused[3:]
+            self._reused = None
+        else:
+            self._ctx = rclpy.Context()
+            rclpy.init(context=self._ctx, domain_id=self.domain_id)
+            self._node = rclpy.create_node("harness", namespace=self.namespace, context=self._ctx)
+            self._executor = SingleThreadedExecutor(context=self._ctx)
+            self._executor.add_node(self._node)
+            self._baseline = _entities(self._node)
         self._run_summary = None
         from std_msgs.msg import String
 
@@ -240,28 +320,23 @@ class Graph:
         self._run_summary = json.loads(msg.data)
 
     def _shutdown_ros(self):
-        """The harness node's teardown, bounded: Fast DDS can deadlock while it deletes a writer (its
-        event thread and a listener wait for the participant's discovery mutex; seen once in a
-        loaded CI run; eProsima/Fast-DDS#6502). A teardown that has not ended within
-        TEARDOWN_BOUND_S is left behind in its thread, which keeps the participant alive, and
-        its domain is not released. Returns whether the teardown ended."""
+        """The harness node's teardown (bounded, _teardown), or its park (_Parked). Returns whether
+        the domain may be released."""
         if self._ctx is None:
+            if self._reused is not None:  # never started: the parked node goes back
+                _PARKED.park(self._reused)
+                self._reused = None
+                return False
             return True
         ctx, node, executor = self._ctx, self._node, self._executor
         self._ctx = None
-
-        def down():
-            executor.shutdown()
-            node.destroy_node()
-            ctx.try_shutdown()
-        t = threading.Thread(target=down, daemon=True, name="harness-teardown")
-        t.start()
-        t.join(TEARDOWN_BOUND_S)
-        if t.is_alive():
-            print(f"harness: the middleware's teardown of the harness node did not end within {TEARDOWN_BOUND_S:.0f} s "
-                  f"(a Fast DDS deadlock); left behind, ROS domain {self.domain_id} kept", file=sys.stderr, flush=True)
+        if self._park:
+            for kind, had in self._baseline.items():
+                for e in _entities(node)[kind] - had:
+                    getattr(node, f"destroy_{kind}")(e)
+            _PARKED.park((self.namespace, self.domain_id, self._domain_lock, ctx, node, executor, self._baseline))
             return False
-        return True
+        return _teardown(ctx, node, executor, self.domain_id)
 
     @property
     def node(self):
@@ -358,6 +433,7 @@ def _fixture():
 
         def make(*args, **kwargs):
             kwargs.setdefault("log_dir", str(tmp_path / f"graph_{len(graphs)}"))
+            kwargs.setdefault("park", True)
             g = Graph(*args, **kwargs)
             graphs.append(g)
             return g.start()
