@@ -24,9 +24,11 @@ setup(
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
         "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow", "dask[distributed]", "dask-jobqueue",
-                 "gymnasium"],
-        # dual_learner.gym: the paper's plants as Gymnasium environments.
-        "gym": ["gymnasium"],
+                 "gymnasium", "mujoco"],
+        # dual_learner.gym: the paper's plants as Gymnasium environments; the gym task: any
+        # Gymnasium environment as the plant (MuJoCo's InvertedPendulum-v5 and
+        # InvertedDoublePendulum-v5 in its presets).
+        "gym": ["gymnasium", "mujoco"],
         # dual-learner sweep writes its table as Parquet; docs/SWEEPS.md opens it with pandas.
         "sweep": ["pyarrow", "pandas"],
         # --dask: sweeps on a LocalCluster or a running scheduler.

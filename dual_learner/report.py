@@ -422,8 +422,33 @@ def table_bridge(folders):
     return rows
 
 
+def table_gym(folders):
+    """The gym task's runs (`dual-learner gym_runs`, a summary.json per environment): each learner's
+    success share, trials to success and steps per second through the roles, and the combined
+    learner's steps per second through the node graph with whether its runs equal the roles'."""
+    rows = ["| environment | learner | runs | success ± se | trials to success: median [quartiles] | steps/s, roles "
+            "| steps/s, graph (runs equal to the roles') |", "|---|---|---|---|---|---|---|"]
+    for folder in folders:
+        s = _summary(folder)
+        if s is None:
+            raise ValueError(f"generated block gym: no summary.json in {folder}")
+        for ln, r in s["learners"].items():
+            q = r["trials_to_success_quartiles"]
+            rate = "-" if r["steps_per_s"] is None else f"{r['steps_per_s']:.0f}"
+            graph = ""
+            if ln == "combined" and s.get("graph"):
+                g = s["graph"]
+                rates = [x["steps_per_s"] for x in g if x["steps_per_s"]]
+                graph = (f"{statistics.median(rates):.0f} ({sum(x['equal'] for x in g)} of {len(g)} equal)" if rates
+                         else f"- ({sum(x['equal'] for x in g)} of {len(g)} equal)")
+            rows.append(f"| {s['env_id']} | {NAMES[ln]} | {r['runs']} | {100 * r['success']['share']:.0f} ± "
+                        f"{100 * r['success']['se']:.0f} % | {'-' if q is None else f'{q[1]:g} [{q[0]:g}, {q[2]:g}]'} "
+                        f"| {rate} | {graph} |")
+    return rows
+
+
 TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings}
-FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims, "bridge": table_bridge}
+FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims, "bridge": table_bridge, "gym": table_gym}
 
 
 def table_topics(args):

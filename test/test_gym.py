@@ -2,10 +2,9 @@
 engine's draws and the engine's plant step, step for step."""
 import math
 
+import gymnasium  # noqa: E402  (in the test extra: a missing package fails, it does not skip)
 import numpy as np
 import pytest
-
-gymnasium = pytest.importorskip("gymnasium")
 
 from dual_learner import gym as dl_gym  # noqa: E402
 from dual_learner import slots as S  # noqa: E402

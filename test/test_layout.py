@@ -69,7 +69,8 @@ def _module(path):
 
 def _room(module):
     """A module's room: a subpackage, a top-level module, the registry, or one of a task folder's
-    two sides (its engine side, and its nodes, which stand above the generic nodes)."""
+    sides (its engine side; its nodes, which stand above the generic nodes; its subcommands and
+    the runs they make through the roles, which stand with the command line)."""
     parts = module.split(".")[1:]
     if not parts:
         return "dual_learner"
@@ -79,6 +80,8 @@ def _room(module):
         return "tasks(registry)"
     if parts[1] == "common":
         return "tasks.common"
+    if len(parts) > 2 and parts[2] in ("commands", "runs"):
+        return "task(commands)"  # its subcommands and the runs they make through the roles
     return "task(nodes)" if len(parts) > 2 and parts[2].endswith("node") else "task"
 
 
@@ -94,7 +97,8 @@ LAYERS = [
     {"roles"},
     {"nodes"},
     {"task(nodes)"},
-    {"sweep_file", "paper", "warm", "report", "launching", "tools", "cli", "gym", "dual_learner"},
+    {"sweep_file", "paper", "warm", "report", "launching", "tools", "cli", "gym", "roles_jobs", "dual_learner"},
+    {"task(commands)"},
 ]
 
 

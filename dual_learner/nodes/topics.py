@@ -28,7 +28,7 @@ QOS_TEXT = {"default": "reliable, keep last 10"}
 
 # The graphs a row belongs to: the cart-pole's, the robot's through robot_sim's step protocol, and
 # the robot's on a base's standard topics (robot_sim interface: base, and base_bridge).
-GRAPHS = ("cartpole", "robot", "base")
+GRAPHS = ("cartpole", "robot", "base", "gym")
 
 
 @dataclass(frozen=True)
@@ -108,6 +108,14 @@ TOPICS = (
              "base")]
     + _learner_rows("base", "base_bridge", _ROBOT_OBS, _ROBOT_SUMMARY, _ROBOT_RUN, "`rho_1`, `rho_2`",
                     "`w_1`, `w_2`")
+    + [Topic("/clock", "rosgraph_msgs/msg/Clock", "default", "gym_sim", "every node", "sim time", "gym", record=False),
+       Topic("joint_states", _JS, "step", "gym_sim", "tools",
+             "the environment's whole observation as joints `obs0` … (positions) and `action` (the action of the "
+             "step that led here); every `state_every` steps while it has a subscriber", "gym"),
+       Topic("command", _JS, "step", "mixer", "gym_sim", "`o_com` (the action: gym_sim.action_scale · o_com, "
+             "clipped to a Box, or its sign for Discrete(2))", "gym")]
+    + _learner_rows("gym", "gym_sim", "as for the cart-pole, `x_k` the observation's components gym_sim.inputs",
+                    "JSON: trial, steps, success, reason", "JSON: status, trials, total_steps", "`rho_k`", "`w_k`")
 )
 
 TYPES = {t.name: t.type for t in TOPICS}  # a name has one type in every graph (test_docs checks)

@@ -10,7 +10,7 @@ of a graph (the engine's, each node's) finds the same tasks."""
 import importlib
 import os
 
-BUILTIN = {"cartpole": "dual_learner.tasks.cartpole", "robot": "dual_learner.tasks.robot"}
+BUILTIN = {"cartpole": "dual_learner.tasks.cartpole", "robot": "dual_learner.tasks.robot", "gym": "dual_learner.tasks.gym"}
 ENV = "DUAL_LEARNER_TASKS"
 
 

@@ -46,6 +46,32 @@ class SimRole:
         if not self.done:
             self._start_trial()
 
+    def begin_run(self):
+        """The run's counters, then its first trial (_start_trial)."""
+        self.total = self.trial = 0
+        self.checking = False
+        self.trial_log = []
+        self._start_trial()
+
+    def begin_trial(self):
+        """A trial's flags and counters (a task's _start_trial calls it, then sets the plant)."""
+        self.obs_trial = self.trial  # the trial's index on all its observations, the last included
+        self.steps, self.reward = 0, 0.0
+        self.first, self.terminal, self.last = True, False, False
+
+    def end_trial(self, ok, reason):
+        """A trial's end where one successful trial ends the run (no check trials): its summary,
+        logged and returned (needs trial, steps, total, trial_log, max_trials)."""
+        summary = {"trial": self.trial, "steps": self.steps, "success": ok, "reason": reason,
+                   "check_trial": False, "total_steps": self.total}
+        self.trial_log.append(summary)
+        self.trial += 1
+        self.settle(SUCCESS if ok else TRIAL_LIMIT if self.trial >= self.max_trials else RUNNING)
+        return summary
+
+    def run_summary(self):
+        return {"status": self.status, "trials": self.trial, "total_steps": self.total}
+
 
 class SweepSummary:
     """How a task's sweeps (dual_learner/sweep_file.py) are read and summarised: its experiments

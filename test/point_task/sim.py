@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from dual_learner.tasks.common import RUNNING, SUCCESS, TRIAL_LIMIT, Observation, SimRole
+from dual_learner.tasks.common import Observation, SimRole
 
 
 def step(x, v, F, p):
@@ -18,16 +18,11 @@ class PointSim(SimRole):
     def __init__(self, cfg):
         self.p = dict(cfg["point_sim"])
         self.max_steps, self.max_trials = self.p["max_trial_steps"], self.p["max_trials"]
-        self.total = self.trial = 0
-        self.checking = False
-        self.trial_log = []
-        self._start_trial()
+        self.begin_run()
 
     def _start_trial(self):
-        self.obs_trial = self.trial
+        self.begin_trial()
         self.state = (0.0, self.p["init_v"])
-        self.steps, self.reward = 0, 0.0
-        self.first, self.terminal, self.last = True, False, False
 
     def observation(self):
         x, v = self.state
@@ -48,7 +43,7 @@ class PointSim(SimRole):
         if not math.isfinite(F):
             self.terminal = self.last = True
             self.reward = -1.0
-            return self._end(False, "invalid command")
+            return self.end_trial(False, "invalid command")
         x, v, self.reward, failed = step(*self.state, F, self.p)
         self.state = (x, v)
         self.total += 1
@@ -56,19 +51,8 @@ class PointSim(SimRole):
         self.terminal = failed
         if failed or self.steps >= self.max_steps:
             self.last = True
-            return self._end(not failed, "wall" if failed else "held")
+            return self.end_trial(not failed, "wall" if failed else "held")
         return None
-
-    def _end(self, ok, reason):
-        summary = {"trial": self.trial, "steps": self.steps, "success": ok, "reason": reason,
-                   "check_trial": False, "total_steps": self.total}
-        self.trial_log.append(summary)
-        self.trial += 1
-        self.settle(SUCCESS if ok else TRIAL_LIMIT if self.trial >= self.max_trials else RUNNING)
-        return summary
-
-    def run_summary(self):
-        return {"status": self.status, "trials": self.trial, "total_steps": self.total}
 
 
 def input_scales(cfg, raw):
