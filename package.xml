@@ -20,6 +20,11 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-setuptools</exec_depend>
+  <!-- the recorder's bags; no apt package, rosdep installs it with pip -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- pymunk (robot_sim's world) has no rosdep key: pip install pymunk (README) -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-scipy</test_depend>

@@ -12,7 +12,8 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
-        ("share/" + package_name + "/config", glob("config/*.yaml")),
+        # the presets, and the PlotJuggler and Foxglove layouts
+        ("share/" + package_name + "/config", glob("config/*.yaml") + glob("config/*.xml") + glob("config/*.json")),
         ("share/" + package_name + "/config/examples", glob("config/examples/*.yaml")),
         ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
     ],
@@ -24,11 +25,11 @@ setup(
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
         "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow", "dask[distributed]", "dask-jobqueue",
-                 "gymnasium", "mujoco"],
+                 "gymnasium[mujoco]"],
         # dual_learner.gym: the paper's plants as Gymnasium environments; the gym task: any
         # Gymnasium environment as the plant (MuJoCo's InvertedPendulum-v5 and
         # InvertedDoublePendulum-v5 in its presets).
-        "gym": ["gymnasium", "mujoco"],
+        "gym": ["gymnasium[mujoco]"],
         # dual-learner sweep writes its table as Parquet; docs/SWEEPS.md opens it with pandas.
         "sweep": ["pyarrow", "pandas"],
         # --dask: sweeps on a LocalCluster or a running scheduler.

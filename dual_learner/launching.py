@@ -19,24 +19,48 @@ ARGUMENTS = (
     ("use_ico", "true", "run the ICO learner"),
     ("use_rl", "true", "run the actor-critic learner"),
 )
-# Each node's `parameters`, in order: the two files, then a dict of the switches. launch_ros writes
-# the dict to a temporary file under the node's fully qualified name; the switches are graph-wide
-# parameters, which a node section gives for the whole graph (config.from_dict).
+# Each node's `parameters`, in order: the two files (the overlay only when it is another file:
+# files()), then a dict of the switches. launch_ros writes the dict to a temporary file under the
+# node's fully qualified name; the switches are graph-wide parameters, which a node section gives
+# for the whole graph (config.from_dict).
 NODE_PARAMETERS = ("params_file", "overlay_file", {"use_ico": "use_ico", "use_rl": "use_rl"})
+# A graph on a base's standard topics (robot_base.launch.py) has these too: its simulator can be
+# left out for a user's base (real, or Gazebo), and base_bridge's topics remapped onto the base's.
+BASE_ARGUMENTS = (
+    ("use_sim", "true", "start robot_sim as the base (false: base_bridge and the learners only, on your base)"),
+    ("odom_topic", "odom", "the base's odometry (base_bridge's odom remapped to it)"),
+    ("cmd_vel_topic", "cmd_vel", "the base's velocity command (base_bridge's cmd_vel remapped to it)"),
+    ("scan_topic", "scan", "the base's laser scan (base_bridge's scan remapped to it)"),
+)
+SIM_SWITCH = "use_sim"
+REMAPS = {"base_bridge": (("odom", "odom_topic"), ("cmd_vel", "cmd_vel_topic"), ("scan", "scan_topic"))}
 
 
-def nodes(simulator, extra=()):
+def nodes(simulator, extra=(), base=False):
     """(executable, the launch argument that must be true for it to start, or None) of a graph:
-    the simulator, any extra node (robot_base's base_bridge), the learners and the mixer."""
-    return [(exe, SWITCHES.get(exe)) for exe in (simulator,) + tuple(extra) + LEARNERS]
+    the simulator (on a base's topics: switched by use_sim), any extra node (robot_base's
+    base_bridge), the learners and the mixer."""
+    return ([(simulator, SIM_SWITCH if base else None)]
+            + [(exe, SWITCHES.get(exe)) for exe in tuple(extra) + LEARNERS])
 
 
-def graph(simulator, default_params, default_namespace, default_overlay=None, extra=()):
-    """A LaunchDescription with the arguments of ARGUMENTS (default_overlay: overlay_file's default,
-    an installed preset, instead of none)."""
+def arguments(base=False):
+    return ARGUMENTS + (BASE_ARGUMENTS if base else ())
+
+
+def files(values):
+    """The experiment files a node reads, each once: params_file, then overlay_file unless it is the
+    same file (its default)."""
+    p, o = values["params_file"], values["overlay_file"]
+    return [p] if o in ("", p) else [p, o]
+
+
+def graph(simulator, default_params, default_namespace, default_overlay=None, extra=(), base=False):
+    """A LaunchDescription with the arguments of ARGUMENTS (and BASE_ARGUMENTS with base;
+    default_overlay: overlay_file's default, an installed preset, instead of none). The nodes are
+    made once the arguments are known (OpaqueFunction), so that each file is given once."""
     from ament_index_python.packages import get_package_share_directory
-    from launch.actions import DeclareLaunchArgument
-    from launch.conditions import IfCondition
+    from launch.actions import DeclareLaunchArgument, LogInfo, OpaqueFunction
     from launch.substitutions import LaunchConfiguration
     from launch_ros.actions import Node
 
@@ -46,14 +70,23 @@ def graph(simulator, default_params, default_namespace, default_overlay=None, ex
     own = {"params_file": os.path.join(share, "config", default_params), "namespace": default_namespace}
     if default_overlay:
         own["overlay_file"] = os.path.join(share, "config", default_overlay)
-    arg = {name: LaunchConfiguration(name) for name, _, _ in ARGUMENTS}
+    arg = {name: LaunchConfiguration(name) for name, _, _ in arguments(base)}
     ld = LaunchDescription([
         DeclareLaunchArgument(name, default_value=own[name] if name in own else arg.get(default, default),
                               description=text)
-        for name, default, text in ARGUMENTS])
-    params = [arg[p] if isinstance(p, str) else {k: arg[v] for k, v in p.items()} for p in NODE_PARAMETERS]
-    for exe, switch in nodes(simulator, extra):
-        ld.add_action(Node(package="dual_learner", executable=exe, name=exe, namespace=arg["namespace"],
-                           output="screen", parameters=params,
-                           condition=IfCondition(arg[switch]) if switch else None))
+        for name, default, text in arguments(base)])
+
+    def make_nodes(context):
+        values = {name: a.perform(context) for name, a in arg.items()}
+        switches = NODE_PARAMETERS[2]
+        out = [LogInfo(msg=f"dual_learner: {simulator}'s graph from {' + '.join(files(values))}")]
+        for exe, switch in nodes(simulator, extra, base):
+            if switch and values[switch].lower() not in ("true", "1"):
+                continue
+            remaps = [(frm, values[to]) for frm, to in REMAPS.get(exe, ())] if base else []
+            out.append(Node(package="dual_learner", executable=exe, name=exe, namespace=values["namespace"],
+                            output="screen", remappings=remaps,
+                            parameters=files(values) + [{k: arg[v] for k, v in switches.items()}]))
+        return out
+    ld.add_action(OpaqueFunction(function=make_nodes))
     return ld

@@ -39,6 +39,7 @@ def test_a_run_through_the_bridge_is_recorded_as_a_bag(ros_graph, tmp_path):
     g.wait_for(lambda: all(p.poll() is not None for p in g.procs.values()), 60, "the graph shut down")
     assert all(p.returncode == 0 for p in g.procs.values()), {n: g.log(n)[-1500:] for n in g.procs}
     assert summary["trials"] == 3 or summary["status"] == "success"
+    assert "cmd_vel_type auto: /robot/cmd_vel's subscriber takes geometry_msgs/msg/Twist" in g.log("base_bridge")
     # Every trial began after a reset of the base.
     assert g.log("robot_sim").count("reset: placed at") >= len(g.trials)
     with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
@@ -117,6 +118,123 @@ def test_the_bridge_never_drives_blind(ros_graph):
     os.killpg(g.procs["base_bridge"].pid, signal.SIGINT)
     assert g.procs["base_bridge"].wait(30) == 0
     g.wait_for(lambda: cmd[-1].linear.x == 0.0 and cmd[-1].angular.z == 0.0, 60, "the stop")
+
+
+def test_a_twist_stamped_base_is_found_by_auto_and_driven_with_stamps(ros_graph):
+    from geometry_msgs.msg import TwistStamped
+    g = ros_graph(preset_paths("robot_base"), overrides={"robot_sim.max_trials": 2, "robot_sim.real_time_factor": 4.0,
+                                                           "robot_sim.cmd_vel_type": "twist_stamped",
+                                                           "base_bridge.frame_id": "my_base"})
+    cmd = g.record("cmd_vel", TwistStamped)
+    g.wait_for(lambda: len(g.trials) >= 1, 600, "a trial on the TwistStamped base")
+    assert ("cmd_vel_type auto: /robot/cmd_vel's subscriber takes geometry_msgs/msg/TwistStamped"
+            in g.log("base_bridge"))
+    assert cmd and all(m.header.frame_id == "my_base" for m in cmd) and any(m.twist.angular.z != 0.0 for m in cmd)
+    stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in cmd]
+    assert stamps == sorted(stamps) and stamps[-1] > 0  # the bridge's sim time
+    assert "reset: placed at" in g.log("robot_sim")
+
+
+def test_a_cmd_vel_subscriber_of_the_other_type_is_said_once_and_sent_nothing(ros_graph):
+    from geometry_msgs.msg import TwistStamped
+    g = ros_graph(preset_paths("robot_base"), overrides={"base_bridge.cmd_vel_type": "twist", "/**.use_rl": False},
+                  nodes=["base_bridge"])
+    g.stand_in_for_learners()
+    g.record("cmd_vel", TwistStamped)
+    said = ("/robot/cmd_vel: harness takes geometry_msgs/msg/TwistStamped; base_bridge sends geometry_msgs/msg/Twist "
+            "(cmd_vel_type twist): nothing is sent")
+    g.wait_for(lambda: said in g.log("base_bridge"), 60, "the type warning")
+    g.wait_for(lambda: "waiting 10 s for the graph" in g.log("base_bridge"), 120, "a later warning")
+    assert g.log("base_bridge").count(said) == 1 and not g.trials
+    # Now a Twist subscriber too (a second participant): the zero Twist of a blind bridge reaches it.
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=g.domain_id)
+    try:
+        from rclpy.executors import SingleThreadedExecutor
+        node = rclpy.create_node("base", namespace="/robot", context=ctx)
+        got = []
+        node.create_subscription(Twist, "cmd_vel", got.append, 10)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        g.wait_for(lambda: (ex.spin_once(timeout_sec=0.05), bool(got))[1], 60, "a zero Twist")
+        assert all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in got)
+        ex.shutdown()
+        node.destroy_node()
+    finally:
+        ctx.try_shutdown()
+
+
+def test_auto_takes_the_first_type_and_says_when_another_appears(ros_graph):
+    from geometry_msgs.msg import TwistStamped
+    g = ros_graph(preset_paths("robot_base"), overrides={"/**.use_rl": False}, nodes=["base_bridge"])
+    g.stand_in_for_learners()
+    g.wait_for(lambda: "cmd_vel_type auto: no subscriber on /robot/cmd_vel yet" in g.log("base_bridge"), 60,
+               "the waiting warning")
+    g.record("cmd_vel", Twist)
+    g.wait_for(lambda: "subscriber takes geometry_msgs/msg/Twist" in g.log("base_bridge"), 60, "auto's choice")
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=g.domain_id)
+    try:
+        node = rclpy.create_node("stamped_base", namespace="/robot", context=ctx)
+        node.create_subscription(TwistStamped, "cmd_vel", lambda m: None, 10)
+        said = ("/robot/cmd_vel: stamped_base takes geometry_msgs/msg/TwistStamped; base_bridge sends "
+                "geometry_msgs/msg/Twist (cmd_vel_type auto)\n")
+        g.wait_for(lambda: said in g.log("base_bridge"), 60, "the other type's warning")
+        node.destroy_node()
+    finally:
+        ctx.try_shutdown()
+    assert g.log("base_bridge").count("stamped_base takes") == 1
+
+
+class _Info:
+    def __init__(self, node_name, topic_type):
+        self.node_name, self.topic_type = node_name, topic_type
+
+
+class _Said:
+    def __init__(self):
+        self.lines = []
+
+    def info(self, m):
+        self.lines.append(("info", m))
+
+    def warning(self, m):
+        self.lines.append(("warning", m))
+
+    def error(self, m):
+        self.lines.append(("error", m))
+
+
+@pytest.mark.parametrize("kind, subs, chosen, sendable, said", [
+    ("auto", [], None, False, ("warning", "waiting to learn the base's type")),
+    ("auto", [("base", "Twist")], "twist", True, ("info", "subscriber takes geometry_msgs/msg/Twist")),
+    ("auto", [("base", "TwistStamped")], "twist_stamped", True, ("info", "takes geometry_msgs/msg/TwistStamped")),
+    ("auto", [("a", "Twist"), ("b", "TwistStamped")], None, False,
+     ("error", "take both Twist (a) and TwistStamped (b): set base_bridge.cmd_vel_type")),
+    ("twist", [("b", "TwistStamped")], "twist", False, ("warning", "b takes geometry_msgs/msg/TwistStamped; base_bridge "
+                                                        "sends geometry_msgs/msg/Twist (cmd_vel_type twist): nothing")),
+    ("twist_stamped", [("a", "Twist"), ("b", "TwistStamped")], "twist_stamped", True,
+     ("warning", "a takes geometry_msgs/msg/Twist; base_bridge sends geometry_msgs/msg/TwistStamped")),
+])
+def test_cmd_vel_s_type_is_decided_from_its_subscribers(kind, subs, chosen, sendable, said, monkeypatch):
+    # BaseBridgeNode.check_cmd_vel on a stand-in of the node (its subscribers as the graph gives them),
+    # checked twice: what it says, it says once.
+    from types import SimpleNamespace
+
+    from dual_learner.tasks.robot import bridge_node
+    monkeypatch.setattr(bridge_node.topics, "publisher", lambda node, name, msg_type=None: msg_type)
+    log = _Said()
+    fake = SimpleNamespace(
+        cmd_kind=None if kind == "auto" else kind, cmd_pub=None, cmd_sendable=False, cmd_said=None, cmd_unnamed=0,
+        cfg={"base_bridge": {"cmd_vel_type": kind}}, resolve_topic_name=lambda t: "/robot/" + t,
+        get_subscriptions_info_by_topic=lambda t: [_Info(n, f"geometry_msgs/msg/{ty}") for n, ty in subs],
+        get_logger=lambda: log)
+    for _ in range(2):
+        bridge_node.BaseBridgeNode.check_cmd_vel(fake)
+    assert fake.cmd_kind == chosen and fake.cmd_sendable == sendable
+    if chosen is not None and kind == "auto":
+        assert fake.cmd_pub is bridge_node.cmd_vel_class(chosen)
+    assert [level for level, _m in log.lines].count(said[0]) == 1 and said[1] in " ".join(m for _l, m in log.lines)
 
 
 def test_a_hung_harness_teardown_is_left_behind_with_its_domain_held(monkeypatch, capsys):

@@ -54,10 +54,11 @@ def test_the_file_s_own_mismatches_are_refused_when_it_is_read(overrides, said):
     assert said in str(e.value)
 
 
-def test_a_missing_mujoco_is_one_line(monkeypatch):
-    for m in [m for m in sys.modules if m == "mujoco" or m.startswith(("mujoco.", "gymnasium.envs.mujoco"))]:
+@pytest.mark.parametrize("package", ["mujoco", "imageio"])  # imageio: gymnasium's MuJoCo renderer
+def test_a_missing_mujoco_is_one_line(monkeypatch, package):
+    for m in [m for m in sys.modules if m == package or m.startswith((package + ".", "gymnasium.envs.mujoco"))]:
         monkeypatch.delitem(sys.modules, m)
-    monkeypatch.setitem(sys.modules, "mujoco", None)  # import mujoco fails as when it is not installed
+    monkeypatch.setitem(sys.modules, package, None)  # its import fails as when it is not installed
     with pytest.raises(ConfigError) as e:
         make_env(config.load(PENDULUM))
     assert "a package is missing" in str(e.value) and "\n" not in str(e.value)

@@ -65,4 +65,5 @@ def test_launch_descriptions_build(monkeypatch):
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
         ld = mod.generate_launch_description()
-        assert len(ld.entities) == 5 + 1 + len(launching.LEARNERS) + ("robot_base" in path)
+        base = "robot_base" in path
+        assert len(ld.entities) == len(launching.arguments(base)) + 1  # the arguments, the nodes' OpaqueFunction

@@ -2,6 +2,7 @@
 lib/dual_learner/, ament_index finds the package, and an installed executable runs."""
 import os
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -84,18 +85,24 @@ def launch_ros_commands(prefix, launch_file, arguments, tmp):
     if "OVERLAY" in c:
         own["overlay_file"] = os.path.join(share, "config", c["OVERLAY"])
     values = {}
-    for name, default, _ in launching.ARGUMENTS:
+    base = c.get("BASE", False)
+    for name, default, _ in launching.arguments(base):
         values[name] = arguments.get(name, own[name] if name in own else values.get(default, default))
     commands = {}
-    for exe, switch in launching.nodes(c["SIMULATOR"], c.get("EXTRA", ())):
+    for exe, switch in launching.nodes(c["SIMULATOR"], c.get("EXTRA", ()), base):
         if switch and values[switch].lower() not in ("true", "1"):  # IfCondition
             continue
         ns = values["namespace"]
         cmd = [os.path.join(prefix, "lib", "dual_learner", exe), "--ros-args", "-r", f"__node:={exe}",
                "-r", f"__ns:={ns}"]
+        for frm, to in launching.REMAPS.get(exe, ()) if base else ():
+            cmd += ["-r", f"{frm}:={values[to]}"]
         for entry in launching.NODE_PARAMETERS:
-            if isinstance(entry, str):
-                cmd += ["--params-file", values[entry]]
+            if entry == "params_file":
+                for f in launching.files(values):
+                    cmd += ["--params-file", f]
+            elif isinstance(entry, str):
+                continue  # the overlay: in files(), once
             else:
                 path = tmp / f"launch_params_{exe}"
                 fqn = ns.rstrip("/") + "/" + exe
@@ -139,6 +146,50 @@ def test_the_launch_files_command_lines_run_the_graph(install_prefix, tmp_path, 
         g.wait_for(lambda: runs, 30, "the run summary")
         summary = __import__("json").loads(runs[-1].data)
         assert summary["trials"] == 3 and summary["status"] == "trial_limit"
+
+
+def test_the_base_launch_without_robot_sim_drives_a_base_on_remapped_topics(install_prefix, tmp_path):
+    """`ros2 launch dual_learner robot_base.launch.py use_sim:=false odom_topic:=/odom
+    cmd_vel_topic:=/cmd_vel scan_topic:=/scan overlay_file:=mine.yaml`: base_bridge and the learners
+    only, on "your base" (here robot_sim's base face started on its own, at the root namespace, as
+    a TurtleBot3's driver is), its reset service named in the overlay."""
+    import yaml
+    from std_msgs.msg import String
+    share = os.path.join(install_prefix, "share", "dual_learner", "config")
+    mine = tmp_path / "mine.yaml"
+    mine.write_text(yaml.safe_dump({
+        "robot_sim": {"ros__parameters": {"max_trials": 2, "real_time_factor": 4.0, "check_after": "never"}},
+        "base_bridge": {"ros__parameters": {"reset_service": "/robot_sim/reset"}}}))
+    commands = launch_ros_commands(install_prefix, os.path.join(ROOT, "launch", "robot_base.launch.py"),
+                                   {"use_sim": "false", "odom_topic": "/odom", "cmd_vel_topic": "/cmd_vel",
+                                    "scan_topic": "/scan", "overlay_file": str(mine)}, tmp_path)
+    assert sorted(commands) == ["actor_critic", "base_bridge", "ico_learner", "mixer"]
+    assert commands["base_bridge"][6:12] == ["-r", "odom:=/odom", "-r", "cmd_vel:=/cmd_vel", "-r", "scan:=/scan"]
+    base = [os.path.join(install_prefix, "lib", "dual_learner", "robot_sim"), "--ros-args", "--params-file",
+            os.path.join(share, "robot.yaml"), "--params-file", os.path.join(share, "robot_base.yaml"),
+            "--params-file", str(mine), "-r", "__ns:=/"]
+    g = Graph(os.path.join(share, "robot.yaml"), nodes=[], installed_prefix=install_prefix)
+    with g:
+        runs = g.record("run_summary", String)
+        procs = {exe: subprocess.Popen(cmd, env=g.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                       start_new_session=True) for exe, cmd in [("base", base), *commands.items()]}
+        try:
+            g.wait_for(lambda: runs or any(p.poll() is not None for p in procs.values()), 300, "the run's end")
+            codes = {exe: p.wait(60) for exe, p in procs.items() if exe != "base"}
+        finally:
+            for p in procs.values():
+                if p.poll() is None:
+                    p.send_signal(signal.SIGINT)
+                    try:
+                        p.wait(10)
+                    except subprocess.TimeoutExpired:
+                        p.kill()
+        logs = {exe: p.stdout.read() for exe, p in procs.items()}
+        assert all(c == 0 for c in codes.values()), (codes, logs)
+        g.wait_for(lambda: runs, 30, "the run summary")
+        summary = __import__("json").loads(runs[-1].data)
+        assert summary["all_trials"] == 2, summary
+        assert "reset: placed at" in logs["base"] and "subscriber takes geometry_msgs/msg/Twist" in logs["base_bridge"]
 
 
 @pytest.mark.parametrize("delay", [0.4, 0.6, 0.8, 1.0, 1.3, 1.7, 2.2, 3.0])

@@ -1,7 +1,8 @@
 # An example overlay for a TurtleBot3 Burger-like base, in Gazebo or real (load it after
 # config/robot.yaml: --params-file robot.yaml --params-file turtlebot3_base.yaml), with the learners
-# and base_bridge started without robot_sim. Remap the base's topics into the graph's namespace, or
-# run the graph without one: `-r odom:=/odom -r cmd_vel:=/cmd_vel -r scan:=/scan`.
+# and base_bridge started without robot_sim, base_bridge's topics remapped onto the base's:
+#   ros2 launch dual_learner robot_base.launch.py use_sim:=false overlay_file:=turtlebot3_base.yaml \
+#       odom_topic:=/odom cmd_vel_topic:=/cmd_vel scan_topic:=/scan
 # Measure the arena and put its numbers in robot_sim's section: they are the task's world.
 /**:
   ros__parameters:
@@ -24,5 +25,6 @@ base_bridge:
     reset_service: /reset_world   # Gazebo classic's; a real base needs a person or a homing
     reset_type: empty             # behaviour behind a service that returns once it is at start
     start_heading: draw       # a world reset gives one heading: turn to a drawn one
+    cmd_vel_type: auto        # the base's type: TwistStamped on Jazzy's TurtleBot3, Twist before
     wall_source: scan         # the walls as the laser sees them
     scan_margin: 0.05

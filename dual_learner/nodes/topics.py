@@ -89,6 +89,9 @@ TOPICS = (
              "the 8 IR rays from the front, clockwise every 45°: frame `base_link`, `ranges` from its origin = the "
              "body's radius + the distance beyond the body [m] (inf: nothing within `ir_range`), `intensities` = "
              "the reading on [−1, 1] (−1 nothing, +1 touching); sent with odom, while either has a subscriber", "robot"),
+       Topic("sensing", _JS, "step", "robot_sim", "tools",
+             "what the robot senses: joints `phi_G`, `phi_B` (the angles to the green goal and the blue object "
+             "[rad]) and `D_G`, `D_B` (their distances [m]); sent with odom", "robot"),
        Topic("command", _JS, "step", "mixer", "robot_sim", "`o_com` (the steering u, positive = turn right)", "robot")]
     + _learner_rows("robot", "robot_sim", _ROBOT_OBS, _ROBOT_SUMMARY, _ROBOT_RUN, "`rho_1`, `rho_2`",
                     "`w_1`, `w_2`")
@@ -99,7 +102,8 @@ TOPICS = (
        Topic("scan", "sensor_msgs/msg/LaserScan", "step", "the base", "base_bridge (wall_source scan)",
              "the laser's ranges (robot_sim: its 8 IR rays)", "base"),
        Topic("cmd_vel", "geometry_msgs/msg/Twist", "default", "base_bridge", "the base",
-             "linear.x the forward speed, angular.z the yaw rate", "base"),
+             "linear.x the forward speed, angular.z the yaw rate; TwistStamped instead with cmd_vel_type (the "
+             "bridge's auto: the base's type)", "base"),
        Topic("goal_pose", "geometry_msgs/msg/PoseStamped", "latched", "any", "base_bridge",
              "moves the goal (green) in the odom frame", "base", record=False),
        Topic("avoid_pose", "geometry_msgs/msg/PoseStamped", "latched", "any", "base_bridge",
@@ -162,17 +166,18 @@ def _events(kind):
     return kind(use_default_callbacks=False)
 
 
-def publisher(node, name, topic=None):
-    """node's publisher of the table's topic `name` (on `topic`, a remapped name, if given)."""
+def publisher(node, name, topic=None, msg_type=None):
+    """node's publisher of the table's topic `name` (on `topic`, a remapped name, if given; of
+    msg_type instead of the table's type: cmd_vel as TwistStamped)."""
     t = _row(name)
-    return node.create_publisher(msg_class(t.type), topic or name, QOS[t.qos],
+    return node.create_publisher(msg_type or msg_class(t.type), topic or name, QOS[t.qos],
                                  event_callbacks=_events(PublisherEventCallbacks))
 
 
-def subscription(node, name, callback, topic=None, raw=False):
+def subscription(node, name, callback, topic=None, raw=False, msg_type=None):
     """raw: the callback gets the serialised bytes (messages.Layout reads them)."""
     t = _row(name)
-    return node.create_subscription(msg_class(t.type), topic or name, callback, QOS[t.qos], raw=raw,
+    return node.create_subscription(msg_type or msg_class(t.type), topic or name, callback, QOS[t.qos], raw=raw,
                                     event_callbacks=_events(SubscriptionEventCallbacks))
 
 

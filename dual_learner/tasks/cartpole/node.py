@@ -29,6 +29,7 @@ class CartPoleSimNode(SimNode):
 
 
 # joint_states as serialised bytes (messages.Template): cart and pole, positions, velocities, efforts.
-JOINTS = Template(JointState(name=["cart", "pole"]), [("position", 2, "<f8"), ("velocity", 2, "<f8"),
+JOINT_NAMES = ("cart", "pole")
+JOINTS = Template(JointState(name=list(JOINT_NAMES)), [("position", 2, "<f8"), ("velocity", 2, "<f8"),
                                                       ("effort", 2, "<f8")])
 

@@ -28,7 +28,7 @@ def make_env(cfg):
         raise ConfigError(f"{where}.env_kwargs: a mapping of keyword arguments, not {kwargs!r}")
     try:
         env = gymnasium.make(g["env_id"], disable_env_checker=True, **kwargs)
-    except gymnasium.error.DependencyNotInstalled as exc:
+    except (gymnasium.error.DependencyNotInstalled, ImportError) as exc:
         raise ConfigError(f"{where}.env_id {g['env_id']}: a package is missing ({' '.join(str(exc).split())}; "
                           "MuJoCo's environments: pip install 'dual_learner[gym]')") from None
     except gymnasium.error.Error as exc:

@@ -2,7 +2,7 @@
 reads `odom` (nav_msgs/Odometry; `scan`, sensor_msgs/LaserScan, with wall_source scan), publishes the
 robot task's `observation` for the learners (the same labelled message robot_sim publishes, from the
 same world functions: tasks/robot/bridge.py) and turns the mixer's `command` into `cmd_vel`
-(geometry_msgs/Twist) with robot_sim's differential drive, clipped to max_linear and max_angular.
+(geometry_msgs/Twist, or TwistStamped: cmd_vel_type) with robot_sim's differential drive, clipped to max_linear and max_angular.
 Free-running: an observation every 1 / rate from the latest odom; a command is applied when it comes.
 Between trials: a zero Twist, the reset service, an odom at the start, a turn in place where the trial
 needs its heading. It publishes trial_summary, trial_stats and run_summary as a simulator does.
@@ -14,7 +14,7 @@ import math
 import time
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import Twist, TwistStamped
 from rclpy.clock import Clock as RClock
 from rclpy.clock import ClockType
 
@@ -26,6 +26,14 @@ from ...nodes.sim_node import LEAVE_ACK_S, WAIT_NOTE_S, graph_ready, trial_stats
 from .bridge import DONE, RESET, RUN, TURN, BaseBridge
 
 STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
+CMD_TYPES = {"twist": "geometry_msgs/msg/Twist", "twist_stamped": "geometry_msgs/msg/TwistStamped"}
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"  # rmw's name of an endpoint whose node is not known yet
+NAME_WAIT_ROUNDS = 40  # checks (every 50 ms) that wait for an endpoint's node name
+
+
+def cmd_vel_class(kind):
+    """cmd_vel's message class for a cmd_vel_type (twist, twist_stamped)."""
+    return TwistStamped if kind == "twist_stamped" else Twist
 # A reset request unanswered this long is sent again: Fast DDS drops a service's response when the
 # client's response reader has not matched yet ("client will not receive response").
 RESET_RESEND_S = 5.0
@@ -63,7 +71,12 @@ class BaseBridgeNode(SchemaNode):
                                                                   ("o_rl", self.cfg["mixer"]["use_rl"])) if on]
         self.started = False
         self.waiting_since, self.notes = time.monotonic(), 0
-        self.cmd_pub = topics.publisher(self, "cmd_vel")
+        self.cmd_kind = None if b["cmd_vel_type"] == "auto" else b["cmd_vel_type"]  # auto: from the base's subscriber
+        self.cmd_pub = None if self.cmd_kind is None else topics.publisher(
+            self, "cmd_vel", msg_type=cmd_vel_class(self.cmd_kind))
+        self.cmd_sendable = False  # a subscriber of cmd_vel's type is there (else nothing is sent)
+        self.cmd_said = None       # the last thing said about cmd_vel's subscribers (each said once)
+        self.cmd_unnamed = 0       # checks waited for a subscriber's node name
         self.obs_pub = topics.publisher(self, "observation")
         self.trial_pub = topics.publisher(self, "trial_summary")
         self.stats_pub = topics.publisher(self, "trial_stats")
@@ -113,18 +126,70 @@ class BaseBridgeNode(SchemaNode):
             self.pending = None
 
     def drive(self, v=0.0, om=0.0):
-        t = Twist()
+        if not self.cmd_sendable:  # no base of this type listens: nothing into a type mismatch
+            return
+        if self.cmd_kind == "twist_stamped":
+            m = TwistStamped()
+            m.header.stamp = self.get_clock().now().to_msg()
+            m.header.frame_id = self.cfg["base_bridge"]["frame_id"]
+            t = m.twist
+        else:
+            m = t = Twist()
         t.linear.x, t.angular.z = float(v), float(om)
-        self.cmd_pub.publish(t)
+        self.cmd_pub.publish(m)
+
+    def check_cmd_vel(self):
+        """cmd_vel's subscribers and their types: auto takes the one type they take; a subscriber of
+        the other type is said once; nothing is sent while none takes the bridge's type."""
+        topic = self.resolve_topic_name("cmd_vel")
+        infos = self.get_subscriptions_info_by_topic(topic)
+        # An endpoint is seen before its node's name (ROS's graph information comes later): wait
+        # for the name a little, so that what is said names it.
+        if any(i.node_name == UNKNOWN_NODE for i in infos) and self.cmd_unnamed < NAME_WAIT_ROUNDS:
+            self.cmd_unnamed += 1
+            return
+        self.cmd_unnamed = 0
+        by = {}
+        for info in infos:
+            by.setdefault(info.topic_type, []).append(
+                "an unnamed participant" if info.node_name == UNKNOWN_NODE else info.node_name)
+        kinds = {k for k, ty in CMD_TYPES.items() if ty in by}
+        if self.cmd_kind is None and len(kinds) == 1:
+            self.cmd_kind = kinds.pop()
+            self.cmd_pub = topics.publisher(self, "cmd_vel", msg_type=cmd_vel_class(self.cmd_kind))
+            self.get_logger().info(f"cmd_vel_type auto: {topic}'s subscriber takes {CMD_TYPES[self.cmd_kind]}")
+        if self.cmd_kind is None:
+            said = ("clash" if kinds else "none")
+            if said == "clash":
+                msg = (f"{topic}'s subscribers take both Twist ({', '.join(by[CMD_TYPES['twist']])}) and "
+                       f"TwistStamped ({', '.join(by[CMD_TYPES['twist_stamped']])}): set base_bridge.cmd_vel_type")
+            else:
+                msg = f"cmd_vel_type auto: no subscriber on {topic} yet; waiting to learn the base's type"
+            if said != self.cmd_said:
+                self.cmd_said = said
+                (self.get_logger().error if said == "clash" else self.get_logger().warning)(msg)
+            return
+        mine = CMD_TYPES[self.cmd_kind]
+        other = {ty: nodes for ty, nodes in by.items() if ty != mine}
+        self.cmd_sendable = mine in by
+        said = (self.cmd_sendable, tuple(sorted(other)))
+        if other and said != self.cmd_said:
+            self.cmd_said = said
+            names = "; ".join(f"{', '.join(n)} take{'s' if len(n) == 1 else ''} {ty}" for ty, n in other.items())
+            self.get_logger().warning(f"{topic}: {names}; base_bridge sends {mine} (cmd_vel_type "
+                                      f"{self.cfg['base_bridge']['cmd_vel_type']})"
+                                      + ("" if self.cmd_sendable else ": nothing is sent until a subscriber of "
+                                         "that type is there"))
 
     # -- the graph --------------------------------------------------------------------------------
     def ready(self):
-        return graph_ready(self)
+        return self.cmd_sendable and graph_ready(self)
 
     def on_watch(self):
         """Wall-clock checks: odom's timeout, the graph and the reset service while waiting."""
         now = time.monotonic()
         b = self.cfg["base_bridge"]
+        self.check_cmd_vel()
         if self.odom_at is None or now - self.odom_at > b["odom_timeout"]:
             if self.blind and now - self.stopped_at >= STOP_REPEAT_S:
                 # Kept stopped while blind: a base that missed the first zero Twist (or one that
@@ -240,7 +305,8 @@ class BaseBridgeNode(SchemaNode):
     def on_shutdown(self):
         """The base stops before the node leaves (and the stop is acknowledged, within a second)."""
         self.drive()
-        wait_acked((self.cmd_pub,), 1.0)
+        if self.cmd_pub is not None:
+            wait_acked((self.cmd_pub,), 1.0)
         b = self.cfg["base_bridge"]
         if b["latency_file"] and self.latency:
             import numpy as np

@@ -6,7 +6,7 @@ the readings on [-1, 1]).
 
 interface protocol (the default): the simulator of the learners' step protocol (sim_node.py).
 interface base: only the base, as a Gazebo diff-drive robot is: it takes cmd_vel
-(geometry_msgs/Twist: linear.x, angular.z), steps on a timer at real_time_factor, publishes /clock,
+(geometry_msgs/Twist or, with cmd_vel_type twist_stamped, TwistStamped: linear.x, angular.z), steps on a timer at real_time_factor, publishes /clock,
 odom and scan (the same 8 rays) every step, stops when no cmd_vel came for command_timeout of sim time,
 and offers ~/reset (std_srvs/Trigger: back at `start`, the heading drawn within heading_range_deg);
 base_bridge runs the trials on it. The executable is nodes/robot_sim.py."""
@@ -18,7 +18,7 @@ from nav_msgs.msg import Odometry
 from rclpy.clock import Clock as RClock
 from rclpy.clock import ClockType
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import LaserScan
+from sensor_msgs.msg import JointState, LaserScan
 from std_srvs.srv import Trigger
 
 from ... import slots as S
@@ -26,6 +26,7 @@ from ...nodes import topics
 from ...nodes.messages import Template
 from ...nodes.parameters import ParamError, SchemaNode
 from ...nodes.sim_node import SimNode
+from .bridge_node import cmd_vel_class
 from .kernel import start_heading
 from .sim import RobotSim
 
@@ -38,8 +39,9 @@ class RobotSimNode(SimNode):
     def make_state_publishers(self):
         self.odom_pub = topics.publisher(self, "odom")
         self.ir_pub = topics.publisher(self, "ir")
+        self.sensing_pub = topics.publisher(self, "sensing")
         self.state_bytes = StateBytes(self.sim)
-        return [self.odom_pub, self.ir_pub]
+        return [self.odom_pub, self.ir_pub, self.sensing_pub]
 
     def trace_row(self):
         """(trial, check trial, t, x, y, heading, phi_G, phi_B, u) of every step of every trial."""
@@ -54,6 +56,12 @@ class RobotSimNode(SimNode):
         v, om = self.sim.velocity(self.command) if math.isfinite(self.command) else (0.0, 0.0)
         self.odom_pub.publish(self.state_bytes.odom(key, self.sim.pose, v, om))
         self.ir_pub.publish(self.state_bytes.scan(key, self.sim))
+        self.sensing_pub.publish(SENSING.encode(key, (*self.sim.raw, *self.sim.D)))
+
+
+# sensing as serialised bytes: the angles to the goal and the object, and their distances.
+SENSING_NAMES = ("phi_G", "phi_B", "D_G", "D_B")
+SENSING = Template(JointState(name=list(SENSING_NAMES)), [("position", 4, "<f8")])
 
 
 class StateBytes:
@@ -131,14 +139,16 @@ class RobotBaseNode(SchemaNode):
         self.odom_pub = topics.publisher(self, "odom")
         self.scan_pub = topics.publisher(self, "scan")
         self.state_bytes = StateBytes(self.sim)
-        topics.subscription(self, "cmd_vel", self.on_cmd_vel)
+        self.stamped = c["cmd_vel_type"] == "twist_stamped"
+        topics.subscription(self, "cmd_vel", self.on_cmd_vel, msg_type=cmd_vel_class(c["cmd_vel_type"]))
         self.create_service(Trigger, "~/reset", self.on_reset)
         self.create_timer(c["dt"] / c["real_time_factor"], self.on_step,
                           clock=RClock(clock_type=ClockType.STEADY_TIME))
         self.follow_run_end()
 
     def on_cmd_vel(self, msg):
-        v, om = msg.linear.x, msg.angular.z
+        t = msg.twist if self.stamped else msg
+        v, om = t.linear.x, t.angular.z
         if not (math.isfinite(v) and math.isfinite(om)):
             self.get_logger().warning("a non-finite cmd_vel ignored (the base stops)", throttle_duration_sec=5.0)
             v = om = 0.0

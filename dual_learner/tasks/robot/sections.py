@@ -57,6 +57,9 @@ SECTIONS = {
            "command, trials); base: a differential-drive base only, as a Gazebo diff-drive robot is (cmd_vel in; odom, "
            "scan and /clock out on a timer at real_time_factor; a reset service), which base_bridge drives.",
            choices=("protocol", "base")),
+        _p("cmd_vel_type", "str", "twist", "interface base: the type it takes on cmd_vel, geometry_msgs/msg/Twist "
+           "(twist) or TwistStamped (twist_stamped, as ros2_control's diff_drive_controller and TurtleBot3 take "
+           "since Jazzy).", choices=("twist", "twist_stamped")),
     ],
     # base_bridge: the learners on a base's standard topics (odom, scan, cmd_vel); the world (goal,
     # blue, start, sensing, drive) is robot_sim's section.
@@ -85,6 +88,11 @@ SECTIONS = {
            "from scan's nearest range (scan), or never (none).", choices=("arena", "scan", "none")),
         _p("scan_margin", "float", 0.02, "wall_source scan: a wall is touched when a range is below robot_radius + this "
            "[m].", lo=0.0, hi=100.0),
+        _p("cmd_vel_type", "str", "auto", "cmd_vel's type: geometry_msgs/msg/Twist (twist), TwistStamped "
+           "(twist_stamped), or the type the base's subscriber on cmd_vel takes (auto: the bridge waits for one).",
+           choices=("auto", "twist", "twist_stamped")),
+        _p("frame_id", "str", "base_link", "TwistStamped's header.frame_id (its stamp: the node's clock, sim time "
+           "under use_sim_time)."),
         _p("latency_file", "str", "", "The time from each odom used to the cmd_vel of its command [s] is written here "
            "(npz) on shutdown; empty: not kept."),
     ],
