@@ -131,3 +131,19 @@ def test_the_node_refuses_a_bad_environment_in_one_line(tmp_path, ros_domain):
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1 and "component 9 is not in CartPole-v1's observation" in lines[0], \
         r.stderr
+
+
+def test_a_sweep_runs_the_gym_task_as_the_roles_do(tmp_path):
+    import pyarrow.parquet as pq
+    sweep = tmp_path / "sw.yaml"
+    sweep.write_text(yaml.safe_dump({"base": "gym_cartpole", "vary": {"actor_critic.alpha": [0.1, 0.5]},
+                                     "learners": ["actor_critic"], "runs": 2}))
+    r = subprocess.run([sys.executable, "-m", "dual_learner.cli", "sweep", str(sweep), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    rows = pq.read_table(tmp_path / "o" / "runs.parquet").to_pydict()
+    cfg = config.load(CARTPOLE).with_overrides({"/**.use_ico": False, "/**.combination": "parallel"})
+    for alpha, run, trials, steps in zip(rows["actor_critic.alpha"], rows["run"], rows["trials"], rows["steps"]):
+        _log, _w, s = run_in_process(cfg.with_overrides({"actor_critic.alpha": alpha, "/**.run": run}))
+        assert (trials, steps) == (s["trials"], s["total_steps"])
+    assert len(rows["run"]) == 4
