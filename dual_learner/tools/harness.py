@@ -62,7 +62,10 @@ def claim_domain():
 
 
 TEARDOWN_BOUND_S = 30.0  # the longest the harness node's teardown may take (see Graph._shutdown_ros)
-MAX_PARKED = 12  # parked harness nodes kept at most (see _Parked); the oldest beyond it is torn down
+# Parked harness nodes kept at most (see _Parked); the oldest beyond it is torn down. The suite's 71
+# graphs needed 23 beside two CPU hogs (their domains empty later), so none is; each holds one of
+# DOMAIN_IDS' 100 domains.
+MAX_PARKED = 32
 
 
 class _Parked:
