@@ -64,15 +64,21 @@ def _child(argv, env=None):
     # leave this process without the child's handle, and the child (which starts with Ctrl-C
     # ignored) running on unseen; in the forked child it was a traceback from threading's
     # _after_fork.
+    # The mask holds it back from this thread only: a process-directed Ctrl-C is delivered to any
+    # other thread that does not block it (one started before, such as the background compile's),
+    # and Python then raises it in this thread, inside Popen. So it is also only noted meanwhile.
+    noted = []
+    handler = signal.signal(signal.SIGINT, lambda *_: noted.append(True))
     held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
         p = subprocess.Popen([sys.executable, "-c", CHILD, *argv], preexec_fn=_ignore_sigint,
                              env={**os.environ, **(env or {})})
-    except BaseException:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
-        raise
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)  # a Ctrl-C held back is noted here
+        signal.signal(signal.SIGINT, handler)
     try:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)  # a Ctrl-C held back arrives here
+        if noted:
+            raise KeyboardInterrupt
         return p.wait()
     except KeyboardInterrupt:
         # The child may have had the same Ctrl-C, or have ignored it while starting: say it again

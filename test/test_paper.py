@@ -6,6 +6,8 @@ import re
 import subprocess
 import sys
 
+import pytest
+
 from .conftest import ROOT
 
 
@@ -80,10 +82,26 @@ print(json.dumps({"out": out, "child": child.returncode}))
 """
 
 
-def test_a_ctrl_c_as_an_experiment_starts_reaches_it():
-    # The window between the fork and _child's handle on the child: the Ctrl-C is held back until
-    # the handle is there, then passed on, and the experiment leaves with it.
-    r = subprocess.run([sys.executable, "-c", CTRL_C_AT_SPAWN], capture_output=True, text=True, timeout=120, cwd=ROOT)
+# The same Ctrl-C delivered to another thread of the command (one started before the child, as
+# the background compile's is): Python raises it in the main thread, inside Popen.
+OTHER_THREAD = CTRL_C_AT_SPAWN.replace(
+    "    os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C just as the child is made, before _child holds it\n",
+    "    go.set(); gone.wait(5)\n").replace("paper.subprocess.Popen = popen\n", """paper.subprocess.Popen = popen
+import threading
+go, gone = threading.Event(), threading.Event()
+def other():  # started with Ctrl-C unblocked, so the kernel may deliver it here
+    go.wait(); signal.pthread_kill(threading.get_ident(), signal.SIGINT); gone.set()
+threading.Thread(target=other, daemon=True).start()
+""")
+
+
+@pytest.mark.parametrize("script", [CTRL_C_AT_SPAWN, OTHER_THREAD], ids=["this_thread", "another_thread"])
+def test_a_ctrl_c_as_an_experiment_starts_reaches_it(script):
+    # The window between the fork and _child's handle on the child: the Ctrl-C is held back (or,
+    # delivered to another thread, noted) until the handle is there, then passed on, and the
+    # experiment leaves with it.
+    assert script.count("popen") >= 2
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=ROOT)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout.strip().splitlines()[-1]) == {"out": "interrupted", "child": 130}, r.stderr
     assert "Traceback" not in r.stderr and "Exception ignored" not in r.stderr, r.stderr
