@@ -11,6 +11,12 @@
 robot_sim:
   ros__parameters:
     dt: 0.01                 # the paper's simulator step
+    ir_range: 1.0
+
+# The task's world and its trials: robot_sim and base_bridge both read this section (a key for
+# either node reaches it too), whichever of them runs.
+robot_world:
+  ros__parameters:
     # open §8, the arena (docs/REPORT.md draws it): a 6 m square; start 1 m from the bottom wall
     # facing up; the objects 3.5 m from the start, 23.6 deg left (green) and right (blue) of the
     # mean heading, so both lie inside the +-45 deg start range and both inputs matter; going
@@ -37,7 +43,6 @@ robot_sim:
     command_clip: 1.0
     robot_radius: 0.2
     reflex_gain: 1.0         # reflex x0 = phi [rad] inside the circle ("proportional to phi")
-    ir_range: 1.0
     max_trial_time: 15.0     # the paper's 15 s per trial
     max_trials: 200          # the paper's 200 trials per experiment
     # open, Fig. 14's "success": after every learning trial, the policy with exploration and

@@ -8,7 +8,7 @@
 # critic (a 3 x 3 grid over [-2, 2], or an echo-state network in the same file) is kept as the
 # paper's 4 x 4; its Eq. 4 bounds are V_max 50, V_min -50 (here robot.yaml's 50 and 0). Units
 # are SI (m, s, rad) unless a name says _deg.
-robot_sim:
+robot_world:
   ros__parameters:
     # open §8, the world of the group's simulation: a 35 m square, the objects 10 m apart on the
     # y axis, the start 15 m away on the x axis.

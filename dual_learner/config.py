@@ -52,6 +52,17 @@ def _tasks_sections():
         out.update(t.load("sections").SECTIONS)
     return out
 
+def _tasks_joined():
+    """{node section: the sections it holds beside its own} of every task (its sections module's
+    JOINED): e.g. the robot's world, which robot_sim and base_bridge both hold."""
+    out = {}
+    for t in tasks.every():
+        out.update(getattr(t.load("sections"), "JOINED", {}))
+    return out
+
+
+JOINED = _tasks_joined()
+
 SCHEMA = {
     **_tasks_sections(),
     "ico_learner": [
@@ -211,6 +222,23 @@ def params_of(section):
     return {p.name: p for p in COMMON + SCHEMA[section]}
 
 
+def holder(section, name):
+    """The section that holds parameter `name` for the node of `section`: its own, or one it
+    joins (JOINED); None if neither has it."""
+    for s in (section, *JOINED.get(section, ())):
+        if name in params_of(s):
+            return s
+    return None
+
+
+def node_params(section):
+    """{name: (Param, the section holding it)} of every parameter the node of `section` declares."""
+    out = {}
+    for s in (*JOINED.get(section, ()), section):
+        out.update({n: (p, s) for n, p in params_of(s).items()})
+    return out
+
+
 def _check_number(v, p, where, integral):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise ConfigError(f"{where}: expected {'an integer' if integral else 'a number'}, got {v!r}")
@@ -262,7 +290,7 @@ class Config:
         sections = {s: dict(v) for s, v in self.sections.items()}
         for key, value in overrides.items():
             section, _, name = key.rpartition(".")
-            targets = list(SCHEMA) if section == WILDCARD else [section]
+            targets = list(SCHEMA) if section == WILDCARD else [holder(section, name) if section in SCHEMA else None]
             if not all(t in SCHEMA and name in params_of(t) for t in targets):
                 raise ConfigError(f"override {key}: unknown parameter")
             for t in targets:
@@ -332,12 +360,15 @@ def key_targets(key, namespace=None, node=None):
     own = {node[0]: node[1]} if node else {}
     if namespace is None:  # any namespace, and any of the own node's two names
         last = _last_name(key)
-        return [s for s in SCHEMA if last in ("*", "**", s, own.get(s))]
-    if "/" not in key and "*" not in key:  # a bare node name: in any namespace
-        return [s for s in SCHEMA if key == own.get(s, s)]
-    ns = namespace.rstrip("/")
-    pat = _pattern(key)
-    return [s for s in SCHEMA if pat.fullmatch(f"{ns}/{own.get(s, s)}")]
+        found = [s for s in SCHEMA if last in ("*", "**", s, own.get(s))]
+    elif "/" not in key and "*" not in key:  # a bare node name: in any namespace
+        found = [s for s in SCHEMA if key == own.get(s, s)]
+    else:
+        ns = namespace.rstrip("/")
+        pat = _pattern(key)
+        found = [s for s in SCHEMA if pat.fullmatch(f"{ns}/{own.get(s, s)}")]
+    # a node's key reaches the sections it joins (`ros2 param dump` of robot_sim gives the world)
+    return found + [j for s in found for j in JOINED.get(s, ()) if j not in found]
 
 
 # Parameters every rclpy node has of its own, which `ros2 param dump` writes beside the schema's.

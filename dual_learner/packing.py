@@ -101,10 +101,11 @@ def pack_vector(cfg, vector):
 def pack_world(cfg):
     """The robot's world vector W and the success test's headings [rad, relative to the mean]."""
     r = cfg["robot_sim"]
+    rw = cfg["robot_world"]
     W = pack_vector(cfg, "W")
-    W[S.W_HALF] = 0.5 * r["arena_size"]
-    W[S.W_MAX_STEPS] = int(round(r["max_trial_time"] / r["dt"]))
-    return W, np.radians(np.asarray(r["check_headings_deg"], dtype=float))
+    W[S.W_HALF] = 0.5 * rw["arena_size"]
+    W[S.W_MAX_STEPS] = int(round(rw["max_trial_time"] / r["dt"]))
+    return W, np.radians(np.asarray(rw["check_headings_deg"], dtype=float))
 
 
 @njit(cache=True, inline="always")

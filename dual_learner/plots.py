@@ -84,8 +84,8 @@ def plot_sweep_curves(sw, done, path, summ):
     L = len(sw.learners)
     points = [None] if sw.inits is None else list(range(len(sw.inits)))
     fig, axes = plt.subplots(1, len(points), figsize=(6.0 * len(points), 4.0), squeeze=False)
-    from .config import sim_section
-    max_trials = sw.base[sim_section(sw.base)]["max_trials"]
+    from .config import holder, sim_section
+    max_trials = sw.base[holder(sim_section(sw.base), "max_trials")]["max_trials"]
     trials_key = summ.trials_key
     t = np.arange(0, max_trials + 1)
     for ax, p in zip(axes[0], points):

@@ -18,7 +18,7 @@ from dual_learner.roles import S_N, ActorCritic, IcoLearner, Mixer, make_sim  # 
 
 def measure(cfg, trials):
     sim, ico, ac, mx = make_sim(cfg), IcoLearner(cfg), ActorCritic(cfg), Mixer(cfg)
-    reward_d = cfg["robot_sim"]["reward_d"]
+    reward_d = cfg["robot_world"]["reward_d"]
     rows = []          # (n, phi_G, inside green)
     dw = {"inside": 0.0, "outside": 0.0}
     w_trials = []

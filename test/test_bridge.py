@@ -49,8 +49,8 @@ def test_the_command_is_robot_sims_drive_within_the_limits(base_cfg):
 
 def _drive_to_goal(br, heading):
     """Poses from the start straight to the goal (the world's geometry): the trial's observations."""
-    sx, sy = br.cfg["robot_sim"]["start"]
-    gx, gy = br.cfg["robot_sim"]["goal"]
+    sx, sy = br.cfg["robot_world"]["start"]
+    gx, gy = br.cfg["robot_world"]["goal"]
     out = []
     for f in np.linspace(0.0, 1.0, 60):
         out.append(br.tick((sx + f * (gx - sx), sy + f * (gy - sy), heading)))
@@ -62,7 +62,7 @@ def _drive_to_goal(br, heading):
 def test_trials_end_reset_and_the_success_test_turns_to_its_headings(base_cfg):
     cfg = base_cfg.with_overrides({"robot_sim.max_trials": 3})
     br = BaseBridge(cfg)
-    start = tuple(cfg["robot_sim"]["start"])
+    start = tuple(cfg["robot_world"]["start"])
     assert br.phase == RESET and not br.at_start((start[0] + 0.2, start[1], 0.0)) and br.at_start((*start, 0.3))
     br.reset_done((*start, 0.4))  # a learning trial from the heading the reset gave
     assert br.phase == RUN
@@ -76,8 +76,8 @@ def test_trials_end_reset_and_the_success_test_turns_to_its_headings(base_cfg):
     br.reset_done((*start, 0.4))
     assert br.phase == TURN and br.trials.checking
     target = br.target
-    assert target == pytest.approx(math.radians(cfg["robot_sim"]["start_heading_deg"]
-                                                + cfg["robot_sim"]["check_headings_deg"][0]))
+    assert target == pytest.approx(math.radians(cfg["robot_world"]["start_heading_deg"]
+                                                + cfg["robot_world"]["check_headings_deg"][0]))
     om = br.turn((*start, target - 0.5))
     assert om > 0.0 and br.phase == TURN  # counter-clockwise towards the target
     assert br.turn((*start, target + 0.001)) is None and br.phase == RUN
@@ -88,7 +88,7 @@ def test_trials_end_reset_and_the_success_test_turns_to_its_headings(base_cfg):
 def test_a_non_finite_command_ends_the_trial_and_a_time_limit_ends_it_too(base_cfg):
     cfg = base_cfg.with_overrides({"robot_sim.max_trial_time": 0.05, "robot_sim.check_after": "never"})
     br = BaseBridge(cfg)
-    start = tuple(cfg["robot_sim"]["start"])
+    start = tuple(cfg["robot_world"]["start"])
     br.reset_done((*start, 1.0))
     br.tick((*start, 1.0))
     br.invalid_command()
@@ -103,7 +103,7 @@ def test_a_non_finite_command_ends_the_trial_and_a_time_limit_ends_it_too(base_c
 def test_the_learning_trial_success_test_and_the_runs_end(base_cfg):
     cfg = base_cfg.with_overrides({"robot_sim.success_test": "learning_trials", "robot_sim.success_streak": 2})
     br = BaseBridge(cfg)
-    start = tuple(cfg["robot_sim"]["start"])
+    start = tuple(cfg["robot_world"]["start"])
     for k in range(2):
         br.reset_done((*start, 1.0))
         assert br.phase == RUN and not br.trials.checking  # no check trials

@@ -75,7 +75,7 @@ def test_the_bridge_never_drives_blind(ros_graph):
     g.wait_for(lambda: "no odom on /robot/odom" in g.log("base_bridge"), 60, "the odom warning")
     g.wait_for(lambda: len(cmd) > 0, 120, "a cmd_vel")
     assert all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in cmd)
-    sx, sy = g.cfg["robot_sim"]["start"]
+    sx, sy = g.cfg["robot_world"]["start"]
     g.wait_for(lambda: (odom.publish(_odom(sx, sy, 1.0)), "the reset service /robot/robot_sim/reset (trigger) is "
                         "not there" in g.log("base_bridge"))[1], 60, "the reset warning")
     assert not obs and all(m.angular.z == 0.0 for m in cmd)  # it waits, without driving
@@ -95,7 +95,7 @@ def test_the_bridge_never_drives_blind(ros_graph):
     g.wait_for(lambda: (command.publish(m), odom.publish(_odom(sx, sy, 1.0)),
                         any(c.angular.z != 0.0 for c in cmd[n:]))[2], 30, "a driving cmd_vel")
     driving = next(c for c in cmd[n:] if c.angular.z != 0.0)
-    assert driving.angular.z == -1.0 and driving.linear.x == pytest.approx(g.cfg["robot_sim"]["speed"])
+    assert driving.angular.z == -1.0 and driving.linear.x == pytest.approx(g.cfg["robot_world"]["speed"])
     # A NaN command: a zero Twist at once, and the trial ends as invalid.
     n = len(cmd)
     nan = JointState(name=["o_com"], position=[float("nan")])
@@ -260,3 +260,21 @@ def test_a_hung_harness_teardown_is_left_behind_with_its_domain_held(monkeypatch
         os.close(probe)
         release.set()
         harness.release_domain(lock_fd)
+
+
+def test_the_bridge_alone_holds_the_world_of_a_base_file(ros_graph):
+    """On a user's base robot_sim does not run: base_bridge holds robot_world (the task's world) as
+    parameters of its own, with the values the base's file gives (config/examples/turtlebot3_base.yaml)."""
+    from rcl_interfaces.msg import ParameterType
+    from rclpy.parameter_client import AsyncParameterClient
+    files = preset_paths("robot") + [os.path.join(os.path.dirname(preset_paths("robot")[0]), "examples",
+                                                  "turtlebot3_base.yaml")]
+    g = ros_graph(files, overrides={"/**.use_rl": False, "/**.use_sim_time": False}, nodes=["base_bridge"])
+    c = AsyncParameterClient(g.node, f"{g.namespace}/base_bridge")
+    g.wait_for(c.services_are_ready, 60, "base_bridge's parameter services")
+    future = c.get_parameters(["goal", "speed", "arena_size", "max_linear"])
+    g.wait_for(future.done, 60, "base_bridge's parameters")
+    goal, speed, arena, max_linear = future.result().values
+    assert goal.type == ParameterType.PARAMETER_DOUBLE_ARRAY and list(goal.double_array_value) == [-0.7, 0.6]
+    assert speed.double_value == 0.15 and arena.double_value == 3.0 and max_linear.double_value == 0.22
+    assert g.cfg["robot_world"]["goal"] == [-0.7, 0.6]

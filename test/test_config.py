@@ -64,7 +64,7 @@ def test_presets_load(paper_cfg, authors_cfg):
     assert authors_cfg["cartpole_sim"]["init_noise_per_trial"] is True
     assert authors_cfg["mixer"]["zeta_alone"] is False
     group = config.load(preset_paths("robot_group_code"))
-    assert group["mixer"]["task"] == "robot" and group["robot_sim"]["arena_size"] == 35.0
+    assert group["mixer"]["task"] == "robot" and group["robot_world"]["arena_size"] == 35.0
 
 
 def test_files_overlay_in_order(tmp_path):
@@ -173,8 +173,8 @@ def test_packed_vectors_are_derived_from_the_schema():
     code_tables = {("ico_learner", "rule"): RULES, ("ico_learner", "reflex_timing"): REFLEX_TIMINGS,
                    ("actor_critic", "exploration"): EXPLORATIONS, ("actor_critic", "td_terminal"): TERMINALS,
                    ("actor_critic", "td_timing"): TIMINGS, ("cartpole_sim", "success_rule"): SUCCESS_RULES,
-                   ("robot_sim", "check_after"): CHECK_AFTER, ("robot_sim", "reward_mode"): REWARD_MODES,
-                   ("robot_sim", "success_test"): SUCCESS_TESTS, ("mixer", "adapt_signal"): SIGNALS,
+                   ("robot_world", "check_after"): CHECK_AFTER, ("robot_world", "reward_mode"): REWARD_MODES,
+                   ("robot_world", "success_test"): SUCCESS_TESTS, ("mixer", "adapt_signal"): SIGNALS,
                    ("mixer", "combination"): COMBINATIONS}
     for (sec, name), table in code_tables.items():
         assert table == {c: i for i, c in enumerate(config.params_of(sec)[name].choices)}, (sec, name)

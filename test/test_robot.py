@@ -110,7 +110,7 @@ def test_reset_to_start_with_heading_in_range(robot_cfg):
     ends = set()
     for _ in range(30):
         x, y, a = sim.pose
-        assert (x, y) == tuple(cfg["robot_sim"]["start"])
+        assert (x, y) == tuple(cfg["robot_world"]["start"])
         headings.append(math.degrees(a) - 90.0)
         while sim.step(0.0) is None:
             pass
@@ -184,7 +184,7 @@ def test_success_test_reached_goal_from_every_heading(robot_cfg):
     r = run_robot_batch(robot_cfg, np.arange(8), progress=False)
     i = int(np.nonzero(r["status"] == 1)[0][0])
     wts = r["weights"][i]
-    paths = trajectories(robot_cfg, wts[:2], wts[2:], robot_cfg["robot_sim"]["check_headings_deg"])
+    paths = trajectories(robot_cfg, wts[:2], wts[2:], robot_cfg["robot_world"]["check_headings_deg"])
     assert [e for e, _ in paths] == ["goal"] * len(paths)
     # A greedy policy that turns away from both objects never reaches the goal.
     paths = trajectories(robot_cfg, [0.0, 0.0], [-0.5, -0.5], [-45.0, 0.0, 45.0], use_ico=False)
@@ -192,11 +192,11 @@ def test_success_test_reached_goal_from_every_heading(robot_cfg):
 
 
 @pytest.mark.parametrize("override, key", [
-    ({"robot_sim.goal": [3.5, 0.0]}, "robot_sim.goal"),
-    ({"robot_sim.blue": [-1.0, 1.2]}, "robot_sim.goal / blue"),
-    ({"robot_sim.speed": 0.0}, "robot_sim.speed"),
-    ({"robot_sim.speed": -0.2}, "robot_sim.speed"),
-    ({"robot_sim.start": [-1.4, 0.5]}, "robot_sim.start"),
+    ({"robot_world.goal": [3.5, 0.0]}, "robot_world.goal"),
+    ({"robot_world.blue": [-1.0, 1.2]}, "robot_world.goal / blue"),
+    ({"robot_world.speed": 0.0}, "robot_world.speed"),
+    ({"robot_world.speed": -0.2}, "robot_world.speed"),
+    ({"robot_world.start": [-1.4, 0.5]}, "robot_world.start"),
 ])
 def test_bad_geometry_refused(tmp_path, override, key):
     import yaml
@@ -213,6 +213,31 @@ def test_bad_geometry_refused(tmp_path, override, key):
                         "--runs", "1"], capture_output=True, text=True)
     assert p.returncode == 2 and key in p.stderr and str(path) in p.stderr
     assert not out.exists()
+
+
+def test_the_world_is_one_place_that_a_key_for_robot_sim_or_base_bridge_reaches(tmp_path):
+    """robot_world holds the task's world; robot_sim and base_bridge both hold it (JOINED), so a
+    file written for either node (and every file from before the section) sets it, and base_bridge
+    reads it on a base without robot_sim."""
+    import yaml
+    doc = yaml.safe_load(open(ROBOT))
+    world = doc.pop("robot_world")["ros__parameters"]
+    for node in ("robot_sim", "base_bridge"):
+        d = dict(doc, **{node: {"ros__parameters": dict(doc.get(node, {}).get("ros__parameters", {}),
+                                                        **dict(world, goal=[-1.0, 1.5]))}})
+        path = tmp_path / f"{node}.yaml"
+        path.write_text(yaml.safe_dump(d))
+        cfg = config.load(str(path))
+        assert cfg["robot_world"]["goal"] == [-1.0, 1.5] and "goal" not in cfg["robot_sim"], node
+        assert config.load(str(path), "/robot", ("base_bridge", "base_bridge"))["robot_world"]["goal"] == [-1.0, 1.5]
+    assert config.holder("base_bridge", "goal") == "robot_world" and config.holder("robot_sim", "dt") == "robot_sim"
+    assert config.holder("ico_learner", "goal") is None
+    # an override names the node or the section
+    base = config.load(ROBOT)
+    assert base.with_overrides({"robot_sim.max_trials": 3})["robot_world"]["max_trials"] == 3
+    assert base.with_overrides({"robot_world.max_trials": 4})["robot_world"]["max_trials"] == 4
+    with pytest.raises(ConfigError, match="override ico_learner.goal: unknown parameter"):
+        base.with_overrides({"ico_learner.goal": [0.0, 0.0]})
 
 
 def test_wrong_task_refused():

@@ -64,13 +64,13 @@ def test_robot_graph_equals_engine(ros_graph, preset):
     assert odom and ir
     o = odom[-1]
     assert o.header.frame_id == "odom" and o.child_frame_id == "base_link"
-    half = g.cfg["robot_sim"]["arena_size"] / 2.0
+    half = g.cfg["robot_world"]["arena_size"] / 2.0
     assert abs(o.pose.pose.position.x) < half and abs(o.pose.pose.position.y) < half
-    assert o.twist.twist.linear.x == pytest.approx(g.cfg["robot_sim"]["speed"])
+    assert o.twist.twist.linear.x == pytest.approx(g.cfg["robot_world"]["speed"])
     s = ir[-1]
     assert len(s.ranges) == len(s.intensities) == 8 and all(-1.0 <= v <= 1.0 for v in s.intensities)
     # Ranges from base_link's origin (the centre), as RViz draws them: radius + distance beyond the body.
-    r, reach = g.cfg["robot_sim"]["robot_radius"], g.cfg["robot_sim"]["ir_range"]
+    r, reach = g.cfg["robot_world"]["robot_radius"], g.cfg["robot_sim"]["ir_range"]
     # (LaserScan's fields are float32.)
     assert all(m.header.frame_id == "base_link" and m.range_min == pytest.approx(r)
                and m.range_max == pytest.approx(r + reach) for m in ir)
@@ -90,7 +90,7 @@ def test_robot_sim_refuses_bad_geometry(tmp_path, ros_domain):
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.robot_sim", "--ros-args", "--params-file",
                         str(bad)], capture_output=True, text=True, timeout=300, env=env)
     assert r.returncode == 2
-    assert "robot_sim.goal" in r.stderr and "outside the arena" in r.stderr and str(bad) in r.stderr
+    assert "robot_world.goal" in r.stderr and "outside the arena" in r.stderr and str(bad) in r.stderr
     # A robot file given to the cart-pole simulator is refused too.
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.cartpole_sim", "--ros-args", "--params-file",
                         ROBOT], capture_output=True, text=True, timeout=300, env=env)

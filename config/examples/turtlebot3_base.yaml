@@ -3,11 +3,12 @@
 # and base_bridge started without robot_sim, base_bridge's topics remapped onto the base's:
 #   ros2 launch dual_learner robot_base.launch.py use_sim:=false overlay_file:=turtlebot3_base.yaml \
 #       odom_topic:=/odom cmd_vel_topic:=/cmd_vel scan_topic:=/scan
-# Measure the arena and put its numbers in robot_sim's section: they are the task's world.
+# Measure the arena and put its numbers in robot_world's section: they are the task's world, which
+# base_bridge reads whether or not robot_sim runs.
 /**:
   ros__parameters:
     use_sim_time: false       # a real robot: wall time (Gazebo: true, with its /clock)
-robot_sim:
+robot_world:
   ros__parameters:
     speed: 0.15               # forward speed [m/s], below the Burger's 0.22
     wheel_base: 0.16          # its wheel separation [m]: yaw rate = -4 speed u / wheel_base

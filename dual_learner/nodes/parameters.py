@@ -70,7 +70,7 @@ def load_node_config(args, section, namespace, name):
     node = (section, name)
     cfg = config_mod.load(paths, namespace, node) if paths else config_mod.defaults()
     where = " + ".join(paths) or "<defaults>"
-    schema = config_mod.params_of(section)
+    schema = config_mod.node_params(section)
     overrides = {}
     for key, text in cli_params(args, name).items():
         origin = f"command line -p {key}:={text}"
@@ -78,13 +78,13 @@ def load_node_config(args, section, namespace, name):
             continue
         if key not in schema:
             raise ConfigError(f"{origin}: unknown parameter of {section}")
-        p = schema[key]
+        p, held = schema[key]
         try:
             value = yaml.safe_load(text)
         except yaml.YAMLError:
             value = text
         value = config_mod.check_value(p, _as_schema_type(p, value), origin)
-        overrides[f"{config_mod.WILDCARD if key in config_mod.SHARED else section}.{key}"] = value
+        overrides[f"{config_mod.WILDCARD if key in config_mod.SHARED else held}.{key}"] = value
     try:
         return cfg.with_overrides(overrides)
     except ConfigError as exc:
@@ -120,18 +120,20 @@ class SchemaNode(Node):
             cfg = load_node_config(args, self.section, self.get_namespace(), self.get_name())
         except ConfigError as exc:
             raise ParamError(str(exc)) from None
-        schema = [p for p in config_mod.params_of(self.section).values() if p.name != "use_sim_time"]
+        # its own section's parameters and those of the sections it joins (config.JOINED)
+        self._params = config_mod.node_params(self.section)
+        schema = [p for p, _ in self._params.values() if p.name != "use_sim_time"]
         # Typed, then given the checked value, then made read-only where it is: an empty list has no
         # ROS type of its own, a parameter without a value would empty `ros2 param dump` of the
         # whole node, and a read-only parameter cannot be set after its declaration.
         final = {}
         for p in schema:
-            d = final[p.name] = descriptor(p, self.section)
+            d = final[p.name] = descriptor(p, self._params[p.name][1])
             d.type = _ROS_TYPES[p.kind].value
             writable = ParameterDescriptor()
             writable.name, writable.description, writable.read_only = d.name, d.description, False
             self.declare_parameter(p.name, _ROS_TYPES[p.kind], writable, ignore_override=True)
-        for res, p in zip(self.set_parameters([Parameter(p.name, _ROS_TYPES[p.kind], cfg[self.section][p.name])
+        for res, p in zip(self.set_parameters([Parameter(p.name, _ROS_TYPES[p.kind], cfg[self._params[p.name][1]][p.name])
                                                 for p in schema]), schema):
             if not res.successful:
                 raise ParamError(f"{self.section}.{p.name}: {res.reason}")
@@ -159,25 +161,23 @@ class SchemaNode(Node):
         topics.subscription(self, "run_summary", leave)
 
     def _coerce(self, params):
-        schema = config_mod.params_of(self.section)
         out = []
         for prm in params:
-            p = schema.get(prm.name)
+            p = self._params.get(prm.name, (None,))[0]
             if p is not None and p.kind == "float" and prm.type_ == Parameter.Type.INTEGER:
                 prm = Parameter(prm.name, Parameter.Type.DOUBLE, float(prm.value))
             out.append(prm)
         return out
 
     def _changes(self, params):
-        return {f"{self.section}.{prm.name}": _as_schema_type(config_mod.params_of(self.section)[prm.name], prm.value)
+        return {f"{self._params[prm.name][1]}.{prm.name}": _as_schema_type(self._params[prm.name][0], prm.value)
                 for prm in params if prm.name != "use_sim_time"}
 
     def _validate(self, params):
-        schema = config_mod.params_of(self.section)
         for prm in params:
             if prm.name == "use_sim_time":
                 continue
-            p = schema.get(prm.name)
+            p = self._params.get(prm.name, (None,))[0]
             if p is None:
                 return SetParametersResult(successful=False, reason=f"{prm.name}: unknown parameter")
             try:

@@ -34,7 +34,7 @@ def robot_job(cfg, runs, record_trials=False, chunk=5, label="runs", chunk_dir=N
         raise ValueError("the robot task has 2 inputs (phi_G, phi_B) and 2 reflexes: ico_learner.n_inputs, "
                          "ico_learner.rho0 and actor_critic.n_inputs must say so")
     W, checks = pack_world(cfg)
-    n_rec = cfg["robot_sim"]["max_trials"] if record_trials else 0
+    n_rec = cfg["robot_world"]["max_trials"] if record_trials else 0
     key = (pk.P.tobytes() + W.tobytes() + checks.tobytes() + pk.centres.tobytes() + pk.inv_widths.tobytes()
            + pk.rho0.tobytes() + pk.mask.tobytes() + str(pk.seed).encode() + runs.tobytes() + str(n_rec).encode())
     return Job(_RobotChunk(pk, W, checks, runs, n_rec), len(runs), key, chunk, label, chunk_dir)

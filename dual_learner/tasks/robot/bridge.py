@@ -27,11 +27,11 @@ RESET, TURN, RUN, DONE = "reset", "turn", "run", "done"
 class BaseBridge:
     def __init__(self, cfg):
         self.cfg = cfg
-        r, b = cfg["robot_sim"], cfg["base_bridge"]
+        r, rw, b = cfg["robot_sim"], cfg["robot_world"], cfg["base_bridge"]
         self.W, self.checks = pack_world(cfg)
         self.rate = b["rate"] or 1.0 / r["dt"]
         self.period = 1.0 / self.rate
-        self.max_steps = max(1, int(round(r["max_trial_time"] * self.rate)))
+        self.max_steps = max(1, int(round(rw["max_trial_time"] * self.rate)))
         self.max_linear, self.max_angular = b["max_linear"], b["max_angular"]
         self.reset_tolerance = b["reset_tolerance"]
         self.heading_tolerance = math.radians(b["heading_tolerance_deg"])
@@ -39,7 +39,7 @@ class BaseBridge:
         self.draw = b["start_heading"] == "draw"
         self.wall_source = b["wall_source"]
         self.scan_margin = b["scan_margin"]
-        self.radius, self.half = r["robot_radius"], 0.5 * r["arena_size"]
+        self.radius, self.half = rw["robot_radius"], 0.5 * rw["arena_size"]
         self.trials = RobotTrials(cfg, self.W, self.checks)
         self.total = 0           # steps taken in the run: the observations' noise counter
         self.phase = RESET

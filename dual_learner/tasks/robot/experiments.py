@@ -43,15 +43,15 @@ def ratio_stats(wts):
 
 
 def geometry(cfg):
-    r = cfg["robot_sim"]
-    return {"arena_size_m": r["arena_size"], "start_m": r["start"], "start_heading_deg": r["start_heading_deg"],
-            "heading_range_deg": r["heading_range_deg"], "goal_m": r["goal"], "blue_m": r["blue"],
-            "reward_radius_m": (1 - r["reward_d"]) * r["sense_range"],
-            "reset_radius_m": (1 - r["reset_d"]) * r["sense_range"],
-            "goal_bearing_from_start_deg": _bearing_deg(r["start"], r["goal"], r["start_heading_deg"]),
-            "blue_bearing_from_start_deg": _bearing_deg(r["start"], r["blue"], r["start_heading_deg"]),
-            "objects_apart_m": math.dist(r["goal"], r["blue"]),
-            "start_to_goal_m": math.dist(r["start"], r["goal"])}
+    rw = cfg["robot_world"]
+    return {"arena_size_m": rw["arena_size"], "start_m": rw["start"], "start_heading_deg": rw["start_heading_deg"],
+            "heading_range_deg": rw["heading_range_deg"], "goal_m": rw["goal"], "blue_m": rw["blue"],
+            "reward_radius_m": (1 - rw["reward_d"]) * rw["sense_range"],
+            "reset_radius_m": (1 - rw["reset_d"]) * rw["sense_range"],
+            "goal_bearing_from_start_deg": _bearing_deg(rw["start"], rw["goal"], rw["start_heading_deg"]),
+            "blue_bearing_from_start_deg": _bearing_deg(rw["start"], rw["blue"], rw["start_heading_deg"]),
+            "objects_apart_m": math.dist(rw["goal"], rw["blue"]),
+            "start_to_goal_m": math.dist(rw["start"], rw["goal"])}
 
 
 def _bearing_deg(p, q, heading_deg):
@@ -72,9 +72,9 @@ def fig13(cfg, out):
 def fig14(cfg, out, runs=50, threads=None, learners=tuple(LEARNERS)):
     """Success rate over `runs` runs of at most max_trials trials, mean trials to success, and the
     weight ratio over the successful combined runs."""
-    summary = {"runs": runs, "max_trials": cfg["robot_sim"]["max_trials"], "geometry": geometry(cfg),
-               "success_test": {"headings_deg": cfg["robot_sim"]["check_headings_deg"],
-                                "after": cfg["robot_sim"]["check_after"]},
+    summary = {"runs": runs, "max_trials": cfg["robot_world"]["max_trials"], "geometry": geometry(cfg),
+               "success_test": {"headings_deg": cfg["robot_world"]["check_headings_deg"],
+                                "after": cfg["robot_world"]["check_after"]},
                "paper_ratio": PAPER_RATIO, "learners": {}}
     started, t0 = now(), time.monotonic()
     chunk = max(1, runs // (4 * (threads or os.cpu_count() or 1)))
@@ -161,7 +161,7 @@ def trajectories(cfg, rho, w, headings_deg, use_ico=True, use_rl=True):
     for h in headings_deg:
         tr = np.zeros((n, T_COLS))
         end, steps = rollout_robot(pk.P, W, pk.grid, pk.reflexes, np.asarray(rho, float), np.asarray(w, float),
-                                   math.radians(cfg["robot_sim"]["start_heading_deg"] + h), use_ico, use_rl, tr)
+                                   math.radians(cfg["robot_world"]["start_heading_deg"] + h), use_ico, use_rl, tr)
         out.append((END_NAMES[int(end)], tr[:steps + 1]))
     return out
 
@@ -175,7 +175,7 @@ def fig17_20(cfg, out, run=0, n_headings=11, recorded=None):
     end (Fig. 20), with all weights, the ICO part off and the actor part off."""
     started = now()
     r = recorded or record_run(cfg, run)
-    headings = np.linspace(-cfg["robot_sim"]["heading_range_deg"], cfg["robot_sim"]["heading_range_deg"], n_headings)
+    headings = np.linspace(-cfg["robot_world"]["heading_range_deg"], cfg["robot_world"]["heading_range_deg"], n_headings)
     marks = {"fig17_3e4_steps": 3e4, "fig19_state_I_7.5e4_steps": 7.5e4, "fig18_2e5_steps": 2e5}
     picks = {}
     for key, step in marks.items():

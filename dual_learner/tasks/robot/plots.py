@@ -10,16 +10,17 @@ END_COLOURS = {"goal": "tab:green", "blue": "tab:blue", "wall": "0.35", "time": 
 def _arena(ax, cfg):
     from matplotlib.patches import Circle, Rectangle
     r = cfg["robot_sim"]
-    h = 0.5 * r["arena_size"]
+    rw = cfg["robot_world"]
+    h = 0.5 * rw["arena_size"]
     ax.add_patch(Rectangle((-h, -h), 2 * h, 2 * h, fill=False, lw=2, color="k"))
-    circle = (1 - r["reward_d"]) * r["sense_range"]
-    reach = (1 - r["reset_d"]) * r["sense_range"]
+    circle = (1 - rw["reward_d"]) * rw["sense_range"]
+    reach = (1 - rw["reset_d"]) * rw["sense_range"]
     for key, col in (("goal", "tab:green"), ("blue", "tab:blue")):
         x, y = r[key]
-        ax.add_patch(Circle((x, y), r["object_radius"], color=col))
+        ax.add_patch(Circle((x, y), rw["object_radius"], color=col))
         ax.add_patch(Circle((x, y), circle, fill=False, ls="--", color=col))
         ax.add_patch(Circle((x, y), reach, fill=False, ls=":", lw=0.8, color=col))
-    ax.plot(*r["start"], "ko", ms=6)
+    ax.plot(*rw["start"], "ko", ms=6)
     ax.set_xlim(-h - 0.1, h + 0.1)
     ax.set_ylim(-h - 0.1, h + 0.1)
     ax.set_aspect("equal")
@@ -42,17 +43,18 @@ def _arena_legend(ax, ends=()):
 
 def plot_arena(cfg, path, title=None, note=""):
     r = cfg["robot_sim"]
+    rw = cfg["robot_world"]
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
     _arena(ax, cfg)
     _arena_legend(ax)
-    sx, sy = r["start"]
-    for dh in (-r["heading_range_deg"], 0.0, r["heading_range_deg"]):
-        a = np.radians(r["start_heading_deg"] + dh)
+    sx, sy = rw["start"]
+    for dh in (-rw["heading_range_deg"], 0.0, rw["heading_range_deg"]):
+        a = np.radians(rw["start_heading_deg"] + dh)
         ax.annotate("", (sx + 0.8 * np.cos(a), sy + 0.8 * np.sin(a)), (sx, sy),
                     arrowprops=dict(arrowstyle="->", color="0.4"))
-    circle = (1 - r["reward_d"]) * r["sense_range"]
+    circle = (1 - rw["reward_d"]) * rw["sense_range"]
     ax.set_title(title or "Arena", fontsize=9)
-    ax.text(0, -0.5 * r["arena_size"] + 0.15, f"reward circles r = {circle:.2f} m (dashed), reset r = "
+    ax.text(0, -0.5 * rw["arena_size"] + 0.15, f"reward circles r = {circle:.2f} m (dashed), reset r = "
             f"{(1 - r['reset_d']) * r['sense_range']:.2f} m (dotted)", ha="center", fontsize=7)
     footer(fig, note)
     save(fig, path)

@@ -7,6 +7,20 @@ from ...param_spec import SIM_PROTOCOL, ConfigError, _p
 SECTIONS = {
     "robot_sim": SIM_PROTOCOL + [
         _p("dt", "float", 0.01, "Simulator step [s] (pymunk).", lo=0.0, hi=1.0, lo_open=True),
+        _p("ir_range", "float", 1.0, "IR sensors see this far beyond the body [m]: reading -1 (nothing) to "
+           "+1 (touching).", lo=0.0, hi=100.0, lo_open=True),
+        _p("interface", "str", "protocol", "protocol: the simulator of the learners' step protocol (observation, "
+           "command, trials); base: a differential-drive base only, as a Gazebo diff-drive robot is (cmd_vel in; odom, "
+           "scan and /clock out on a timer at real_time_factor; a reset service), which base_bridge drives.",
+           choices=("protocol", "base")),
+        _p("cmd_vel_type", "str", "twist", "interface base: the type it takes on cmd_vel, geometry_msgs/msg/Twist "
+           "(twist) or TwistStamped (twist_stamped, as ros2_control's diff_drive_controller and TurtleBot3 take "
+           "since Jazzy).", choices=("twist", "twist_stamped")),
+    ],
+    # The task's world and its trials (arena, start, objects, sensing, drive, success test):
+    # a section of its own, which robot_sim and base_bridge both hold (JOINED), so that it is
+    # the same place whichever of them runs.
+    "robot_world": [
         _p("arena_size", "float", 6.0, "Side of the square arena [m], centred on the origin.", lo=0.0, hi=1e3,
            lo_open=True),
         _p("start", "float_array", [0.0, -2.0], "Start and reset point (x, y) [m].", lo=-1e3, hi=1e3, length=2, slot=("W_SX", "W_SY")),
@@ -36,8 +50,6 @@ SECTIONS = {
            lo_open=True, slot="W_RADIUS"),
         _p("reflex_gain", "float", 1.0, "Reflex x0 = reflex_gain * phi [rad] inside the object's circle.",
            lo=0.0, hi=1e3, lo_open=True, slot="W_REFLEX_GAIN"),
-        _p("ir_range", "float", 1.0, "IR sensors see this far beyond the body [m]: reading -1 (nothing) to "
-           "+1 (touching).", lo=0.0, hi=100.0, lo_open=True),
         _p("max_trial_time", "float", 15.0, "A trial ends after this long [s].", lo=0.0, hi=1e5, lo_open=True),
         _p("max_trials", "int", 200, "Learning trials per run at most.", lo=1, slot="W_MAX_TRIALS"),
         _p("check_headings_deg", "float_array", [-45.0, -22.5, 0.0, 22.5, 45.0], "Success test: from the start, "
@@ -53,16 +65,9 @@ SECTIONS = {
            slot="W_STREAK"),
         _p("stop_on_success", "bool", True, "The run ends when the success test passes (false: it goes on to "
            "max_trials and records the first pass).", slot="W_STOP"),
-        _p("interface", "str", "protocol", "protocol: the simulator of the learners' step protocol (observation, "
-           "command, trials); base: a differential-drive base only, as a Gazebo diff-drive robot is (cmd_vel in; odom, "
-           "scan and /clock out on a timer at real_time_factor; a reset service), which base_bridge drives.",
-           choices=("protocol", "base")),
-        _p("cmd_vel_type", "str", "twist", "interface base: the type it takes on cmd_vel, geometry_msgs/msg/Twist "
-           "(twist) or TwistStamped (twist_stamped, as ros2_control's diff_drive_controller and TurtleBot3 take "
-           "since Jazzy).", choices=("twist", "twist_stamped")),
     ],
     # base_bridge: the learners on a base's standard topics (odom, scan, cmd_vel); the world (goal,
-    # blue, start, sensing, drive) is robot_sim's section.
+    # blue, start, sensing, drive) is robot_world's section.
     "base_bridge": [
         _p("rate", "float", 0.0, "Observations a second, each from the latest odom [Hz]; 0: 1 / robot_sim.dt.",
            lo=0.0, hi=1e4),
@@ -97,6 +102,9 @@ SECTIONS = {
            "(npz) on shutdown; empty: not kept."),
     ],
 }
+# The sections a node holds beside its own: it declares their parameters, and a file's key for the
+# node reaches them (config.JOINED).
+JOINED = {"robot_sim": ("robot_world",), "base_bridge": ("robot_world",)}
 LIVE = {
     "robot_sim": {"command_timeout", "state_every", "clock_every"},
     "base_bridge": {"max_linear", "max_angular", "odom_timeout", "turn_gain"},
@@ -105,27 +113,27 @@ LIVE = {
 
 def check(cfg):
     """The arena's geometry: objects and start inside, reward circles apart, start outside both."""
-    src, r = cfg.source, cfg["robot_sim"]
+    src, r = cfg.source, cfg["robot_world"]
     half = 0.5 * r["arena_size"]
     circle = (1.0 - r["reward_d"]) * r["sense_range"]
     reach = (1.0 - r["reset_d"]) * r["sense_range"]
     if not r["reset_d"] > r["reward_d"]:
-        raise ConfigError(f"{src}: robot_sim.reset_d: must be greater than reward_d (the reset lies inside the "
+        raise ConfigError(f"{src}: robot_world.reset_d: must be greater than reward_d (the reset lies inside the "
                           "reward circle)")
     for key in ("start", "goal", "blue"):
         x, y = r[key]
         margin = r["robot_radius"] if key == "start" else r["object_radius"]
         if abs(x) + margin > half or abs(y) + margin > half:
-            raise ConfigError(f"{src}: robot_sim.{key}: ({x}, {y}) is outside the arena "
+            raise ConfigError(f"{src}: robot_world.{key}: ({x}, {y}) is outside the arena "
                               f"(+-{half} m, less the {'robot' if key == 'start' else 'object'}'s radius)")
     (gx, gy), (bx, by), (sx, sy) = r["goal"], r["blue"], r["start"]
     if math.hypot(gx - bx, gy - by) <= 2.0 * circle:
-        raise ConfigError(f"{src}: robot_sim.goal / blue: the reward circles (radius {circle:.3g} m = "
+        raise ConfigError(f"{src}: robot_world.goal / blue: the reward circles (radius {circle:.3g} m = "
                           f"(1 - reward_d) sense_range) overlap; the objects are {math.hypot(gx - bx, gy - by):.3g} m apart")
     for key, (ox, oy) in (("goal", r["goal"]), ("blue", r["blue"])):
         if math.hypot(ox - sx, oy - sy) <= circle:
-            raise ConfigError(f"{src}: robot_sim.start: inside the {key} object's reward circle")
+            raise ConfigError(f"{src}: robot_world.start: inside the {key} object's reward circle")
     if reach < 0.5 * r["robot_radius"]:
-        raise ConfigError(f"{src}: robot_sim.reset_d: the reset radius {(reach):.3g} m is too small to reach")
+        raise ConfigError(f"{src}: robot_world.reset_d: the reset radius {(reach):.3g} m is too small to reach")
     if not r["check_headings_deg"] and r["check_after"] != "never":
-        raise ConfigError(f"{src}: robot_sim.check_headings_deg: the success test needs at least one heading")
+        raise ConfigError(f"{src}: robot_world.check_headings_deg: the success test needs at least one heading")

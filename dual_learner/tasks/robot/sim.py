@@ -25,6 +25,7 @@ class RobotSim:
         self.R = R
         self.cfg = cfg
         c = cfg["robot_sim"]
+        cw = cfg["robot_world"]
         self.pk = pack(cfg)
         self.P = self.pk.P
         self.W, self.checks = pack_world(cfg)
@@ -32,13 +33,13 @@ class RobotSim:
         self.ir_range = c["ir_range"]
         self.max_steps = int(self.W[S.W_MAX_STEPS])
         self.space = pymunk.Space()
-        half = 0.5 * c["arena_size"]
+        half = 0.5 * cw["arena_size"]
         corners = [(-half, -half), (half, -half), (half, half), (-half, half)]
         self.walls = [pymunk.Segment(self.space.static_body, corners[i], corners[(i + 1) % 4], 0.0) for i in range(4)]
         for seg in self.walls:
             seg.filter = pymunk.ShapeFilter(categories=self.WALLS)
         self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        self.shape = pymunk.Circle(self.body, c["robot_radius"])
+        self.shape = pymunk.Circle(self.body, cw["robot_radius"])
         self.shape.filter = pymunk.ShapeFilter(categories=2, mask=self.WALLS)
         self.space.add(self.body, self.shape, *self.walls)
         self.ray_filter = pymunk.ShapeFilter(mask=self.WALLS)

@@ -12,9 +12,10 @@ from . import world as R
 class RobotTrials:
     def __init__(self, cfg, W, checks):
         c = cfg["robot_sim"]
+        cw = cfg["robot_world"]
         self.W, self.checks = W, checks
         self.seed, self.run = c["seed"], c["run"]
-        self.max_trials, self.stop = c["max_trials"], c["stop_on_success"]
+        self.max_trials, self.stop = cw["max_trials"], cw["stop_on_success"]
         self.trial = 0       # learning and check trials
         self.learning = 0    # learning trials
         self.queue = []      # check headings still to run
