@@ -5,7 +5,7 @@ STAMP := $(VENV)/.installed
 # numba's compiled kernels are cached in ~/.cache/dual_learner/numba/<hash of the sources>: the
 # package picks the folder itself (dual_learner/__init__.py), so make, the CLI and the nodes share it.
 
-.PHONY: demo demo-robot test figures robot-figures bench bench-graph profile-graph clean
+.PHONY: demo demo-robot test figures robot-figures bench bench-graph profile-graph compare clean
 
 $(STAMP): setup.py setup.cfg package.xml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -44,6 +44,22 @@ $(VENV)/.bench-installed: $(STAMP)
 bench: $(VENV)/.bench-installed
 	$(PY) scripts/bench_engine.py
 
+# Our learners against PPO and SAC (sbx) on the cart-pole and MuJoCo's pendulums: 250 runs, about
+# 2 hours on 2 cores, resumed where an interruption left it (dual_learner/compare.py); then the
+# report's table. Its tests first, PPO's among them. In a venv of its own: torch needs
+# setuptools >= 77, with which colcon's build of the nodes' scripts gives them `#!python`.
+COMPARE_VENV ?= .venv-compare
+$(COMPARE_VENV)/.installed: setup.py setup.cfg
+	test -x $(COMPARE_VENV)/bin/python || python3 -m venv $(COMPARE_VENV)
+	$(COMPARE_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(COMPARE_VENV)/bin/python -m pip install --quiet -e ".[compare]" pytest
+	touch $@
+
+compare: $(COMPARE_VENV)/.installed
+	$(COMPARE_VENV)/bin/python -m pytest -q test/test_compare.py
+	$(COMPARE_VENV)/bin/dual-learner compare --out docs/results/compare --jobs 2
+	$(COMPARE_VENV)/bin/dual-learner report docs/REPORT.md
+
 bench-graph: $(STAMP)
 	$(PY) scripts/bench_graph.py
 
@@ -52,4 +68,4 @@ profile-graph: $(VENV)/.bench-installed
 	$(PY) scripts/profile_graph.py --executor single
 
 clean:
-	rm -rf $(VENV) results build install log
+	rm -rf $(VENV) $(COMPARE_VENV) results build install log

@@ -37,6 +37,11 @@ setup(
         # make bench compares the engine with Gymnasium's CartPole-v1 env.step; make profile-graph
         # samples the graph's nodes with py-spy.
         "bench": ["gymnasium", "py-spy"],
+        # dual-learner compare (make compare, in a venv of its own): PPO and SAC from sbx, the JAX
+        # port of Stable-Baselines3 (about twice SB3's SAC steps/s here); it imports
+        # Stable-Baselines3 and so torch, pinned to the release whose CPU build pip finds on this
+        # project's machines.
+        "compare": ["sbx-rl==0.28.0", "torch==2.13.0", "gymnasium[mujoco]"],
     },
     zip_safe=True,
     maintainer="dual_learner maintainers",

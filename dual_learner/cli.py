@@ -9,24 +9,9 @@ from . import tasks
 from .commands import dask_option, positive
 from .config import ConfigError
 
-PRESETS_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config"))
-
-
-def preset_path(name):
-    """A preset by name from the source tree or the installed share folder, or a path as given."""
-    if os.path.exists(name):
-        return name
-    candidates = [os.path.join(PRESETS_DIR, f"{name}.yaml"),
-                  os.path.join(sys.prefix, "share", "dual_learner", "config", f"{name}.yaml")]
-    for c in candidates:
-        if os.path.exists(c):
-            return c
-    raise ConfigError(f"{name}: no such file or preset (the presets: {', '.join(preset_names())})")
-
-
-def preset_names():
-    folders = [PRESETS_DIR, os.path.join(sys.prefix, "share", "dual_learner", "config")]
-    return sorted({f[:-5] for d in folders if os.path.isdir(d) for f in os.listdir(d) if f.endswith(".yaml")})
+# The presets live in presets.py (below the command line: the comparison and the Gymnasium face
+# resolve them too); their names stay importable from here.
+from .presets import OVERLAYS, PRESETS_DIR, preset_names, preset_path, preset_paths, presets_paths  # noqa: F401
 
 
 def check_out(out):
@@ -64,33 +49,6 @@ def check_dask(spec):
                           "tcp://HOST:8786")
 
 
-# Presets that hold only what they change, and the preset each one overlays.
-OVERLAYS = {"paper_range15": "paper", "authors_code": "paper", "robot_eq5_draw": "robot",
-            "robot_group_code": "robot", "robot_base": "robot"}
-
-
-def preset_paths(name):
-    """The files of a preset or a path, in load order: an overlay preset (by name, or its file)
-    comes after the preset it overlays."""
-    path = preset_path(name)
-    stem = os.path.splitext(os.path.basename(path))[0]
-    if stem in OVERLAYS and os.path.samefile(path, preset_path(stem)):
-        return preset_paths(OVERLAYS[stem]) + [path]
-    return [path]
-
-
-def presets_paths(names):
-    """The files of several presets in load order, each file once (at its first place): with
-    `--config robot_eq5_draw --config robot_base` both overlays lie on one robot.yaml, not the second
-    overlay's base over the first overlay."""
-    out = []
-    for name in names:
-        for p in preset_paths(name):
-            if not any(os.path.samefile(p, q) for q in out):
-                out.append(p)
-    return out
-
-
 def task_commands():
     """{name: (task, Command)} of every registered task's subcommands (its commands module)."""
     out = {}
@@ -104,7 +62,7 @@ def task_commands():
 
 
 # The subcommands of no task.
-GENERIC = ("sweep", "paper", "rerun", "report")
+GENERIC = ("sweep", "paper", "rerun", "report", "compare")
 
 
 def build_parser():
@@ -148,6 +106,17 @@ def build_parser():
     s.add_argument("doc", help="the markdown file with <!-- generated: KIND FOLDER --> blocks")
     s.add_argument("--check", action="store_true", help="change nothing; exit 1 if a block differs")
     s.set_defaults(out=None)
+    s = sub.add_parser("compare", help="our three learners against PPO and SAC (sbx) on the same plants, starts, "
+                                       "success rule and step budget (dual_learner/compare.py)")
+    s.add_argument("--out", default="results/compare", help="output folder (default: results/compare)")
+    s.add_argument("--plants", default="cartpole_fig7a,cartpole_fig7b,cartpole_fig8,inverted_pendulum,"
+                                       "inverted_double_pendulum", help="plants, comma-separated (default: all)")
+    s.add_argument("--learners", default="combined,actor_critic,ico,ppo,sac",
+                   help="learners, comma-separated (default: all; ppo and sac need the compare extra)")
+    s.add_argument("--seeds", type=positive, default=10, help="seeds 0..N-1 per learner and plant (default 10)")
+    s.add_argument("--budget", type=positive, default=20000,
+                   help="environment steps per run at most (default 20000)")
+    s.add_argument("--jobs", type=positive, default=1, help="runs side by side, one core each (default 1)")
 
     return p
 
@@ -197,6 +166,9 @@ def main(argv=None):
         return 2
     if args.cmd == "report":
         return _report(args)  # reads results only: no kernels, no numba
+    if args.cmd == "compare":
+        from . import compare
+        return compare.main(args, sys.argv[1:] if argv is None else argv)
     import signal
     try:
         # Ctrl-C from here on says what is kept (a `paper` experiment's process starts without it).

@@ -33,7 +33,7 @@ from . import tasks
 def make(task, config=None, overrides=None, **kwargs):
     """A task's environment on the experiment `config` (default: the task's first subcommand's
     preset) with `overrides`; kwargs go to the environment's class."""
-    from .cli import presets_paths
+    from .presets import presets_paths
     t = tasks.get(task)
     if config is None:
         config = t.load("commands").COMMANDS[0].preset

@@ -447,8 +447,38 @@ def table_gym(folders):
     return rows
 
 
+def _q(q):
+    """median [q1, q3] of a censored quartile list (inf: beyond the budget)."""
+    if q is None:
+        return "-"
+    f = ["> budget" if v == float("inf") else f"{v:g}" for v in q]
+    return f"{f[1]} [{f[0]}, {f[2]}]"
+
+
+def table_compare(folders):
+    """`dual-learner compare`: per plant and learner the success share within the step budget,
+    the environment steps and trials to the first successful trial (median [quartiles], a failed
+    run counted as beyond the budget), the CPU seconds of a run, and where the settings came from."""
+    from .compare import TITLES
+    rows = ["| plant | learner | runs | success ± se | steps to first success | trials to first success "
+            "| CPU s a run: median | settings |", "|---|---|---|---|---|---|---|---|"]
+    for folder in folders:
+        s = _summary(folder)
+        if s is None:
+            raise ValueError(f"generated block compare: no summary.json in {folder}")
+        for p in s["plants"].values():
+            for ln, r in p["learners"].items():
+                src = "ours (" + ", ".join(r["ours_presets"]) + ")" if r["settings"] is None else r["settings"]["source"]
+                sh = r["success"]
+                rows.append(f"| {p['title']} | {TITLES[ln]} | {r['runs']} | {100 * sh['share']:.0f} ± {100 * sh['se']:.0f} % "
+                            f"| {_q(r['steps_to_success_quartiles'])} | {_q(r['trials_to_success_quartiles'])} "
+                            f"| {r['cpu_s_median']:.1f} | {src} |")
+    return rows
+
+
 TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings}
-FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims, "bridge": table_bridge, "gym": table_gym}
+FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims, "bridge": table_bridge, "gym": table_gym,
+                 "compare": table_compare}
 
 
 def table_topics(args):

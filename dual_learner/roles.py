@@ -284,10 +284,11 @@ class Mixer:
         self.last = None
 
 
-def run_in_process(cfg, roles=None):
+def run_in_process(cfg, roles=None, budget=None):
     """One learning run through the four roles in turn, as the lockstep graph performs it.
     Returns the simulator's per-trial log, the final weights (rho, w) and the run summary; a
-    dict `roles` receives the roles (sim, ico, ac, mixer)."""
+    dict `roles` receives the roles (sim, ico, ac, mixer). With `budget`, the run also stops once
+    the plant has taken that many steps; a trial cut there is not in the log."""
     sim, ico, ac, mx = make_sim(cfg), IcoLearner(cfg), ActorCritic(cfg), Mixer(cfg)
     if roles is not None:
         roles.update(sim=sim, ico=ico, ac=ac, mixer=mx)
@@ -307,6 +308,8 @@ def run_in_process(cfg, roles=None):
                 break
             sim.next_trial()
             continue
+        if budget is not None and sim.total >= budget:
+            break
         ico_on = use_ico and ico.active(obs)
         rl_on = use_rl and ac.active(obs)
         sim.step(mx.combine(o_i, o_r, ico_on, rl_on, obs.check))

@@ -87,7 +87,8 @@ def _room(module):
 
 # Lowest first; a room imports only rooms of its own layer or below.
 LAYERS = [
-    {"simd", "param_spec", "slots", "io", "notice", "stats", "tasks(registry)", "paper_experiments", "commands"},
+    {"simd", "param_spec", "slots", "io", "notice", "stats", "tasks(registry)", "paper_experiments", "commands",
+     "presets"},
     {"core"},
     {"config"},
     {"packing", "provenance", "plots"},
@@ -97,7 +98,8 @@ LAYERS = [
     {"roles"},
     {"nodes"},
     {"task(nodes)"},
-    {"sweep_file", "paper", "warm", "report", "launching", "tools", "cli", "gym", "roles_jobs", "dual_learner"},
+    {"sweep_file", "paper", "warm", "report", "launching", "tools", "cli", "gym", "roles_jobs", "compare",
+     "dual_learner"},
     {"task(commands)"},
 ]
 
