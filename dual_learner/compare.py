@@ -386,6 +386,12 @@ def main(args, argv):
     except ValueError as exc:
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        import glob
+        kept = len(glob.glob(os.path.join(args.out, "runs", "*", "*", "seed_*.json")))
+        print(f"compare: interrupted; {kept} runs kept in {args.out}/runs, the same command goes on from them",
+              file=sys.stderr)
+        return 130
     show(s)
     print(f"wrote {args.out}/summary.json and curves_*.png")
     return 0

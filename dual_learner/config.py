@@ -420,12 +420,27 @@ def _check_entries(entries, source, node=None, agree=True):
 
 def _merge(entries_of_files):
     """rcl's merge of several files: a key keeps the place of its first appearance, and a later
-    file's values for it replace the earlier ones."""
+    file's values for it replace the earlier ones. A joined section's parameter (the robot's
+    world), which several keys reach, is the later file's under whichever key it gives it: the
+    earlier files' value under another key is dropped, else that key's earlier place would win."""
     merged = {}
-    for entries in entries_of_files:
+    for f, entries in enumerate(entries_of_files):
         for key, body in entries:
+            if f:
+                for name in body:
+                    held = _joined_holders(key, name)
+                    for other, ob in merged.items():
+                        if other != key and name in ob and held & _joined_holders(other, name):
+                            del ob[name]
             merged.setdefault(key, {}).update(body)
     return list(merged.items())
+
+
+JOINED_SECTIONS = {j for js in JOINED.values() for j in js}
+
+
+def _joined_holders(key, name):
+    return {t for t in key_targets(key) if t in JOINED_SECTIONS and name in params_of(t)}
 
 
 def read_merged(path, node=None):

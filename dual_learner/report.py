@@ -470,7 +470,8 @@ def table_compare(folders):
             for ln, r in p["learners"].items():
                 src = "ours (" + ", ".join(r["ours_presets"]) + ")" if r["settings"] is None else r["settings"]["source"]
                 sh = r["success"]
-                rows.append(f"| {p['title']} | {TITLES[ln]} | {r['runs']} | {100 * sh['share']:.0f} ± {100 * sh['se']:.0f} % "
+                runs = f"{r['runs']}" + (f" ({r['diverged']} diverged)" if r.get("diverged") else "")
+                rows.append(f"| {p['title']} | {TITLES[ln]} | {runs} | {100 * sh['share']:.0f} ± {100 * sh['se']:.0f} % "
                             f"| {_q(r['steps_to_success_quartiles'])} | {_q(r['trials_to_success_quartiles'])} "
                             f"| {r['cpu_s_median']:.1f} | {src} |")
     return rows

@@ -89,3 +89,22 @@ def test_ppo_with_its_zoo_settings_on_a_tiny_budget_is_repeatable(tmp_path):
     _check_episodes(a, 1024)
     assert len(a["lengths"]) > 5, "a thousand steps of the untrained policy are many short episodes"
     assert a["lengths"] == b["lengths"], "a fixed seed gives the same run"
+
+
+def test_a_ctrl_c_keeps_the_finished_runs_and_the_same_command_goes_on(tmp_path):
+    import signal
+    out = str(tmp_path / "cmp")
+    cli = [sys.executable, "-m", "dual_learner.cli", "compare", "--plants", "inverted_pendulum", "--learners", "ico",
+           "--seeds", "20", "--budget", "20000", "--out", out]
+    p = subprocess.Popen(cli, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    for line in p.stdout:
+        if line.startswith("[1/20"):
+            break
+    p.send_signal(signal.SIGINT)
+    rest, err = p.communicate(timeout=120)
+    assert p.returncode == 130 and "interrupted" in err and "the same command goes on" in err, err
+    kept = len(os.listdir(os.path.join(out, "runs", "inverted_pendulum", "ico")))
+    assert 1 <= kept < 20
+    r = subprocess.run(cli[:-4] + ["--seeds", "2", "--budget", "20000", "--out", out], capture_output=True, text=True,
+                       cwd=ROOT, timeout=300)
+    assert r.returncode == 0 and f"{2 - min(kept, 2)} runs to do, {min(kept, 2)} kept" in r.stdout, r.stdout + r.stderr

@@ -232,6 +232,15 @@ def test_the_world_is_one_place_that_a_key_for_robot_sim_or_base_bridge_reaches(
         assert config.load(str(path), "/robot", ("base_bridge", "base_bridge"))["robot_world"]["goal"] == [-1.0, 1.5]
     assert config.holder("base_bridge", "goal") == "robot_world" and config.holder("robot_sim", "dt") == "robot_sim"
     assert config.holder("ico_learner", "goal") is None
+    # A later file's world value wins whichever key either file gives it under (config/robot.yaml
+    # sets robot_world.max_trials; an overlay written for robot_sim sets it again).
+    over = tmp_path / "over.yaml"
+    over.write_text(yaml.safe_dump({"robot_sim": {"ros__parameters": {"max_trials": 2}}}))
+    for node in (None, ("base_bridge", "base_bridge"), ("robot_sim", "robot_sim")):
+        cfg = config.load([ROBOT, str(over)], None if node is None else "/robot", node)
+        assert cfg["robot_world"]["max_trials"] == 2, node
+    over.write_text(yaml.safe_dump({"robot_world": {"ros__parameters": {"max_trials": 3}}}))
+    assert config.load([str(tmp_path / "base_bridge.yaml"), str(over)])["robot_world"]["max_trials"] == 3
     # an override names the node or the section
     base = config.load(ROBOT)
     assert base.with_overrides({"robot_sim.max_trials": 3})["robot_world"]["max_trials"] == 3
