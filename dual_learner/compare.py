@@ -288,7 +288,7 @@ def plot(s, out):
     for pn in s["plants"]:
         groups.setdefault(pn.split("_fig")[0], []).append(pn)
     for g, names in groups.items():
-        fig, axes = plt.subplots(1, len(names), figsize=(5.5 * len(names), 4), squeeze=False)
+        fig, axes = plt.subplots(1, len(names), figsize=(5.5 * len(names), 4.3), squeeze=False)
         for ax, pn in zip(axes[0], names):
             p = s["plants"][pn]
             for ln, r in p["learners"].items():
@@ -302,8 +302,8 @@ def plot(s, out):
             ax.set_xlabel("environment steps")
             ax.set_ylabel("trial (episode) length [steps]")
             ax.legend(fontsize=7)
-        fig.suptitle(f"median and quartiles over seeds {s['seeds'][0]}-{s['seeds'][-1]}; a run ends at its first "
-                     f"successful trial or {s['budget']} steps", fontsize=9)
+        fig.suptitle(f"median and quartiles over the seeds (successes / runs in the legend);\na run ends at its "
+                     f"first successful trial or after {s['budget']} steps", fontsize=9)
         fig.tight_layout()
         fig.savefig(os.path.join(out, f"curves_{g}.png"), dpi=110)
         plt.close(fig)
@@ -363,10 +363,11 @@ def show(s):
         for ln, r in p["learners"].items():
             q = r["steps_to_success_quartiles"]
             print(f"  {TITLES[ln]}: {r['successes']}/{r['runs']} succeeded; steps to success "
-                  f"{_fmt_q(q)}; CPU {r['cpu_s_median']:.1f} s a run" if r["runs"] else f"  {TITLES[ln]}: no runs")
+                  f"{fmt_quartiles(q)}; CPU {r['cpu_s_median']:.1f} s a run" if r["runs"] else f"  {TITLES[ln]}: no runs")
 
 
-def _fmt_q(q, budget=None):
+def fmt_quartiles(q):
+    """median [q1, q3] of a censored quartile list (inf: beyond the budget)."""
     if q is None:
         return "-"
     f = [("> budget" if math.isinf(v) else f"{v:g}") for v in q]

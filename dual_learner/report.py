@@ -428,10 +428,7 @@ def table_gym(folders):
     learner's steps per second through the node graph with whether its runs equal the roles'."""
     rows = ["| environment | learner | runs | success ± se | trials to success: median [quartiles] | steps/s, roles "
             "| steps/s, graph (runs equal to the roles') |", "|---|---|---|---|---|---|---|"]
-    for folder in folders:
-        s = _summary(folder)
-        if s is None:
-            raise ValueError(f"generated block gym: no summary.json in {folder}")
+    for s in _summaries(folders, "gym"):
         for ln, r in s["learners"].items():
             q = r["trials_to_success_quartiles"]
             rate = "-" if r["steps_per_s"] is None else f"{r['steps_per_s']:.0f}"
@@ -447,12 +444,12 @@ def table_gym(folders):
     return rows
 
 
-def _q(q):
-    """median [q1, q3] of a censored quartile list (inf: beyond the budget)."""
-    if q is None:
-        return "-"
-    f = ["> budget" if v == float("inf") else f"{v:g}" for v in q]
-    return f"{f[1]} [{f[0]}, {f[2]}]"
+def _summaries(folders, kind):
+    for folder in folders:
+        s = _summary(folder)
+        if s is None:
+            raise ValueError(f"generated block {kind}: no summary.json in {folder}")
+        yield s
 
 
 def table_compare(folders):
@@ -460,12 +457,10 @@ def table_compare(folders):
     the environment steps and trials to the first successful trial (median [quartiles], a failed
     run counted as beyond the budget), the CPU seconds of a run, and where the settings came from."""
     from .compare import TITLES
+    from .compare import fmt_quartiles as _q
     rows = ["| plant | learner | runs | success ± se | steps to first success | trials to first success "
             "| CPU s a run: median | settings |", "|---|---|---|---|---|---|---|---|"]
-    for folder in folders:
-        s = _summary(folder)
-        if s is None:
-            raise ValueError(f"generated block compare: no summary.json in {folder}")
+    for s in _summaries(folders, "compare"):
         for p in s["plants"].values():
             for ln, r in p["learners"].items():
                 src = "ours (" + ", ".join(r["ours_presets"]) + ")" if r["settings"] is None else r["settings"]["source"]
