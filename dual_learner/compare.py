@@ -244,17 +244,34 @@ def summarise(out, plants, learners, seeds, budget, started, argv):
                        "started": started, "ended": now(), "versions": _versions(learners),
                        "machine": {"cpu": cpu_model(), "cores": os.cpu_count()}}
     atomic_json(os.path.join(out, "summary.json"), s)
-    _keep_runs(out, plants, learners, seeds, budget)
+    _keep_runs(out, budget)
     plot(s, out)
     return s
 
 
-def _keep_runs(out, plants, learners, seeds, budget):
-    """runs.json.gz: every kept run in one file (its trials' lengths, times, success), what a
+def _unpack_kept(out):
+    """The runs of OUT/runs.json.gz that OUT/runs/ lacks (a fresh clone of a committed comparison),
+    written back, so that a rerun resumes from them too."""
+    import gzip
+    path = os.path.join(out, "runs.json.gz")
+    if not os.path.exists(path):
+        return
+    from .io import atomic_write_text
+    with gzip.open(path, "rt") as f:
+        for r in json.load(f):
+            p = _run_file(out, r["plant"], r["learner"], r["seed"])
+            if _load_run(p, r["budget"]) is None:
+                os.makedirs(os.path.dirname(p), exist_ok=True)
+                atomic_write_text(p, json.dumps(r, separators=(",", ":")) + "\n")
+
+
+def _keep_runs(out, budget):
+    """runs.json.gz: every kept run of the budget in one file (its trials' lengths, times, success), what a
     results folder commits; OUT/runs/ is the working copy a rerun resumes from."""
     import gzip
-    runs = [r for pn in plants for ln in learners for sd in seeds
-            if (r := _load_run(_run_file(out, pn, ln, sd), budget))]
+    import glob
+    runs = sorted((r for f in glob.glob(os.path.join(out, "runs", "*", "*", "seed_*.json"))
+                   if (r := _load_run(f, budget))), key=lambda r: (r["plant"], r["learner"], r["seed"]))
     data = (json.dumps(runs, separators=(",", ":"), sort_keys=True) + "\n").encode()
     tmp = os.path.join(out, "runs.json.gz.tmp")
     with open(tmp, "wb") as f:
@@ -326,6 +343,7 @@ def run(out, plants, learners, seeds, budget, jobs=1, argv=()):
         except ImportError:
             raise ValueError("PPO and SAC need sbx-rl: pip install 'dual_learner[compare]' (make compare)") from None
     started = now()
+    _unpack_kept(out)
     # seed by seed within a learner: an interrupted comparison has the first seeds of every plant
     todo = [(pn, ln, sd) for ln in learners for sd in seeds for pn in plants
             if _load_run(_run_file(out, pn, ln, sd), budget) is None]

@@ -67,6 +67,11 @@ def test_the_runner_keeps_each_run_within_its_budget_and_a_rerun_resumes(tmp_pat
     assert again["plants"] == s["plants"]
     rows = report.table_compare([out])
     assert len(rows) == 2 + 4 and any("| ICO alone | 1 | 0 ± 0 % | > budget [> budget, > budget] |" in r for r in rows)
+    # a fresh clone has runs.json.gz, not runs/: a rerun resumes from it
+    import shutil
+    shutil.rmtree(os.path.join(out, "runs"))
+    C.run(out, plants, learners, [0], budget)
+    assert "0 runs to do, 4 kept" in capsys.readouterr().out
     # another budget is another comparison: nothing is taken from this one
     C.run(out, ["inverted_pendulum"], ["ico"], [0], budget + 1)
     assert "1 runs to do, 0 kept" in capsys.readouterr().out
