@@ -268,8 +268,8 @@ def _unpack_kept(out):
 def _keep_runs(out, budget):
     """runs.json.gz: every kept run of the budget in one file (its trials' lengths, times, success), what a
     results folder commits; OUT/runs/ is the working copy a rerun resumes from."""
-    import gzip
     import glob
+    import gzip
     runs = sorted((r for f in glob.glob(os.path.join(out, "runs", "*", "*", "seed_*.json"))
                    if (r := _load_run(f, budget))), key=lambda r: (r["plant"], r["learner"], r["seed"]))
     data = (json.dumps(runs, separators=(",", ":"), sort_keys=True) + "\n").encode()
