@@ -228,6 +228,7 @@ def summarise(out, plants, learners, seeds, budget, started, argv):
             cur = np.array([curve(r, grid) for r in recs]) if recs else np.zeros((0, grid.size))
             s["plants"][pn]["learners"][ln] = {
                 "runs": len(recs), "successes": len(ok), "success": stats.share(len(ok), len(recs)),
+                "diverged": sum(bool(r.get("diverged")) for r in recs),
                 "steps_to_success_quartiles": _quartiles_censored([r["steps_to_success"] for r in ok], len(recs)),
                 "trials_to_success_quartiles": _quartiles_censored([r["trials_to_success"] for r in ok], len(recs)),
                 "wall_s_median": float(np.median([r["wall_s"] for r in recs])) if recs else None,
