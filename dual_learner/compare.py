@@ -160,8 +160,6 @@ def _load_run(path, budget):
             r = json.load(f)
     except (OSError, ValueError):
         return None
-    if "episodes" in r:  # the first runs' form: (end, length, success) per trial
-        r["lengths"] = [e[1] for e in r.pop("episodes")]
     return r if r.get("budget") == budget else None
 
 
