@@ -17,6 +17,7 @@ environment steps (`dual-learner compare`, `make compare`; docs/results/compare)
 import json
 import math
 import os
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
@@ -160,6 +161,8 @@ def _load_run(path, budget):
             r = json.load(f)
     except (OSError, ValueError):
         return None
+    if "episodes" in r:  # a run kept by the first version: (end, length, success) per trial
+        r["lengths"] = [e[1] for e in r.pop("episodes")]
     return r if r.get("budget") == budget else None
 
 
@@ -405,6 +408,7 @@ def main(args, argv):
         print(f"dual-learner: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while this is said
         import glob
         kept = len(glob.glob(os.path.join(args.out, "runs", "*", "*", "seed_*.json")))
         print(f"compare: interrupted; {kept} runs kept in {args.out}/runs, the same command goes on from them",

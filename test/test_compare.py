@@ -75,6 +75,13 @@ def test_the_runner_keeps_each_run_within_its_budget_and_a_rerun_resumes(tmp_pat
     # another budget is another comparison: nothing is taken from this one
     C.run(out, ["inverted_pendulum"], ["ico"], [0], budget + 1)
     assert "1 runs to do, 0 kept" in capsys.readouterr().out
+    # a run kept by the first version, (end, length, success) per trial, is read as the others
+    path = os.path.join(out, "runs", "cartpole_fig8", "ico", "seed_0.json")
+    rec = json.load(open(path))
+    ends = np.cumsum(rec["lengths"]).tolist()
+    lengths = rec.pop("lengths")
+    json.dump(dict(rec, episodes=[[e, n, False] for e, n in zip(ends, lengths)]), open(path, "w"))
+    assert C.run(out, ["cartpole_fig8"], learners, [0], budget)["plants"]["cartpole_fig8"] == s["plants"]["cartpole_fig8"]
 
 
 def test_bad_plants_or_learners_are_one_line():
