@@ -35,7 +35,7 @@ figures: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check dual_learner test launch scripts tools
-	$(PY) -m pytest -q test
+	$(PY) -m pytest -q --durations=15 test
 
 $(VENV)/.bench-installed: $(STAMP)
 	$(PY) -m pip install --quiet -e ".[bench]"
@@ -45,9 +45,10 @@ bench: $(VENV)/.bench-installed
 	$(PY) scripts/bench_engine.py
 
 # Our learners against PPO and SAC (sbx) on the cart-pole and MuJoCo's pendulums: 250 runs, about
-# 2 hours on 2 cores, resumed where an interruption left it (dual_learner/compare.py); then the
-# report's table. Its tests first, PPO's among them. In a venv of its own: torch needs
-# setuptools >= 77, with which colcon's build of the nodes' scripts gives them `#!python`.
+# 3 hours on 2 cores (3.5 core-hours, SAC's 3 of them), resumed where an interruption left it
+# (dual_learner/compare.py); then the report's table. Its tests first, PPO's among them. In a
+# venv of its own: torch needs setuptools >= 77, with which colcon's build of the nodes' scripts
+# gives them `#!python`.
 COMPARE_VENV ?= .venv-compare
 $(COMPARE_VENV)/.installed: setup.py setup.cfg
 	test -x $(COMPARE_VENV)/bin/python || python3 -m venv $(COMPARE_VENV)

@@ -25,7 +25,7 @@ setup(
                 "ros-rosgraph-msgs", "ros-std-srvs", "ros-rmw-fastrtps-cpp", "ros-ament-index-python",
                 "rosbags"],
         "test": ["pytest", "scipy", "colcon-common-extensions", "ruff", "pyarrow", "dask[distributed]", "dask-jobqueue",
-                 "gymnasium[mujoco]"],
+                 "gymnasium[mujoco]", "sympy"],
         # dual_learner.gym: the paper's plants as Gymnasium environments; the gym task: any
         # Gymnasium environment as the plant (MuJoCo's InvertedPendulum-v5 and
         # InvertedDoublePendulum-v5 in its presets).

@@ -173,6 +173,17 @@ def main(argv=None):
     try:
         # Ctrl-C from here on says what is kept (a `paper` experiment's process starts without it).
         signal.signal(signal.SIGINT, signal.default_int_handler)
+        # The command's modules are imported with Ctrl-C held back (it comes once they are): one
+        # inside numpy's import left it half loaded (importing it again, to count what is kept,
+        # failed), one inside importlib's locks was "Exception ignored" and lost.
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:
+            import numpy  # noqa: F401
+            from numba.core import event  # noqa: F401
+            if args.cmd not in GENERIC:
+                task_commands()[args.cmd][0].load("experiments")
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
         from .notice import compile_notice
         with compile_notice():
             if args.cmd == "paper":
@@ -181,6 +192,9 @@ def main(argv=None):
                 return _rerun(args)
             return _sweep(args) if args.cmd == "sweep" else _task_command(args)
     except KeyboardInterrupt:
+        # First: a second Ctrl-C (`paper` passes a terminal's on to its experiment, a user presses
+        # twice) can come while this says what is kept.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         _interrupted(args.out, _close_dask)
     finally:
         _close_dask()
@@ -245,11 +259,9 @@ def _interrupted(out, close_dask):
     kept chunk was written whole)."""
     import glob
     import logging
-    import signal
     import threading
 
     import numpy as np
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while this is said
     logging.getLogger("distributed").setLevel(logging.CRITICAL)  # its warnings about the closing client
     closing = threading.Thread(target=close_dask, daemon=True)
     closing.start()

@@ -81,15 +81,15 @@ def _child(argv, env=None):
             raise KeyboardInterrupt
         return p.wait()
     except KeyboardInterrupt:
-        # The child may have had the same Ctrl-C, or have ignored it while starting: say it again
-        # until it has said what it keeps and left.
+        # The child may have had the same Ctrl-C (a terminal's reaches the group), or have ignored
+        # it while starting: say it again until it has said what it keeps and left, first after a
+        # moment (a second one at once could land inside its threads' locks as it left).
         deadline = time.monotonic() + 30
         while p.poll() is None and time.monotonic() < deadline:
-            p.send_signal(signal.SIGINT)
             try:
                 p.wait(timeout=0.5)
             except subprocess.TimeoutExpired:
-                pass
+                p.send_signal(signal.SIGINT)
         if p.poll() is None:
             p.kill()
         raise

@@ -27,7 +27,7 @@ def preset_names():
 
 # Presets that hold only what they change, and the preset each one overlays.
 OVERLAYS = {"paper_range15": "paper", "authors_code": "paper", "robot_eq5_draw": "robot",
-            "robot_group_code": "robot", "robot_base": "robot"}
+            "robot_group_code": "robot", "robot_base": "robot", "double_pole_onset": "double_pole"}
 
 
 def preset_paths(name):

@@ -326,6 +326,43 @@ def table_fig7(summaries):
     return rows
 
 
+def table_double_pole(summaries):
+    """The double pole (its fig6 and fig7 folders): per start (or the whole map) and learner, the
+    success share with its binomial error and 95 % interval, the longest trial, and the combined
+    learner against each lone one."""
+    rows = ["| preset | starts | learner | runs | success ± se (95 % interval) | longest trial: median [quartiles], max | "
+            "combined − this: success ± se; P(combined's longest trial longer) |", "|---|---|---|---|---|---|---|"]
+
+    def deg(v):
+        return f"{v:g}°".replace("-", "−")
+    for s in summaries:
+        if "points" in s:
+            parts = [(f"(θ1, θ2) = ({deg(p['theta1_deg'])}, {deg(p['theta2_deg'])})", p["learners"], p.get("combined_versus", {}),
+                      s["runs"]) for p in s["points"].values()]
+        else:
+            g = s["grid"]
+            n = len(g["theta1_deg"])
+            parts = [(f"map {n} × {n} over ±{g['theta1_deg'][-1]:g}°", s["learners"], s.get("combined_versus", {}),
+                      n * n * g["runs"])]
+        preset = s.get("provenance", {}).get("presets", "")
+        for label, learners, vs, runs in parts:
+            first = True
+            for name in LEARNERS:
+                L = learners.get(name)
+                if L is None:
+                    continue
+                q = L["longest_trial_s"]
+                lo, hi = L["success_ci95"]
+                v = vs.get(name)
+                cmp = ("" if v is None else f"{100 * v['success_difference']:+.0f} ± {100 * v['success_difference_se']:.0f} "
+                       f"pp; {v['longer_trial_probability']:.2f}".replace("-", "−"))
+                rows.append(f"| {preset if first else ''} | {label if first else ''} | {NAMES[name]} | {runs} | {_pct(L['success_rate'])} ± "
+                            f"{_pct(L['success_rate_se'])} ({_pct(lo)}–{_pct(hi)}) | {q['median']:.2f} s "
+                            f"[{q['q25']:.2f}, {q['q75']:.2f}], {q['max']:.2f} s | {cmp} |")
+                first = False
+    return rows
+
+
 def table_fig14(summaries):
     """Fig. 14: success share with its binomial error and 95 % interval, learning trials to success
     (median and quartiles), the weight ratio at success."""
@@ -472,7 +509,8 @@ def table_compare(folders):
     return rows
 
 
-TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings}
+TABLES = {"fig6": table_fig6, "fig7": table_fig7, "fig14": table_fig14, "orderings": table_orderings,
+          "double_pole": table_double_pole}
 FOLDER_TABLES = {"sweep": table_sweep, "claims": table_claims, "bridge": table_bridge, "gym": table_gym,
                  "compare": table_compare}
 

@@ -34,9 +34,14 @@ def cached(name):
     return bool(root) and bool(glob.glob(os.path.join(root, f"{folder}_*", f"{prefix}*.nbi")))
 
 
-def uncached(parts=tuple(USERS)):
-    """The parts among `parts` that the cache does not hold yet, in their order."""
-    return [p for p in parts if not cached(p)]
+def every_part():
+    """Every registered task's parts (its experiments module's WARM), in the registry's order."""
+    return [f"{t.name}.{p}" for t in tasks.every() for p in getattr(t.load("experiments"), "WARM", {})]
+
+
+def uncached(parts=None):
+    """The parts among `parts` (every task's if None) that the cache does not hold yet, in their order."""
+    return [p for p in (every_part() if parts is None else parts) if not cached(p)]
 
 
 def needed(names):

@@ -11,12 +11,15 @@ import sys
 import time
 
 import numpy as np
+from numba import njit
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 from dual_learner import config  # noqa: E402
+from dual_learner.tasks.cartpole import dynamics as cp  # noqa: E402
 from dual_learner.tasks.cartpole.batch import run_batch, warm_up  # noqa: E402
 from dual_learner.tasks.cartpole.experiments import FIG6_CHUNK  # noqa: E402
+from dual_learner.tasks.double_pole import dynamics as dp  # noqa: E402
 
 
 def engine_rate(cfg, runs=16, static_shape=True, kernel="auto"):
@@ -28,6 +31,53 @@ def engine_rate(cfg, runs=16, static_shape=True, kernel="auto"):
     t = time.perf_counter()
     r = run_batch(cfg, [(1.0, -1.0)] * runs, np.arange(runs), **kw)
     return r["steps"].sum() / (time.perf_counter() - t)
+
+
+@njit(cache=True)
+def _cart_loop(n, pl):
+    """n steps of the cart-pole's plant alone (its `step`, as the kernels call it)."""
+    s = (0.0, 0.0, 0.01, 0.0)
+    for i in range(n):
+        x, xd, th, thd, _, _, _ = cp.step(s[0], s[1], s[2], s[3], 0.001 * (i % 7), pl, True)
+        s = (x, xd, th, thd)
+    return s[0]
+
+
+@njit(cache=True)
+def _double_loop(n, pl):
+    """n steps of the double pole's plant alone."""
+    s = (0.0, 0.0, 0.01, 0.0, -0.01, 0.0)
+    for i in range(n):
+        s, _, _, _ = dp.step(s, 0.001 * (i % 7), pl)
+    return s[0]
+
+
+def double_pole_rates(cart_cfg, runs=16, steps=200_000):
+    """The double pole against the cart-pole, one thread, in this process: the combined learner's
+    learning runs (the cart-pole's one-run-at-a-time kernel, as the double pole has no lanes; its
+    critic has 3^6 = 729 bases against the cart-pole's 162) and each plant's RK4 step alone."""
+    from dual_learner.presets import preset_paths
+    from dual_learner.tasks.double_pole.batch import run_batch as dp_batch
+    dcfg = config.load(preset_paths("double_pole"))
+
+    def learning():
+        kw = dict(threads=1, progress=False, chunk=runs)
+        dp_batch(dcfg, [(0.0, 2.0, 0.0)] * runs, np.arange(runs), **kw)
+        t = time.perf_counter()
+        r = dp_batch(dcfg, [(0.0, 2.0, 0.0)] * runs, np.arange(runs), **kw)
+        return r["steps"].sum() / (time.perf_counter() - t)
+
+    cpl, dpl = cp.plant_params(cp.pack_plant(cart_cfg)), dp.plant_params(dp.pack_plant(dcfg))
+
+    def plant(loop, pl):
+        loop(10, pl)
+        t = time.perf_counter()
+        loop(steps, pl)
+        return steps / (time.perf_counter() - t)
+    # Each pair measured alternately, twice, so that a drift of the machine's speed cancels.
+    pairs = [(engine_rate(cart_cfg, runs, kernel="scalar"), learning(), plant(_cart_loop, cpl), plant(_double_loop, dpl))
+             for _ in range(2)]
+    return [float(np.mean([p[k] for p in pairs])) for k in range(4)]
 
 
 def numpy_rate(cfg, steps=20000):
@@ -99,7 +149,7 @@ def sweep_rate(cfg, threads, chunk=25, n_theta=13, n_x=25, runs=2):
     """A real sweep, as fig6 runs one: the combined learner over the Fig. 6 grid (13 x 25 points x 2
     runs by default), whole learning runs, chunks of `chunk` runs. Returns (steps/s summed over the
     threads, lanes busy, threads' utilisation)."""
-    from dual_learner.engine import sweep
+    from dual_learner.engine.jobs import LAST_SWEEP
     from dual_learner.tasks.cartpole import batch
     from dual_learner.tasks.cartpole.experiments import grid_axes
     from dual_learner.tasks.common import learner_cfg
@@ -112,7 +162,7 @@ def sweep_rate(cfg, threads, chunk=25, n_theta=13, n_x=25, runs=2):
                   progress=False)
     el = time.perf_counter() - t
     busy = batch.LANES_BUSY - before
-    last = sweep.LAST_SWEEP
+    last = LAST_SWEEP
     return r["steps"].sum() / el, busy[0] / busy[1], last["busy_s"] / (last["threads"] * last["elapsed_s"])
 
 
@@ -195,6 +245,11 @@ def main():
     else:
         print(f"gymnasium CartPole-v1 env.step only: {gym / 1e6:8.4f} M steps/s   engine / gym   = {eng / gym:,.1f}x")
     print(f"floor 1.5 M steps/s per core       : engine / floor = {eng / 1.5e6:.2f}")
+    cart_run, dp_run, cart_plant, dp_plant = double_pole_rates(cfg, args.runs)
+    print(f"double pole, combined, scalar      : {dp_run / 1e6:8.3f} M steps/s   / the cart-pole's scalar kernel "
+          f"({cart_run / 1e6:.3f}) = {dp_run / cart_run:.2f}x")
+    print(f"double pole's RK4 plant step alone : {dp_plant / 1e6:8.3f} M steps/s   / the cart-pole's ({cart_plant / 1e6:.2f})"
+          f" = {dp_plant / cart_plant:.2f}x")
     before, peak = sweep_peak_memory(cfg, os.cpu_count())
     cores = os.cpu_count() or 1
     rates = {}

@@ -60,7 +60,7 @@ def test_the_live_parameters_table_is_the_schemas():
 def test_the_topic_tables_are_the_topic_module_s():
     from dual_learner import report
     doc = os.path.join(ROOT, "docs", "INTERFACE.md")
-    assert [s.split()[1] for s in report.blocks_in(doc)] == ["cartpole", "robot", "base", "gym"]
+    assert [s.split()[1] for s in report.blocks_in(doc)] == ["cartpole", "robot", "double_pole", "base", "gym"]
     stale = report.update_doc(doc, root=ROOT, check=True)
     assert not stale, "stale blocks (run `dual-learner report docs/INTERFACE.md`): " + ", ".join(s for s, _, _ in stale)
 

@@ -62,7 +62,9 @@ def test_lockstep_graph_equals_engine(ros_graph, monkeypatch, preset, executor, 
     w = g.record("rl_weights", JointState)
     zeta = g.record("mixer_weights", JointState)
     g.wait_for(lambda: g.run_summary() is not None, 180, "run end")
-    g.wait_for(lambda: len(rho) == len(w) == g.run_summary()["trials"], 120, "all weights")
+    # Every trial's summary too: a run of 0.2 s can end before the harness has matched the
+    # simulator's writer, and its kept summaries then come with the writer's next heartbeat.
+    g.wait_for(lambda: len(rho) == len(w) == len(trials) == g.run_summary()["trials"], 120, "all weights and trials")
     cfg = g.cfg
     r = run_batch(cfg, [(2.1, 11.0)], [0], record_trials=True, progress=False)
     n = int(r["trials"][0])

@@ -113,7 +113,7 @@ def test_a_short_learning_run_as_a_graph_equals_the_roles(ros_graph, path):
     trials = g.record("trial_summary", String)
     rho, w = g.record("ico_weights", JointState), g.record("rl_weights", JointState)
     g.wait_for(lambda: g.run_summary() is not None, 300, "run end")
-    g.wait_for(lambda: len(rho) == len(w) == g.run_summary()["trials"], 120, "every trial's weights")
+    g.wait_for(lambda: len(rho) == len(w) == len(trials) == g.run_summary()["trials"], 120, "every trial's weights and summary")
     assert g.run_summary() == summary
     assert [json.loads(m.data)["steps"] for m in trials] == [t["steps"] for t in log]
     got = np.array([np.concatenate([a.position, b.position]) for a, b in zip(rho, w)])

@@ -40,7 +40,7 @@ def test_each_node_script_installs_the_signal_handlers_before_anything_else():
 
 def test_launch_files_name_installed_executables_and_configs():
     assert {os.path.basename(p) for p in LAUNCH_FILES} == {"cartpole.launch.py", "robot.launch.py",
-                                                          "robot_base.launch.py"}
+                                                          "robot_base.launch.py", "double_pole.launch.py"}
     scripts = _console_scripts()
     assert set(launching.LEARNERS) <= scripts
     assert set(launching.SWITCHES) <= set(launching.LEARNERS)
@@ -51,7 +51,7 @@ def test_launch_files_name_installed_executables_and_configs():
         assert os.path.exists(os.path.join(CONFIG, c["PARAMS"])), path
         assert "OVERLAY" not in c or os.path.exists(os.path.join(CONFIG, c["OVERLAY"])), path
         sims.add(c["SIMULATOR"])
-    assert sims == {"cartpole_sim", "robot_sim"}
+    assert sims == {"cartpole_sim", "robot_sim", "double_pole_sim"}
     # setup.py installs them where `ros2 launch dual_learner <file>` looks.
     assert '"/launch", glob("launch/*.launch.py")' in open(os.path.join(ROOT, "setup.py")).read()
 

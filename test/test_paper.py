@@ -107,6 +107,28 @@ def test_a_ctrl_c_as_an_experiment_starts_reaches_it(script):
     assert "Traceback" not in r.stderr and "Exception ignored" not in r.stderr, r.stderr
 
 
+@pytest.mark.parametrize("after_s", [0.1, 0.2, 0.3, 0.45, 0.6, 0.9, 1.2, 1.5])
+def test_a_second_ctrl_c_while_the_first_is_said_is_no_traceback(tmp_path, after_s):
+    """A terminal's Ctrl-C reaches `paper` and its experiment's process at once, and `paper` passed
+    it on at once: the experiment had two. The second came while the first was being said (in the
+    imports before what is kept is counted) and was a traceback (a cold CI run); a first one inside
+    numpy's import left it half loaded, and counting what is kept failed on importing it again."""
+    import signal
+    import time
+
+    from dual_learner.paper import CHILD
+    p = subprocess.Popen([sys.executable, "-c", CHILD, "fig6", "--config", "paper", "--grid", "9", "13", "--runs", "3",
+                          "--out", str(tmp_path / "fig6")], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    time.sleep(after_s)  # a moment of its start-up (imports and the kernels' load), not a wait for a condition
+    p.send_signal(signal.SIGINT)
+    time.sleep(0.002)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130 and "Traceback" not in err, err[-3000:]
+    assert not err.strip() or err.strip().splitlines()[-1].startswith("interrupted: "), err[-1500:]
+
+
 def test_ctrl_c_keeps_the_finished_experiments_and_a_rerun_goes_on(tmp_path):
     import signal
     import time

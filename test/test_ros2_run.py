@@ -45,7 +45,8 @@ def test_ament_index_finds_package_and_executables(install_prefix):
     assert os.path.exists(os.path.join(share, "package.xml"))
     assert os.path.exists(os.path.join(share, "config", "paper.yaml"))
     assert os.path.exists(os.path.join(share, "config", "robot.yaml"))
-    for launch_file in ("cartpole.launch.py", "robot.launch.py"):  # where `ros2 launch` looks
+    assert os.path.exists(os.path.join(share, "config", "double_pole.yaml"))
+    for launch_file in ("cartpole.launch.py", "robot.launch.py", "double_pole.launch.py"):  # where `ros2 launch` looks
         assert os.path.exists(os.path.join(share, "launch", launch_file)), launch_file
     for exe in EXECUTABLES:
         path = os.path.join(prefix, "lib", "dual_learner", exe)
@@ -113,8 +114,8 @@ def launch_ros_commands(prefix, launch_file, arguments, tmp):
     return commands
 
 
-@pytest.mark.parametrize("use_rl", ["true", "false"])
-def test_the_launch_files_command_lines_run_the_graph(install_prefix, tmp_path, use_rl):
+@pytest.mark.parametrize("task,use_rl", [("cartpole", "true"), ("cartpole", "false"), ("double_pole", "true")])
+def test_the_launch_files_command_lines_run_the_graph(install_prefix, tmp_path, task, use_rl):
     """What `ros2 launch dual_learner cartpole.launch.py overlay_file:=short.yaml use_rl:=...` runs
     (launch is not on the package index, so its command lines are built here as launch_ros builds
     them): every node starts, reads the temporary file launch_ros writes, runs the run to its end
@@ -122,12 +123,12 @@ def test_the_launch_files_command_lines_run_the_graph(install_prefix, tmp_path, 
     import yaml
     from std_msgs.msg import String
     short = tmp_path / "short.yaml"
-    short.write_text(yaml.safe_dump({"cartpole_sim": {"ros__parameters": {"max_trials": 3, "max_trial_steps": 200}}}))
-    launch_file = os.path.join(ROOT, "launch", "cartpole.launch.py")
+    short.write_text(yaml.safe_dump({f"{task}_sim": {"ros__parameters": {"max_trials": 3, "max_trial_steps": 200}}}))
+    launch_file = os.path.join(ROOT, "launch", f"{task}.launch.py")
     commands = launch_ros_commands(install_prefix, launch_file, {"overlay_file": str(short), "use_rl": use_rl},
                                    tmp_path)
     assert ("actor_critic" in commands) == (use_rl == "true")
-    share = os.path.join(install_prefix, "share", "dual_learner", "config", "paper.yaml")
+    share = os.path.join(install_prefix, "share", "dual_learner", "config", {"cartpole": "paper.yaml"}.get(task, f"{task}.yaml"))
     g = Graph(share, nodes=[], installed_prefix=install_prefix)
     with g:
         runs = g.record("run_summary", String)

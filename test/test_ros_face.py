@@ -25,7 +25,9 @@ from .conftest import CONFIG, ROOT  # noqa: E402
 
 PAPER = os.path.join(CONFIG, "paper.yaml")
 # ICO alone from (2.1 m, 11 deg) fails trial after trial with reflex onsets: rho grows every trial.
-ICO_RUN = {"/**.use_rl": False, "cartpole_sim.max_trials": 200, "cartpole_sim.max_trial_steps": 400}
+# Its trials shorten to 8 steps (5 ms each): 200 of them could end the run before the pause service
+# was matched (a cold CI run), so the limit is far beyond what the pause needs.
+ICO_RUN = {"/**.use_rl": False, "cartpole_sim.max_trials": 20000, "cartpole_sim.max_trial_steps": 400}
 
 
 # Fast DDS drops a service's response when the client's response reader has not matched the
@@ -69,6 +71,7 @@ def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
     # from the pause on, so every trial from T on ends with the same rho.
     r = _call(g, SetBool, "cartpole_sim/pause", SetBool.Request(data=True), "pause")
     T = int(r.message.split("(trial ")[1].rstrip(")"))
+    assert T + 4 <= ICO_RUN["cartpole_sim.max_trials"], f"the run ended before the pause: {r.message}"
     ico = _params(g, "ico_learner")
     res = _done(g, lambda: ico.set_parameters([Parameter("mu", value=0.0)]), "set mu").results[0]
     assert res.successful, res.reason

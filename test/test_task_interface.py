@@ -29,7 +29,7 @@ def point_runs():
 
 
 def test_the_third_task_is_registered_and_its_section_is_in_the_schema(point_runs):
-    assert point_runs["tasks"] == ["cartpole", "robot", "gym", "point"]
+    assert point_runs["tasks"] == ["cartpole", "robot", "gym", "double_pole", "point"]
     assert point_runs["section"] == "point_sim"
 
 
@@ -75,7 +75,7 @@ def test_an_unknown_or_malformed_task_registration_is_one_clear_line():
     assert r.stderr.count("\n") == 1
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.task_sim", "nope"], capture_output=True, text=True,
                        cwd=ROOT, env=_env(), timeout=120)
-    assert r.returncode == 2 and "no task 'nope'; the tasks are cartpole, robot, gym, point" in r.stderr
+    assert r.returncode == 2 and "no task 'nope'; the tasks are cartpole, robot, gym, double_pole, point" in r.stderr
 
 
 def test_a_simulator_node_without_its_hooks_is_refused_where_it_is_defined():

@@ -309,3 +309,25 @@ def learners_learn(lr, g, b, obs, mem, R, terminal, outs):
     for r in range(x0.shape[0]):
         x0[r] = x0_n[r]
     return delta, mem
+
+
+@njit(cache=True, inline="always")
+def finite_weights(rho, w):
+    """Whether ICO's and the actor's weights are all finite (a kernel's run ends as diverged if not)."""
+    for k in range(rho.shape[0]):
+        if not (math.isfinite(rho[k]) and math.isfinite(w[k])):
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
+def record_weights(row, steps, rho, w, zeta):
+    """A trial's row of a kernel's per-trial record: its steps, then rho, w (n each) and the
+    combination's (zeta_ICO, zeta_RL)."""
+    n = rho.shape[0]
+    row[0] = steps
+    for k in range(n):
+        row[1 + k] = rho[k]
+        row[1 + n + k] = w[k]
+    row[1 + 2 * n] = zeta[0]
+    row[2 + 2 * n] = zeta[1]

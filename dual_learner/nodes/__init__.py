@@ -8,7 +8,7 @@ import os
 import signal
 import sys
 
-EXECUTABLES = ("cartpole_sim", "robot_sim", "task_sim", "base_bridge", "ico_learner", "actor_critic", "mixer", "recorder")
+EXECUTABLES = ("cartpole_sim", "robot_sim", "double_pole_sim", "task_sim", "base_bridge", "ico_learner", "actor_critic", "mixer", "recorder")
 
 
 EXECUTORS = ("events", "single")

@@ -28,7 +28,7 @@ QOS_TEXT = {"default": "reliable, keep last 10"}
 
 # The graphs a row belongs to: the cart-pole's, the robot's through robot_sim's step protocol, and
 # the robot's on a base's standard topics (robot_sim interface: base, and base_bridge).
-GRAPHS = ("cartpole", "robot", "base", "gym")
+GRAPHS = ("cartpole", "robot", "base", "gym", "double_pole")
 
 
 @dataclass(frozen=True)
@@ -119,6 +119,14 @@ TOPICS = (
        Topic("command", _JS, "step", "mixer", "gym_sim", "`o_com` (the action: gym_sim.action_scale · o_com, "
              "clipped to a Box, or its sign for Discrete(2))", "gym")]
     + _learner_rows("gym", "gym_sim", "as for the cart-pole, `x_k` the observation's components gym_sim.inputs",
+                    "JSON: trial, steps, success, reason", "JSON: status, trials, total_steps", "`rho_k`", "`w_k`")
+    + [Topic("/clock", "rosgraph_msgs/msg/Clock", "default", "double_pole_sim", "every node", "sim time", "double_pole",
+             record=False),
+       Topic("joint_states", _JS, "step", "double_pole_sim", "tools",
+             "joints `cart` (x, ẋ; effort: the force of the step that led here), `pole1` and `pole2` (θ1, θ̇1; θ2, "
+             "θ̇2, from the upright); every `state_every` steps while it has a subscriber", "double_pole"),
+       Topic("command", _JS, "step", "mixer", "double_pole_sim", "`o_com` (F = force_gain · o_com)", "double_pole")]
+    + _learner_rows("double_pole", "double_pole_sim", "as for the cart-pole, `x_k` = x, ẋ, θ1, θ̇1, θ2, θ̇2",
                     "JSON: trial, steps, success, reason", "JSON: status, trials, total_steps", "`rho_k`", "`w_k`")
 )
 

@@ -10,7 +10,8 @@ of a graph (the engine's, each node's) finds the same tasks."""
 import importlib
 import os
 
-BUILTIN = {"cartpole": "dual_learner.tasks.cartpole", "robot": "dual_learner.tasks.robot", "gym": "dual_learner.tasks.gym"}
+BUILTIN = {"cartpole": "dual_learner.tasks.cartpole", "robot": "dual_learner.tasks.robot", "gym": "dual_learner.tasks.gym",
+           "double_pole": "dual_learner.tasks.double_pole"}
 ENV = "DUAL_LEARNER_TASKS"
 
 

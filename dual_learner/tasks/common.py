@@ -1,6 +1,7 @@
 """What every task shares: the observation a simulator role gives the learners, the run statuses,
 the learner variants, the sweeps' default summary, and the simulator roles' run
 bookkeeping (the Task record and the learner variants are in task.py)."""
+import math
 from collections import namedtuple
 from dataclasses import dataclass
 
@@ -61,16 +62,54 @@ class SimRole:
 
     def end_trial(self, ok, reason):
         """A trial's end where one successful trial ends the run (no check trials): its summary,
-        logged and returned (needs trial, steps, total, trial_log, max_trials)."""
+        logged and returned (needs trial, steps, total, trial_log, max_trials). A trial whose
+        state became non-finite (reason "diverged") ends the run as diverged, as in the kernels."""
         summary = {"trial": self.trial, "steps": self.steps, "success": ok, "reason": reason,
                    "check_trial": False, "total_steps": self.total}
         self.trial_log.append(summary)
         self.trial += 1
-        self.settle(SUCCESS if ok else TRIAL_LIMIT if self.trial >= self.max_trials else RUNNING)
+        self.settle(DIVERGED if reason == "diverged" else SUCCESS if ok else
+                    TRIAL_LIMIT if self.trial >= self.max_trials else RUNNING)
         return summary
 
     def run_summary(self):
         return {"status": self.status, "trials": self.trial, "total_steps": self.total}
+
+
+class PlantRole(SimRole):
+    """A simulator role whose plant fails at a limit and succeeds after max_steps steps (the
+    cart-pole's, the double pole's): its step, once. A task gives `force(o_com)`, the applied
+    input, and `advance(F)`, which moves its state and returns (reward, failed, finite); a trial's
+    end goes to `finish(ok, reason)` (end_trial unless the task has check trials)."""
+
+    def finish(self, ok, reason):
+        return self.end_trial(ok, reason)
+
+    def step(self, o_com):
+        """Apply the command; returns the trial summary when the trial ended, else None. A
+        non-finite command is refused: the trial ends as failed, the state is not integrated."""
+        if self.done or self.last:
+            raise RuntimeError("the trial has ended; call next_trial()")
+        F = self.force(o_com)
+        self.first = False
+        if not math.isfinite(F):
+            self.terminal = self.last = True
+            self.reward = -1.0
+            return self.finish(False, "invalid command")
+        self.reward, fail, fin = self.advance(F)
+        self.total += 1
+        self.steps += 1
+        self.terminal = bool(fail)
+        if not fin:
+            self.terminal = self.last = True
+            return self.finish(False, "diverged")
+        if fail:
+            self.last = True
+            return self.finish(False, "failure")
+        if self.steps >= self.max_steps:
+            self.last = True
+            return self.finish(True, "balanced")
+        return None
 
 
 class SweepSummary:

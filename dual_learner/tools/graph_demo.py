@@ -126,7 +126,9 @@ def main(argv=None):
             g.wait_for(lambda: all(counts[k] >= len(trials) for k in kinds), 30, "every trial's weights")
             summary = g.run_summary()
     except KeyboardInterrupt:
-        # The nodes were stopped on the way out of `with`; the finished trials are kept.
+        # The nodes were stopped on the way out of `with`; the finished trials are kept, a second
+        # Ctrl-C notwithstanding.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         flush()
         done = min([len(trials)] + [counts[k] for k in kinds])
         _save(args.out, g, trials[:done], weights, kinds, None, time.monotonic() - t0, started)

@@ -10,7 +10,19 @@ from ... import slots as S
 from ...core.actor import actor_output
 from ...core.critic import CriticGrid, Extras, n_bases, scratch_size
 from ...core.ico import Reflexes, ico_output
-from ...core.learners import AcBufs, Critic, Gates, Learners, StepBufs, ac_mem, learners_act, learners_begin, learners_learn
+from ...core.learners import (
+    AcBufs,
+    Critic,
+    Gates,
+    Learners,
+    StepBufs,
+    ac_mem,
+    finite_weights,
+    learners_act,
+    learners_begin,
+    learners_learn,
+    record_weights,
+)
 from ...core.mixer import ADAPTIVE, SEQUENTIAL, ico_to_actor, mix
 from ...core.noise import STREAM_EXPLORATION, STREAM_INITIAL, normal, stream_key, uniform_pair
 from ...packing import ac_params, ico_params, mixer_params
@@ -169,7 +181,7 @@ def _run(P, C, grid, refl, ids, init, learned, rec, scratch, code):
             if steps >= max_steps:
                 break
         if trial < n_rec:
-            record_trial(rec[trial], steps, rho, w, zeta)
+            record_weights(rec[trial], steps, rho, w, zeta)
         trial += 1
         diverged = diverged or not finite_weights(rho, w)
         status, checking = trial_result(diverged, ok, checking, two_trial, for_good, trial, max_trials)
@@ -186,25 +198,6 @@ def handover(C, ico_raw, actor_raw, rho, w):
     input_scales(C, ico_raw, s_ico)
     input_scales(C, actor_raw, s_act)
     ico_to_actor(rho, s_ico, s_act, w)
-
-
-@njit(cache=True, inline="always")
-def finite_weights(rho, w):
-    for k in range(rho.shape[0]):
-        if not (math.isfinite(rho[k]) and math.isfinite(w[k])):
-            return False
-    return True
-
-
-@njit(cache=True, inline="always")
-def record_trial(row, steps, rho, w, zeta):
-    """A trial's row of the per-trial record: its steps, rho, w and the combination's zetas."""
-    row[REC_STEPS] = steps
-    for k in range(4):
-        row[REC_RHO + k] = rho[k]
-        row[REC_W + k] = w[k]
-    row[REC_ZETA] = zeta[0]
-    row[REC_ZETA + 1] = zeta[1]
 
 
 @njit(cache=True, nogil=True)

@@ -1,17 +1,15 @@
 """The cart-pole simulator role (Sec. 5.1), one step at a time, without ROS: the node wraps it."""
-import math
-
 import numpy as np
 
 from ... import slots as S
 from ...packing import pack, pack_vector
-from ..common import Observation, SimRole
+from ..common import Observation, PlantRole
 from .dynamics import RULE_SECOND_SUCCESS, pack_plant, plant_params, reflex, step, trial_result
 from .kernel import initial_velocities, observe
 from .kernel import input_scales as _scales
 
 
-class CartPoleSim(SimRole):
+class CartPoleSim(PlantRole):
     """Trials from one initial condition until success or the trial limit (Sec. 5.1)."""
 
     def __init__(self, cfg):
@@ -54,35 +52,12 @@ class CartPoleSim(SimRole):
     def force(self, o_com):
         return self.C[S.C_GAIN] * o_com
 
-    def step(self, o_com):
-        """Apply the command; returns the trial summary when the trial ended, else None.
-        A non-finite command is refused: the trial ends as failed, the state is not integrated."""
-        if self.done or self.last:
-            raise RuntimeError("the trial has ended; call next_trial()")
-        F = self.force(o_com)
-        self.first = False
-        if not math.isfinite(F):
-            self.terminal = self.last = True
-            self.reward = -1.0
-            return self._end(False, "invalid command")
+    def advance(self, F):
         x, xd, th, thd, R, fail, fin = step(*self.state, F, self.plant, True)
         self.state = (x, xd, th, thd)
-        self.total += 1
-        self.steps += 1
-        self.reward = R
-        self.terminal = bool(fail)
-        if not fin:
-            self.terminal = self.last = True
-            return self._end(False, "diverged")
-        if fail:
-            self.last = True
-            return self._end(False, "failure")
-        if self.steps >= self.max_steps:
-            self.last = True
-            return self._end(True, "balanced")
-        return None
+        return R, fail, fin
 
-    def _end(self, ok, reason):
+    def finish(self, ok, reason):
         summary = {"trial": self.trial, "steps": self.steps, "success": ok, "reason": reason,
                    "check_trial": self.checking, "total_steps": self.total}
         self.trial_log.append(summary)
@@ -91,9 +66,6 @@ class CartPoleSim(SimRole):
                                              self.for_good, self.trial, self.max_trials)
         self.settle(status)
         return summary
-
-    def run_summary(self):
-        return {"status": self.status, "trials": self.trial, "total_steps": self.total}
 
 
 def input_scales(cfg, raw):

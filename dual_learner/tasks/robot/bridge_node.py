@@ -28,7 +28,7 @@ from .bridge import DONE, RESET, RUN, TURN, BaseBridge
 STOP_REPEAT_S = 0.5  # while blind, the zero Twist again this often (wall clock)
 CMD_TYPES = {"twist": "geometry_msgs/msg/Twist", "twist_stamped": "geometry_msgs/msg/TwistStamped"}
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"  # rmw's name of an endpoint whose node is not known yet
-NAME_WAIT_ROUNDS = 40  # checks (every 50 ms) that wait for an endpoint's node name
+NAME_WAIT_ROUNDS = 200  # checks (every 50 ms, 10 s) that wait for an endpoint's node name: 2 s was too short once on a slow cold CI run
 
 
 def cmd_vel_class(kind):
