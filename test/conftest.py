@@ -30,9 +30,13 @@ def ros_domain():
 def pytest_sessionstart(session):
     """On a cold cache the engine's kernels are compiled in a background process (dual_learner.warm,
     niced) while the first tests run, as `dual-learner paper` does: on two cores the suite's first
-    run otherwise compiled them one after another inside the tests that first called them."""
+    run otherwise compiled them one after another inside the tests that first called them. The
+    first test (test_bench_scripts) compiles the lanes itself, so they come last here: the two
+    cores then compile different kernels (its cold time 179 s -> 118 s)."""
     from dual_learner import warm
-    session.config._warm = warm.start(warm.uncached())
+    parts = warm.uncached()
+    parts.sort(key=lambda p: p == "cartpole.lanes")
+    session.config._warm = warm.start(parts)
 
 
 def pytest_sessionfinish(session, exitstatus):
