@@ -1,9 +1,19 @@
 import os
+import re
 
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "config")
+
+# Fast DDS's own log lines ("[RTPS_TRANSPORT_SHM Error] Failed init_port ..."): the middleware's,
+# not ours. One came before our one-line error in a run whose /dev/shm was cleaned under a graph.
+_MIDDLEWARE = re.compile(r"\bRTPS_[A-Z_]+ (Error|Warning)\b")
+
+
+def stderr_lines(text):
+    """A node's stderr as its non-empty lines, without the middleware's own log lines."""
+    return [x for x in text.splitlines() if x.strip() and not _MIDDLEWARE.search(x)]
 
 
 @pytest.fixture(scope="session")

@@ -13,6 +13,8 @@ from dual_learner.presets import preset_paths  # noqa: E402
 from dual_learner.tasks.double_pole.batch import run_batch  # noqa: E402
 from dual_learner.tools.harness import ros_graph  # noqa: E402,F401  (the fixture)
 
+from .conftest import stderr_lines  # noqa: E402
+
 
 def _by_stamp(msgs):
     return sorted(msgs, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
@@ -61,5 +63,6 @@ def test_task_sim_double_pole_is_the_same_node_and_refuses_a_bad_value_in_one_li
                             "-p", "pole1_mass:=-1.0"], capture_output=True, text=True, timeout=120,
                            env={**__import__("os").environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"})
         assert r.returncode == 2, (exe, r.stderr)
-        assert r.stderr.endswith(": error: command line -p pole1_mass:=-1.0: -1.0 is out of range (> 0.0)\n"), r.stderr
-        assert r.stderr.count("\n") == 1
+        lines = stderr_lines(r.stderr)
+        assert len(lines) == 1, r.stderr
+        assert lines[0].endswith(": error: command line -p pole1_mass:=-1.0: -1.0 is out of range (> 0.0)"), r.stderr

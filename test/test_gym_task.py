@@ -20,7 +20,7 @@ from dual_learner.roles import run_in_process
 from dual_learner.tasks.gym.sim import GymSim, make_env
 from dual_learner.tools.harness import ros_graph  # noqa: F401  (the fixture)
 
-from .conftest import CONFIG, ROOT
+from .conftest import CONFIG, ROOT, stderr_lines
 
 CARTPOLE, PENDULUM = os.path.join(CONFIG, "gym_cartpole.yaml"), os.path.join(CONFIG, "gym_inverted_pendulum.yaml")
 SHORT = {"gym_sim.max_trials": 6, "gym_sim.max_trial_steps": 120}
@@ -128,7 +128,7 @@ def test_the_node_refuses_a_bad_environment_in_one_line(tmp_path, ros_domain):
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     r = subprocess.run([sys.executable, "-m", "dual_learner.nodes.task_sim", "gym", "--ros-args", "--params-file",
                         str(path), "-r", "__ns:=/gym"], capture_output=True, text=True, timeout=300, cwd=ROOT, env=env)
-    lines = r.stderr.strip().splitlines()
+    lines = stderr_lines(r.stderr)
     assert r.returncode == 2 and len(lines) == 1 and "component 9 is not in CartPole-v1's observation" in lines[0], \
         r.stderr
 

@@ -21,7 +21,7 @@ from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from dual_learner.tools.harness import held_domain, ros_graph  # noqa: E402,F401  (the fixture)
 
-from .conftest import CONFIG, ROOT  # noqa: E402
+from .conftest import CONFIG, ROOT, stderr_lines  # noqa: E402
 
 PAPER = os.path.join(CONFIG, "paper.yaml")
 # ICO alone from (2.1 m, 11 deg) fails trial after trial with reflex onsets: rho grows every trial.
@@ -135,14 +135,14 @@ def _node(name, *extra, env=None, params=(PAPER,)):
 def test_command_line_override_errors_are_one_line(node, extra, words):
     r = _node(node, *extra)
     assert r.returncode == 2, r.stderr
-    lines = r.stderr.strip().splitlines()
+    lines = stderr_lines(r.stderr)
     assert len(lines) == 1 and all(w in lines[0] for w in words), r.stderr
 
 
 def test_an_unknown_executor_is_one_line():
     r = _node("mixer", env={"DUAL_LEARNER_EXECUTOR": "multi"})
     assert r.returncode == 2, r.stderr
-    lines = r.stderr.strip().splitlines()
+    lines = stderr_lines(r.stderr)
     assert len(lines) == 1 and "DUAL_LEARNER_EXECUTOR='multi'" in lines[0] and "events, single" in lines[0], r.stderr
 
 
@@ -409,7 +409,7 @@ def test_a_broken_or_missing_params_file_is_one_line(tmp_path):
     broken.write_text("actor_critic:\n  ros__parameters:\n    alpha: [0.5\n")
     for path in (broken, tmp_path / "missing.yaml"):
         r = _node("actor_critic", params=(str(path),))
-        lines = r.stderr.strip().splitlines()
+        lines = stderr_lines(r.stderr)
         assert r.returncode == 2 and len(lines) == 1 and str(path) in lines[0], r.stderr
         assert "Traceback" not in r.stderr
 
@@ -494,7 +494,7 @@ def test_ctrl_c_of_the_graph_demo_is_one_line_and_keeps_the_finished_trials(tmp_
         if p.poll() is None:
             os.killpg(p.pid, signal.SIGKILL)
     assert p.returncode == 130, err
-    err_lines = [x for x in err.splitlines() if x.strip()]
+    err_lines = stderr_lines(err)
     assert len(err_lines) == 1 and "interrupted after" in err_lines[0], err
     assert "Traceback" not in err + rest
     s = json.loads((out / "summary.json").read_text())
