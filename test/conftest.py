@@ -6,14 +6,17 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "config")
 
-# Fast DDS's own log lines ("[RTPS_TRANSPORT_SHM Error] Failed init_port ..."): the middleware's,
-# not ours. One came before our one-line error in a run whose /dev/shm was cleaned under a graph.
-_MIDDLEWARE = re.compile(r"\bRTPS_[A-Z_]+ (Error|Warning)\b")
+# Fast DDS's own log lines, in colour even into a pipe ("<time> [RTPS_TRANSPORT_SHM Error] Failed
+# init_port fastdds_port7013: open_and_lock_file failed -> Function open_port_internal"): the
+# middleware's, not ours. Two CI runs on a busy machine had it before our one-line errors.
+_COLOUR = re.compile(r"\x1b\[[0-9;]*m")
+_MIDDLEWARE = re.compile(r"\[RTPS_[A-Z_]+ (Error|Warning|Info)\]")
 
 
 def stderr_lines(text):
     """A node's stderr as its non-empty lines, without the middleware's own log lines."""
-    return [x for x in text.splitlines() if x.strip() and not _MIDDLEWARE.search(x)]
+    lines = (_COLOUR.sub("", x) for x in text.splitlines())
+    return [x for x in lines if x.strip() and not _MIDDLEWARE.search(x)]
 
 
 @pytest.fixture(scope="session")

@@ -272,9 +272,8 @@ def test_the_bridge_alone_holds_the_world_of_a_base_file(ros_graph):
     g = ros_graph(files, overrides={"/**.use_rl": False, "/**.use_sim_time": False}, nodes=["base_bridge"])
     c = AsyncParameterClient(g.node, f"{g.namespace}/base_bridge")
     g.wait_for(c.services_are_ready, 60, "base_bridge's parameter services")
-    future = c.get_parameters(["goal", "speed", "arena_size", "max_linear"])
-    g.wait_for(future.done, 60, "base_bridge's parameters")
-    goal, speed, arena, max_linear = future.result().values
+    got = g.answer(lambda: c.get_parameters(["goal", "speed", "arena_size", "max_linear"]), "base_bridge's parameters")
+    goal, speed, arena, max_linear = got.values
     assert goal.type == ParameterType.PARAMETER_DOUBLE_ARRAY and list(goal.double_array_value) == [-0.7, 0.6]
     assert speed.double_value == 0.15 and arena.double_value == 3.0 and max_linear.double_value == 0.22
     assert g.cfg["robot_world"]["goal"] == [-0.7, 0.6]

@@ -30,24 +30,9 @@ PAPER = os.path.join(CONFIG, "paper.yaml")
 ICO_RUN = {"/**.use_rl": False, "cartpole_sim.max_trials": 20000, "cartpole_sim.max_trial_steps": 400}
 
 
-# Fast DDS drops a service's response when the client's response reader has not matched the
-# server yet ("failed to send response (timeout): client will not receive response"), although
-# the request arrived: a client that got no answer asks again (seen once in a clean-clone CI run).
-RESEND_S = 5.0
-
-
 def _done(g, ask, what, timeout=60, resend=True):
-    """The answer to a request that ask() sends, sent again every RESEND_S while none came."""
-    deadline = time.monotonic() + timeout
-    future = ask()
-    while True:
-        try:
-            g.wait_for(future.done, min(RESEND_S, deadline - time.monotonic()) if resend else timeout, what)
-            return future.result()
-        except TimeoutError:
-            if not resend or time.monotonic() >= deadline:
-                raise
-            future = ask()
+    """The answer to a request that ask() sends, asked again while none came (harness: answer)."""
+    return g.answer(ask, what, timeout, resend)
 
 
 def _params(g, node):
@@ -137,6 +122,14 @@ def test_command_line_override_errors_are_one_line(node, extra, words):
     assert r.returncode == 2, r.stderr
     lines = stderr_lines(r.stderr)
     assert len(lines) == 1 and all(w in lines[0] for w in words), r.stderr
+
+
+def test_the_middleware_s_own_log_line_is_not_counted_as_ours():
+    fastdds = ("\x1b[37;1m2026-12-25 13:24:05.482 \x1b[31;1m[\x1b[37;1mRTPS_TRANSPORT_SHM\x1b[31;1m Error] \x1b[37mFailed "
+               "init_port fastdds_port7013: open_and_lock_file failed\x1b[34;1m -> Function \x1b[36mopen_port_internal\x1b[m")
+    ours = "recorder: error: recorder: topics: bogus is not a topic of the graph"
+    assert stderr_lines(f"{fastdds}\n{ours}\n\n") == [ours]
+    assert stderr_lines(f"{ours}\nTraceback (most recent call last):\n") == [ours, "Traceback (most recent call last):"]
 
 
 def test_an_unknown_executor_is_one_line():

@@ -26,6 +26,8 @@ LEARNER_NODES = ("ico_learner", "actor_critic", "mixer")
 DOMAIN_IDS = range(1, 101)  # 0 is every ROS process's default; ids above 101 collide with ports
 _LOCKS = os.path.join(tempfile.gettempdir(), "dual_learner_ros_domains")
 
+RESEND_S = 5.0  # how long a graph waits for a service's answer before it asks again (answer)
+
 
 def claim_domain():
     """A ROS domain that no other harness on this machine holds: (id, lock). The lock is an
@@ -357,6 +359,22 @@ class Graph:
                 raise TimeoutError(f"{what} not reached in {timeout} s on ROS domain {self.domain_id} (node exit "
                                    f"codes: {codes}; logs in {self.log_dir})\n" + self.stacks())
             self.spin(0.05)
+
+    def answer(self, ask, what, timeout=60.0, resend=True):
+        """The answer to a request that ask() sends (a future), sent again every RESEND_S while none
+        came: Fast DDS drops a service's response when the client's response reader has not matched
+        the server yet ("failed to send response (timeout): client will not receive response"),
+        although the request arrived (seen in clean-clone CI runs, once a parameter request)."""
+        deadline = time.monotonic() + timeout
+        future = ask()
+        while True:
+            try:
+                self.wait_for(future.done, min(RESEND_S, deadline - time.monotonic()) if resend else timeout, what)
+                return future.result()
+            except TimeoutError:
+                if not resend or time.monotonic() >= deadline:
+                    raise
+                future = ask()
 
     def stacks(self, lines=40):
         """Each live node's Python stacks (faulthandler on SIGUSR1, nodes/__init__.py) and the end
