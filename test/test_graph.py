@@ -20,7 +20,7 @@ from dual_learner.nodes.topics import STEP_QOS  # noqa: E402
 from dual_learner.tasks.cartpole.batch import run_batch  # noqa: E402
 from dual_learner.tools.harness import Graph, ros_graph  # noqa: E402,F401  (the fixture)
 
-from .conftest import CONFIG, ROOT  # noqa: E402
+from .conftest import CONFIG, ROOT, stderr_lines  # noqa: E402
 
 PAPER = os.path.join(CONFIG, "paper.yaml")
 SHORT = {"cartpole_sim.max_trials": 8, "cartpole_sim.max_trial_steps": 400}
@@ -171,8 +171,9 @@ def test_misspelled_parameter_stops_node(tmp_path, ros_domain):
                        env=dict(os.environ, ROS_DOMAIN_ID=str(ros_domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
     assert r.returncode == 2
     assert "ico_learner.mu_rate" in r.stderr and str(bad) in r.stderr
-    assert len(r.stderr.strip().splitlines()) == 1
-    assert r.stderr.startswith("ico_learner: error: "), r.stderr  # the node's name, not its file's
+    lines = stderr_lines(r.stderr)
+    assert len(lines) == 1, r.stderr
+    assert lines[0].startswith("ico_learner: error: "), r.stderr  # the node's name, not its file's
 
 
 def test_no_node_outlives_a_killed_harness(tmp_path):
