@@ -30,11 +30,6 @@ PAPER = os.path.join(CONFIG, "paper.yaml")
 ICO_RUN = {"/**.use_rl": False, "cartpole_sim.max_trials": 20000, "cartpole_sim.max_trial_steps": 400}
 
 
-def _done(g, ask, what, timeout=60, resend=True):
-    """The answer to a request that ask() sends, asked again while none came (harness: answer)."""
-    return g.answer(ask, what, timeout, resend)
-
-
 def _params(g, node):
     c = AsyncParameterClient(g.node, f"{g.namespace}/{node}")
     g.wait_for(lambda: c.services_are_ready(), 60, f"{node}'s parameter services")
@@ -44,7 +39,7 @@ def _params(g, node):
 def _call(g, srv_type, name, request, what, resend=True):
     cli = g.node.create_client(srv_type, f"{g.namespace}/{name}")
     g.wait_for(cli.service_is_ready, 60, f"service {name}")
-    return _done(g, lambda: cli.call_async(request), what, resend=resend)
+    return g.answer(lambda: cli.call_async(request), what, resend=resend)
 
 
 def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
@@ -58,7 +53,7 @@ def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
     T = int(r.message.split("(trial ")[1].rstrip(")"))
     assert T + 4 <= ICO_RUN["cartpole_sim.max_trials"], f"the run ended before the pause: {r.message}"
     ico = _params(g, "ico_learner")
-    res = _done(g, lambda: ico.set_parameters([Parameter("mu", value=0.0)]), "set mu").results[0]
+    res = g.answer(lambda: ico.set_parameters([Parameter("mu", value=0.0)]), "set mu").results[0]
     assert res.successful, res.reason
     assert _call(g, Trigger, "cartpole_sim/resume", Trigger.Request(), "resume").success
     g.wait_for(lambda: len(rho) >= T + 4, 120, "four more trials")
@@ -66,19 +61,19 @@ def test_live_parameter_takes_effect_and_read_only_is_refused(ros_graph):
     assert len(after) == 1, after
     assert rho[T - 1].position[0] > rho[T - 2].position[0]  # it was learning until then
     assert "set mu = 0.0" in g.log("ico_learner")
-    got = _done(g, lambda: ico.get_parameters(["mu"]), "get mu").values[0]
+    got = g.answer(lambda: ico.get_parameters(["mu"]), "get mu").values[0]
     assert got.type == ParameterType.PARAMETER_DOUBLE and got.double_value == 0.0
     # An integer for a float is taken as the float; out of range and read-only are refused with a reason.
-    res = _done(g, lambda: ico.set_parameters([Parameter("mu", value=0)]), "set mu 0").results[0]
+    res = g.answer(lambda: ico.set_parameters([Parameter("mu", value=0)]), "set mu 0").results[0]
     assert res.successful, res.reason
-    res = _done(g, lambda: ico.set_parameters([Parameter("mu", value=-5)]), "set mu -5").results[0]
+    res = g.answer(lambda: ico.set_parameters([Parameter("mu", value=-5)]), "set mu -5").results[0]
     assert not res.successful and "mu" in res.reason and "range" in res.reason
-    res = _done(g, lambda: ico.set_parameters([Parameter("n_inputs", value=3)]), "set n_inputs").results[0]
+    res = g.answer(lambda: ico.set_parameters([Parameter("n_inputs", value=3)]), "set n_inputs").results[0]
     assert not res.successful and "read-only" in res.reason
     sim = _params(g, "cartpole_sim")
-    res = _done(g, lambda: sim.set_parameters([Parameter("dt", value=0.02)]), "set dt").results[0]
+    res = g.answer(lambda: sim.set_parameters([Parameter("dt", value=0.02)]), "set dt").results[0]
     assert not res.successful and "read-only" in res.reason
-    got = _done(g, lambda: sim.get_parameters(["dt"]), "get dt").values[0]
+    got = g.answer(lambda: sim.get_parameters(["dt"]), "get dt").values[0]
     assert got.double_value == 0.01
 
 
@@ -89,10 +84,10 @@ def test_every_parameter_has_a_value(ros_graph, node):
     g = ros_graph(PAPER, overrides={"cartpole_sim.max_trials": 2, "cartpole_sim.max_trial_steps": 50,
                                     "cartpole_sim.shutdown_on_done": False})
     c = _params(g, node)
-    names = _done(g, lambda: c.list_parameters([], 10), "list").result.names
+    names = g.answer(lambda: c.list_parameters([], 10), "list").result.names
     expected = set(config.params_of(node))
     assert expected <= set(names)
-    values = _done(g, lambda: c.get_parameters(names), "get").values
+    values = g.answer(lambda: c.get_parameters(names), "get").values
     missing = [n for n, v in zip(names, values) if v.type == ParameterType.PARAMETER_NOT_SET]
     assert not missing
     if node == "ico_learner":
